@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.21...3.25)
+project(spanshade VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "SIMD Phong shading of raster spans with adaptive normalization")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPANSHADE_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(SPANSHADE_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(SPANSHADE_BUILD_TOOLS "Build the CLI and the rasterizer" ${PROJECT_IS_TOP_LEVEL})
+option(SPANSHADE_WERROR "Treat warnings as errors" OFF)
+option(SPANSHADE_SANITIZE "Build with ASan and UBSan" OFF)
+option(SPANSHADE_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
+
+# Warnings for this project's own targets (never forced on a parent project).
+add_library(spanshade_warnings INTERFACE)
+target_compile_options(spanshade_warnings INTERFACE -Wall -Wextra -Wshadow $<$<BOOL:${SPANSHADE_WERROR}>:-Werror>)
+
+if(SPANSHADE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(kernel)
+if(SPANSHADE_BUILD_TOOLS OR SPANSHADE_BUILD_TESTS OR SPANSHADE_BUILD_BENCH)
+  find_package(glm REQUIRED)
+  add_subdirectory(kernel/reference)
+endif()
+if(SPANSHADE_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(SPANSHADE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPANSHADE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,39 @@
+# The library: the public API, dispatch, and one translation unit of kernels per ISA.
+set(SPANSHADE_ISAS "sse41;avx2;avx512" CACHE STRING "SIMD ISAs compiled in (scalar is always built)")
+
+add_library(spanshade
+  src/names.cpp
+  src/prepare.cpp
+  src/dispatch.cpp
+  src/isa_scalar.cpp)
+add_library(spanshade::spanshade ALIAS spanshade)
+
+set(_isa_flags_sse41 "-msse4.1")
+set(_isa_flags_avx2 "-mavx2;-mfma")
+set(_isa_flags_avx512 "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-mavx2;-mfma")
+foreach(isa IN LISTS SPANSHADE_ISAS)
+  if(NOT isa MATCHES "^(sse41|avx2|avx512)$")
+    message(FATAL_ERROR "SPANSHADE_ISAS: unknown ISA '${isa}' (expected sse41, avx2, avx512)")
+  endif()
+  target_sources(spanshade PRIVATE src/isa_${isa}.cpp)
+  set_source_files_properties(src/isa_${isa}.cpp PROPERTIES COMPILE_OPTIONS "${_isa_flags_${isa}}")
+  string(TOUPPER ${isa} _upper)
+  target_compile_definitions(spanshade PRIVATE SPANSHADE_HAVE_${_upper}=1)
+endforeach()
+
+target_include_directories(spanshade PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# xsimd is build-only: its include directory, never its target (Debian's leaks -lxtl; STYLE.md pitfall 2).
+find_package(xsimd 8.1 REQUIRED)
+target_include_directories(spanshade SYSTEM PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
+# No FMA contraction anywhere: exact-ieee must round identically on every ISA (STYLE.md pitfall 4).
+target_compile_options(spanshade PRIVATE -ffp-contract=off)
+target_link_libraries(spanshade PRIVATE $<BUILD_INTERFACE:spanshade_warnings>)
+set_target_properties(spanshade PROPERTIES
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
+  POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR})
+target_compile_features(spanshade PUBLIC cxx_std_17)

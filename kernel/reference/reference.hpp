@@ -1,0 +1,37 @@
+// The float64 references every method is judged against (MATH.md 0, 8.1, 8.10):
+//   phong: standard per-pixel Phong, normalize(n0 + i dn) in double (= normalize((1-t) Na' + t Nb'));
+//   slerp: slerp between the normalized span ends, the limit of the paper's bisection (its own bound).
+// Same shading model as the kernels (spanshade.h); GLM dvec3 for the vector math. Not part of the
+// installed library: tests, benchmarks and tools link it.
+#pragma once
+
+#include <spanshade/spanshade.h>
+
+#include <glm/vec3.hpp>
+
+namespace spanshade::reference {
+
+// Shading constants in double, derived from a setup the way prepare() derives them.
+struct Lighting {
+  int light_count = 0;
+  glm::dvec3 l[kMaxLights], h[kMaxLights];
+  double kd[kMaxLights] = {}, ks[kMaxLights] = {};
+  double ambient = 0.0, exponent = 1.0;
+  glm::dvec3 colour{1.0};
+};
+Lighting lighting_from(const ShadingSetup& setup);
+
+// Intensity of a unit normal (zero vector: ambient only), clamped to [0, 1].
+double shade_unit(const Lighting& lit, const glm::dvec3& n);
+
+// Standard Phong at pixel i of the span; non-finite inputs give ambient only, as in the kernels.
+double phong_pixel(const Lighting& lit, const Span& span, int i);
+// Phong for every pixel of the span (out: span.count values).
+void phong_span(const Lighting& lit, const Span& span, double* out);
+// Slerp between the unit ends, t = i / (count - 1) (out: span.count values).
+void slerp_span(const Lighting& lit, const Span& span, double* out);
+
+// 8-bit channel value as the kernels pack it: round(255 * clamp(i * c)).
+int to_lsb(double intensity, double colour);
+
+}  // namespace spanshade::reference

@@ -1,0 +1,17 @@
+// The avx512 span kernels. Built with: -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl -mavx2 -mfma, and -ffp-contract=off like the whole library.
+#ifndef __AVX512BW__
+#error "isa_avx512.cpp must be compiled with -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl -mavx2 -mfma"
+#endif
+// gcc 12 flags its own avx512fintrin.h (the self-initialized __Y of _mm512_undefined_ps) as uninitialized
+// once xsimd's AVX-512 code is inlined here: a known false positive, silenced for this unit only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#define SPANSHADE_ISA_NS avx512
+#define SPANSHADE_ISA_SIMD 1
+#include "kernels.hpp"
+
+namespace spanshade::detail {
+extern const KernelTable kAvx512Table = avx512::make_table<xsimd::avx512bw>(Isa::avx512, "avx512");
+}  // namespace spanshade::detail

@@ -1,0 +1,31 @@
+// The table of span kernels one ISA translation unit exports, and how prepare() indexes it.
+// Shared by dispatch.cpp and every isa_*.cpp; it holds only types and constants, no code, so
+// nothing in it can be compiled with one ISA's flags and run on another.
+#pragma once
+
+#include <spanshade/spanshade.h>
+
+namespace spanshade::detail {
+
+// Which specialization of a method: the specular term left out, or kept with an integer exponent
+// (repeated squaring) or a general one (exp/log).
+enum class Variant : int { diffuse = 0, specular_int = 1, specular_general = 2 };
+inline constexpr int kVariantCount = 3;
+
+struct KernelTable {
+  Isa isa;
+  const char* name;
+  SpanFn fns[kMethodCount][kVariantCount];
+};
+
+// Defined in isa_<name>.cpp; only the ones in SPANSHADE_ISAS are built (SPANSHADE_HAVE_<NAME> says which).
+extern const KernelTable kScalarTable;
+extern const KernelTable kSse41Table;
+extern const KernelTable kAvx2Table;
+extern const KernelTable kAvx512Table;
+
+// Bounds the kernels rely on.
+inline constexpr int kMaxLevel = 13;          // bisection depth cap: 8192 segments (MATH.md 4.2, 8.4)
+inline constexpr float kTinyLengthSq = 1e-30f; // |P|^2 below this shades the pixel with ambient only
+
+}  // namespace spanshade::detail

@@ -1,0 +1,97 @@
+// Methods that evaluate every pixel directly from its index (no state carried along the span):
+// exact-naive, exact, exact-ieee, lyon and the no-normalization floor.
+// Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
+
+// Exact Phong in dot form: I = ambient + r sum_l max(a + i b, 0) + sum_l ks clamp((e + i f) r)^n,
+// r = 1/sqrt(q0 + i (q1 + i q2)) (MATH.md 5, Duff / Bishop-Weimer).
+//   Ieee = false: rsqrt estimate + one Newton step, FMA where the ISA has it (`exact`, the baseline).
+//   Ieee = true:  IEEE sqrt and one division, no FMA: bit-identical across ISAs (`exact-ieee`).
+//   Guard: a pixel whose |P|^2 falls below kTinyLengthSq gets r = 0 (ambient only); only spans that
+//   come near zero length pay for the test.
+template <class Arch, Variant V, bool Ieee, bool Guard>
+inline void exact_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  const auto madd = [](F x, F y, F z) { return Ieee ? x * y + z : vfma(x, y, z); };
+  for_each_vector<Arch>(p, args, [&](F idx) {
+    const F q = madd(madd(broadcast<F>(s.q2), idx, broadcast<F>(s.q1)), idx, broadcast<F>(s.q0));
+    F r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
+    if constexpr (Guard) r = vselect(q > broadcast<F>(detail::kTinyLengthSq), r, broadcast<F>(0.0f));
+    F diffuse = broadcast<F>(0.0f);
+    F spec = broadcast<F>(0.0f);
+    for (int l = 0; l < p.light_count; ++l) {
+      diffuse = diffuse + vmax(madd(broadcast<F>(s.b[l]), idx, broadcast<F>(s.a[l])), broadcast<F>(0.0f));
+      if constexpr (V != Variant::diffuse) {
+        const F h = madd(broadcast<F>(s.f[l]), idx, broadcast<F>(s.e[l])) * r;
+        spec = spec + specular_term<V>(p, h, p.lights[l].ks);
+      }
+    }
+    // r > 0, so max(a + i b, 0) r = max((a + i b) r, 0): one multiply for all lights.
+    return vmin(madd(diffuse, r, broadcast<F>(p.ambient)) + spec, broadcast<F>(1.0f));
+  });
+}
+
+template <class Arch, Variant V, bool Ieee>
+inline void shade_exact(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+  if (s.near_zero) {
+    exact_loop<Arch, V, Ieee, true>(p, args, s);
+  } else {
+    exact_loop<Arch, V, Ieee, false>(p, args, s);
+  }
+}
+
+// The paper's baseline: per pixel P = n0 + i dn, |P| by one sqrt, N = P/|P| by three divisions.
+template <class Arch, Variant V>
+inline void shade_exact_naive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  for_each_vector<Arch>(p, args, [&](F idx) {
+    const F px = broadcast<F>(s.n0[0]) + idx * broadcast<F>(s.dn[0]);
+    const F py = broadcast<F>(s.n0[1]) + idx * broadcast<F>(s.dn[1]);
+    const F pz = broadcast<F>(s.n0[2]) + idx * broadcast<F>(s.dn[2]);
+    const F len = vsqrt(px * px + py * py + pz * pz);
+    const auto live = len > broadcast<F>(0.0f);
+    const F safe = vselect(live, len, broadcast<F>(1.0f));
+    const F nx = vselect(live, px / safe, broadcast<F>(0.0f));
+    const F ny = vselect(live, py / safe, broadcast<F>(0.0f));
+    const F nz = vselect(live, pz / safe, broadcast<F>(0.0f));
+    return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
+      const detail::PreparedLight& L = p.lights[l];
+      d = broadcast<F>(L.kd) * (nx * broadcast<F>(L.l[0]) + ny * broadcast<F>(L.l[1]) + nz * broadcast<F>(L.l[2]));
+      sp = nx * broadcast<F>(L.h[0]) + ny * broadcast<F>(L.h[1]) + nz * broadcast<F>(L.h[2]);
+    });
+  });
+}
+
+// No normalization at all: the dot products of the unnormalized, linearly interpolated normal.
+// Not a shading method (its error is unbounded); the speed floor every method is measured against.
+template <class Arch, Variant V>
+inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  for_each_vector<Arch>(p, args, [&](F idx) {
+    return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
+      d = vfma(broadcast<F>(s.b[l]), idx, broadcast<F>(s.a[l]));
+      sp = vfma(broadcast<F>(s.f[l]), idx, broadcast<F>(s.e[l]));
+    });
+  });
+}
+
+// Lyon-style: 1/|P| by the 3-term Taylor series about |P| = 1, r ~ (15 - 10 s + 3 s^2)/8 with s = |P|^2
+// (MATH.md 6). The direction is exactly standard Phong's; only the length is approximate. The span is
+// first scaled by c = (|P(0)| |P(m)|)^(-1/2), which changes no direction and makes the end lengths
+// reciprocal, so the series is expanded where it is most accurate. 15 - 10 s + 3 s^2 > 0 for every s.
+template <class Arch, Variant V>
+inline void shade_lyon(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  const float c2 = 1.0f / std::sqrt(std::sqrt(s.q0) * std::sqrt(s.qm));  // c^2
+  const float c = std::sqrt(c2);
+  const F sq0 = broadcast<F>(c2 * s.q0), sq1 = broadcast<F>(c2 * s.q1), sq2 = broadcast<F>(c2 * s.q2);
+  const F k2 = broadcast<F>(3.0f * c / 8.0f), k1 = broadcast<F>(-10.0f * c / 8.0f),
+          k0 = broadcast<F>(15.0f * c / 8.0f);
+  for_each_vector<Arch>(p, args, [&](F idx) {
+    const F sl = vfma(vfma(sq2, idx, sq1), idx, sq0);
+    const F r = vfma(vfma(k2, sl, k1), sl, k0);  // c (15 - 10 s + 3 s^2) / 8, applied to the unscaled P
+    return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
+      d = vfma(broadcast<F>(s.b[l]), idx, broadcast<F>(s.a[l])) * r;
+      sp = vfma(broadcast<F>(s.f[l]), idx, broadcast<F>(s.e[l])) * r;
+    });
+  });
+}

@@ -1,0 +1,143 @@
+// Lane operations the kernels are written in, for one ISA: xsimd batches for the SIMD ISAs and plain
+// float for `scalar`, so every method is written once (kernels.hpp) and compiled once per ISA.
+// Included only by isa_*.cpp, after SPANSHADE_ISA_NS is defined, so nothing here is shared between
+// translation units built with different -m flags (STYLE.md, xsimd pitfall 5).
+#ifndef SPANSHADE_ISA_NS
+#error "ops.hpp is included only from isa_*.cpp, which define SPANSHADE_ISA_NS"
+#endif
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+#include <immintrin.h>
+#if SPANSHADE_ISA_SIMD
+#include <xsimd/xsimd.hpp>
+#endif
+
+namespace spanshade::SPANSHADE_ISA_NS {
+
+struct ScalarArch {};  // tag: one lane, plain float
+
+template <class Arch>
+struct Lanes {
+#if SPANSHADE_ISA_SIMD
+  using F = xsimd::batch<float, Arch>;
+  using I = xsimd::batch<std::int32_t, Arch>;
+  using U = xsimd::batch<std::uint32_t, Arch>;
+  static constexpr int kWidth = static_cast<int>(F::size);
+#endif
+};
+template <>
+struct Lanes<ScalarArch> {
+  using F = float;
+  using I = std::int32_t;
+  using U = std::uint32_t;
+  static constexpr int kWidth = 1;
+};
+
+// ---- plain float (the `scalar` ISA) ----
+inline float vmax(float a, float b) noexcept { return a > b ? a : b; }  // maxps semantics: second operand on NaN
+inline float vmin(float a, float b) noexcept { return a < b ? a : b; }
+inline float vsqrt(float a) noexcept { return std::sqrt(a); }
+// a*b + c; contracted to one rounding only where the ISA has FMA (never used by exact-ieee).
+inline float vfma(float a, float b, float c) noexcept { return a * b + c; }
+inline float vselect(bool m, float a, float b) noexcept { return m ? a : b; }
+inline float vload(const float* p) noexcept { return *p; }
+inline void vstore(float* p, float v) noexcept { *p = v; }
+inline std::int32_t vtrunc(float v) noexcept { return static_cast<std::int32_t>(v); }  // cvttss2si, like cvttps2dq
+inline void vstore_u32(std::uint32_t* p, std::uint32_t v) noexcept { *p = v; }
+inline std::uint32_t vpack_rgba(std::int32_t r, std::int32_t g, std::int32_t b) noexcept {
+  return static_cast<std::uint32_t>(r) | static_cast<std::uint32_t>(g) << 8 | static_cast<std::uint32_t>(b) << 16 |
+         0xFF000000u;
+}
+// 1/sqrt(q) to ~2e-7 relative: hardware estimate + one Newton-Raphson step (MATH.md 4.6).
+inline float vrsqrt_nr(float q) noexcept {
+#if defined(__SSE__)
+  const float r = _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(q)));
+  return r * (1.5f - (0.5f * q) * (r * r));
+#else
+  return 1.0f / std::sqrt(q);
+#endif
+}
+
+#if SPANSHADE_ISA_SIMD
+// ---- xsimd batches ----
+template <class A>
+using FB = xsimd::batch<float, A>;
+template <class A>
+using IB = xsimd::batch<std::int32_t, A>;
+
+template <class A>
+inline FB<A> vmax(FB<A> a, FB<A> b) noexcept { return xsimd::max(a, b); }
+template <class A>
+inline FB<A> vmin(FB<A> a, FB<A> b) noexcept { return xsimd::min(a, b); }
+template <class A>
+inline FB<A> vsqrt(FB<A> a) noexcept { return xsimd::sqrt(a); }
+template <class A>
+inline FB<A> vfma(FB<A> a, FB<A> b, FB<A> c) noexcept { return xsimd::fma(a, b, c); }
+template <class A>
+inline FB<A> vselect(xsimd::batch_bool<float, A> m, FB<A> a, FB<A> b) noexcept { return xsimd::select(m, a, b); }
+template <class A>
+inline void vstore(float* p, FB<A> v) noexcept { v.store_unaligned(p); }
+template <class A>
+inline IB<A> vtrunc(FB<A> v) noexcept { return xsimd::to_int(v); }  // cvttps2dq on every x86 ISA in 8.1
+template <class A>
+inline void vstore_u32(std::uint32_t* p, IB<A> v) noexcept { v.store_unaligned(reinterpret_cast<std::int32_t*>(p)); }
+template <class A>
+inline IB<A> vpack_rgba(IB<A> r, IB<A> g, IB<A> b) noexcept {
+  return r | (g << 8) | (b << 16) | IB<A>(static_cast<std::int32_t>(0xFF000000u));
+}
+
+// Hardware reciprocal square root estimate per ISA (xsimd 8.1 has none for AVX-512: pitfall 3).
+template <class A>
+inline FB<A> rsqrt_estimate(FB<A> q) noexcept {
+  if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
+    return FB<A>(_mm512_rsqrt14_ps(q));
+  } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+    return FB<A>(_mm256_rsqrt_ps(q));
+  } else {
+    return FB<A>(_mm_rsqrt_ps(q));
+  }
+}
+template <class A>
+inline FB<A> vrsqrt_nr(FB<A> q) noexcept {
+  const FB<A> r = rsqrt_estimate(q);
+  return r * xsimd::fnma(FB<A>(0.5f) * q, r * r, FB<A>(1.5f));  // r (3 - q r^2) / 2
+}
+#endif
+
+template <class F>
+inline F broadcast(float v) noexcept { return F(v); }
+
+// Lane k holds base + k: the pixel indices of one vector.
+template <class Arch>
+inline typename Lanes<Arch>::F lane_indices(std::int32_t base) noexcept {
+  using F = typename Lanes<Arch>::F;
+  constexpr int W = Lanes<Arch>::kWidth;
+  if constexpr (W == 1) {
+    return static_cast<float>(base);
+  } else {
+    alignas(64) float idx[W];
+    for (int k = 0; k < W; ++k) idx[k] = static_cast<float>(base + k);
+    return F::load_aligned(idx);
+  }
+}
+
+template <class Arch>
+inline typename Lanes<Arch>::F iota() noexcept { return lane_indices<Arch>(0); }
+
+}  // namespace spanshade::SPANSHADE_ISA_NS
+
+namespace spanshade::SPANSHADE_ISA_NS {
+// Loads W consecutive floats (any alignment).
+template <class Arch>
+inline typename Lanes<Arch>::F vload_lanes(const float* ptr) noexcept {
+  if constexpr (Lanes<Arch>::kWidth == 1) {
+    return *ptr;
+  } else {
+    return Lanes<Arch>::F::load_unaligned(ptr);
+  }
+}
+}  // namespace spanshade::SPANSHADE_ISA_NS

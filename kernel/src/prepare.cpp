@@ -1,0 +1,181 @@
+// prepare(): validate the shading setup once per draw call and derive everything the kernels need,
+// so that no parameter is checked per span or per pixel. Also the per-span entry point.
+#include <cmath>
+
+#include "dispatch.hpp"
+
+namespace spanshade {
+namespace {
+
+constexpr std::uint32_t kShaderMagic = 0x5350534Eu;  // "SPSN": set only by a successful prepare()
+
+bool finite_nonneg(float x) noexcept { return std::isfinite(x) && x >= 0.0f; }
+
+// Unit vector in double; false for zero, NaN or Inf.
+bool unit3(const float* v, double* out) noexcept {
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(v[k])) return false;
+  }
+  const double len = std::sqrt(double{v[0]} * v[0] + double{v[1]} * v[1] + double{v[2]} * v[2]);
+  if (!(len > 0.0) || !std::isfinite(len)) return false;
+  for (int k = 0; k < 3; ++k) out[k] = v[k] / len;
+  return true;
+}
+
+// Largest slope of cos^n over the angle: M_n = sqrt(n) ((n-1)/n)^((n-1)/2) (MATH.md 2.1); infinite for 0 < n < 1.
+double specular_slope(double n) noexcept {
+  if (n == 0.0) return 0.0;
+  if (n < 1.0) return INFINITY;
+  return std::sqrt(n) * std::pow((n - 1.0) / n, 0.5 * (n - 1.0));
+}
+
+// The largest residual d with kd d + ks (1 - (1-d)^n) <= budget (MATH.md 1 and 8.4), by bisection.
+double residual_budget(double kd, double ks, double n, double budget) noexcept {
+  auto error = [&](double d) { return kd * d + ks * (n > 0.0 ? -std::expm1(n * std::log1p(-d)) : 0.0); };
+  if (error(1.0) <= budget) return 1.0;
+  double lo = 0.0, hi = 1.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (error(mid) <= budget ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// The adaptive method's budget split: half for the bisection residual d, half for the direction gap
+// between its arc and standard Phong. 2 % is kept back for float32 rounding.
+void prepare_adaptive(const ShadingSetup& setup, detail::Prepared& p) noexcept {
+  p.d_max = 0.0f;
+  p.gap_max = 0.0f;
+  for (float& e : p.stop_e0) e = -1.0f;  // never stop: exact
+  const double budget = 0.98 * setup.tolerance_lsb / 255.0;
+  if (setup.method != Method::adaptive || !(budget > 0.0)) return;
+  double kd = 0.0, ks = 0.0;
+  for (int l = 0; l < p.light_count; ++l) {
+    kd += p.lights[l].kd;
+    ks += p.specular ? p.lights[l].ks : 0.0;
+  }
+  const double n = p.specular ? p.exponent : 0.0;
+  const double d_max = residual_budget(kd, ks, n, 0.5 * budget);
+  p.d_max = static_cast<float>(d_max);
+  // Stopping at level j costs d_(j+1) = 1 - cos(psi / 2^(j+1)) <= d_max  <=>  psi <= 2^(j+1) acos(1 - d_max),
+  // i.e. 1 - cos psi <= 1 - cos(min(pi, 2^(j+1) acos(1 - d_max))) = 2 sin^2(.../2).
+  const double chi = std::acos(1.0 - d_max);
+  for (int j = 0; j < 16; ++j) {
+    const double psi = std::fmin(M_PI, std::ldexp(chi, j + 1));
+    const double half = std::sin(0.5 * psi);
+    // Round down so float comparisons never admit a span the double bound rejects.
+    p.stop_e0[j] = std::nextafter(static_cast<float>(2.0 * half * half), 0.0f);
+  }
+  const double gain = kd + (ks > 0.0 ? ks * specular_slope(n) : 0.0);
+  p.gap_max = gain > 0.0 && std::isfinite(gain) ? static_cast<float>(0.5 * budget / gain) : 0.0f;
+  if (gain == 0.0) p.gap_max = 1.0f;  // nothing lit: any arc is exact
+}
+
+Status resolve_isa(Isa requested, Isa* out) noexcept {
+  if (requested == Isa::best) {
+    if (default_isa_status() != Status::ok) return default_isa_status();
+    *out = default_isa();
+    return Status::ok;
+  }
+  if (static_cast<unsigned>(requested) >= static_cast<unsigned>(kIsaCount)) return Status::bad_isa;
+  if (!isa_compiled(requested)) return Status::isa_not_compiled;
+  if (!isa_supported(requested)) return Status::isa_not_supported;
+  *out = requested;
+  return Status::ok;
+}
+
+}  // namespace
+
+Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
+  if (out == nullptr) return Status::null_argument;
+  *out = Shader{};
+  if (static_cast<unsigned>(setup.method) >= static_cast<unsigned>(kMethodCount)) return Status::bad_method;
+  Isa isa = Isa::scalar;
+  if (const Status s = resolve_isa(setup.isa, &isa); s != Status::ok) return s;
+  const Material& mat = setup.material;
+  if (!std::isfinite(setup.tolerance_lsb) || setup.tolerance_lsb < 0.0f) return Status::bad_tolerance;
+  if (!std::isfinite(mat.exponent) || mat.exponent < 0.0f || mat.exponent > kMaxExponent) return Status::bad_exponent;
+  if (!finite_nonneg(mat.ambient) || !finite_nonneg(mat.diffuse) || !finite_nonneg(mat.specular)) {
+    return Status::bad_coefficient;
+  }
+  for (float c : mat.colour) {
+    if (!finite_nonneg(c) || c > 1.0f) return Status::bad_coefficient;
+  }
+  if (setup.light_count < 1 || setup.light_count > kMaxLights) return Status::bad_light_count;
+  if (setup.viewer.kind == ViewerKind::local) return Status::unsupported_viewer;
+  if (setup.viewer.kind != ViewerKind::infinite && setup.viewer.kind != ViewerKind::half_vector) {
+    return Status::unsupported_viewer;
+  }
+  double view[3] = {0, 0, 1};
+  if (setup.viewer.kind == ViewerKind::infinite && !unit3(setup.viewer.direction, view)) {
+    return Status::bad_light_direction;
+  }
+
+  detail::Prepared& p = out->prepared;
+  p.light_count = setup.light_count;
+  p.specular = false;
+  for (int l = 0; l < setup.light_count; ++l) {
+    const Light& light = setup.lights[l];
+    if (light.kind == LightKind::point) return Status::unsupported_light;
+    if (light.kind != LightKind::directional) return Status::unsupported_light;
+    if (!finite_nonneg(light.intensity)) return Status::bad_coefficient;
+    double L[3], H[3];
+    if (!unit3(light.direction, L)) return Status::bad_light_direction;
+    if (setup.viewer.kind == ViewerKind::half_vector) {
+      if (!unit3(setup.half_vectors[l], H)) return Status::bad_light_direction;
+    } else {
+      const float sum[3] = {static_cast<float>(L[0] + view[0]), static_cast<float>(L[1] + view[1]),
+                            static_cast<float>(L[2] + view[2])};
+      // L = -V: no half vector exists and the highlight can never face the viewer; leave H = 0.
+      if (!unit3(sum, H)) H[0] = H[1] = H[2] = 0.0;
+    }
+    detail::PreparedLight& pl = p.lights[l];
+    for (int k = 0; k < 3; ++k) {
+      pl.l[k] = static_cast<float>(L[k]);
+      pl.h[k] = static_cast<float>(H[k]);
+    }
+    pl.kd = mat.diffuse * light.intensity;
+    pl.ks = mat.specular * light.intensity;
+    if (!std::isfinite(pl.kd) || !std::isfinite(pl.ks)) return Status::bad_coefficient;
+    if (pl.ks > 0.0f) p.specular = true;
+  }
+  for (int l = setup.light_count; l < kMaxLights; ++l) p.lights[l] = detail::PreparedLight{};
+  p.ambient = mat.ambient;
+  for (int k = 0; k < 3; ++k) p.colour[k] = mat.colour[k];
+  p.exponent = mat.exponent;
+  const bool integral = std::floor(mat.exponent) == mat.exponent;
+  p.int_exponent = integral ? static_cast<std::int32_t>(mat.exponent) : -1;
+  p.tolerance_lsb = setup.tolerance_lsb;
+  p.method = setup.method;
+  p.isa = isa;
+  prepare_adaptive(setup, p);
+
+  const detail::Variant variant = !p.specular ? detail::Variant::diffuse
+                                  : integral  ? detail::Variant::specular_int
+                                              : detail::Variant::specular_general;
+  out->fn = detail::table_for(isa)->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
+  out->magic = kShaderMagic;
+  return Status::ok;
+}
+
+Span span_between(std::int32_t count, const float na[3], const float nb[3]) noexcept {
+  Span s;
+  s.count = count;
+  const float inv = count > 1 ? 1.0f / static_cast<float>(count - 1) : 0.0f;
+  for (int k = 0; k < 3; ++k) {
+    s.n0[k] = na[k];
+    s.dn[k] = (nb[k] - na[k]) * inv;
+  }
+  return s;
+}
+
+Status shade_span(const Shader& shader, const Span& span, float* intensity, std::uint32_t* rgba) noexcept {
+  if (shader.magic != kShaderMagic || shader.fn == nullptr) return Status::bad_shader;
+  if (span.count < 0 || span.count > kMaxSpanPixels) return Status::bad_count;
+  if (span.count == 0) return Status::ok;
+  const detail::SpanArgs args{span.count, span.n0, span.dn, intensity, rgba};
+  shader.fn(shader.prepared, args);
+  return Status::ok;
+}
+
+}  // namespace spanshade

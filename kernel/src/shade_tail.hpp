@@ -1,0 +1,107 @@
+// The end of every method's per-pixel work: clamp the dot products, raise the specular one to the
+// exponent, sum the lights, clamp, and write the caller's outputs. Written once over lane type F.
+// Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
+
+// x^n for x in [0, 1] and integer n >= 0, by repeated squaring (n = 32: five multiplies).
+template <class F>
+inline F pow_int(F x, std::int32_t n) noexcept {
+  F result = broadcast<F>(1.0f);
+  while (n > 0) {
+    if (n & 1) result = result * x;
+    n >>= 1;
+    if (n > 0) x = x * x;
+  }
+  return result;
+}
+
+// x^n for x in [0, 1] and real n > 0: exp(n log x), with 0^n = 0.
+inline float pow_general(float x, float n) noexcept { return x > 0.0f ? std::exp(n * std::log(x)) : 0.0f; }
+#if SPANSHADE_ISA_SIMD
+template <class A>
+inline FB<A> pow_general(FB<A> x, float n) noexcept {
+  const FB<A> safe = xsimd::max(x, FB<A>(1e-30f));
+  return xsimd::select(x > FB<A>(0.0f), xsimd::exp(FB<A>(n) * xsimd::log(safe)), FB<A>(0.0f));
+}
+#endif
+
+// The specular term of one light: ks * clamp(s, 0, 1)^n.
+template <Variant V, class F>
+inline F specular_term(const Prepared& p, F s, float ks) noexcept {
+  const F c = vmin(vmax(s, broadcast<F>(0.0f)), broadcast<F>(1.0f));  // value first: maxps scrubs NaN
+  if constexpr (V == Variant::specular_int) {
+    return broadcast<F>(ks) * pow_int(c, p.int_exponent);
+  } else {
+    return broadcast<F>(ks) * pow_general(c, p.exponent);
+  }
+}
+
+// Writes lanes [0, valid) of the intensity vector to pixels [base, base + valid) of the outputs.
+// Full vectors store directly; a partial one goes through a stack buffer, so a pixel's value is the
+// same arithmetic whether it sits in the body or the tail, and nothing past `count` is touched.
+template <class Arch>
+inline void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std::int32_t valid,
+                 typename Lanes<Arch>::F intensity) noexcept {
+  using F = typename Lanes<Arch>::F;
+  constexpr int W = Lanes<Arch>::kWidth;
+  if (args.intensity) {
+    if (valid == W) {
+      vstore(args.intensity + base, intensity);
+    } else {
+      alignas(64) float tmp[W];
+      vstore(tmp, intensity);
+      for (int k = 0; k < valid; ++k) args.intensity[base + k] = tmp[k];
+    }
+  }
+  if (args.rgba) {
+    // intensity in [0, 1] and colour in [0, 1], so i*c*255 + 0.5 truncates to round-to-nearest in [0, 255].
+    const auto r = vtrunc(intensity * broadcast<F>(p.colour[0] * 255.0f) + broadcast<F>(0.5f));
+    const auto g = vtrunc(intensity * broadcast<F>(p.colour[1] * 255.0f) + broadcast<F>(0.5f));
+    const auto b = vtrunc(intensity * broadcast<F>(p.colour[2] * 255.0f) + broadcast<F>(0.5f));
+    const auto packed = vpack_rgba(r, g, b);
+    if (valid == W) {
+      vstore_u32(args.rgba + base, packed);
+    } else {
+      alignas(64) std::uint32_t tmp[W];
+      vstore_u32(tmp, packed);
+      for (int k = 0; k < valid; ++k) args.rgba[base + k] = tmp[k];
+    }
+  }
+}
+
+// Intensity from unit-normal dot products (r = 1) given per light: d = kd L.N, s = H.N.
+// Used by the methods whose normals are already unit (or deliberately not normalized).
+template <class Arch, Variant V, class DotFn>
+inline typename Lanes<Arch>::F shade_unit(const Prepared& p, DotFn&& dots) noexcept {
+  using F = typename Lanes<Arch>::F;
+  F sum = broadcast<F>(p.ambient);
+  for (int l = 0; l < p.light_count; ++l) {
+    F d, s;
+    dots(l, d, s);
+    sum = sum + vmax(d, broadcast<F>(0.0f));
+    if constexpr (V != Variant::diffuse) sum = sum + specular_term<V>(p, s, p.lights[l].ks);
+  }
+  return vmin(sum, broadcast<F>(1.0f));
+}
+
+// Shades every pixel of the span with ambient only (bad input, see Span in spanshade.h).
+template <class Arch>
+inline void shade_ambient(const Prepared& p, const SpanArgs& args) noexcept {
+  using F = typename Lanes<Arch>::F;
+  constexpr int W = Lanes<Arch>::kWidth;
+  const F value = vmin(broadcast<F>(p.ambient), broadcast<F>(1.0f));
+  for (std::int32_t base = 0; base < args.count; base += W) {
+    emit<Arch>(p, args, base, args.count - base < W ? args.count - base : W, value);
+  }
+}
+
+// Runs pixel(idx) over the span one vector at a time; idx holds the lanes' pixel indices as floats.
+template <class Arch, class PixelFn>
+inline void for_each_vector(const Prepared& p, const SpanArgs& args, PixelFn&& pixel) noexcept {
+  using F = typename Lanes<Arch>::F;
+  constexpr int W = Lanes<Arch>::kWidth;
+  const F lanes = iota<Arch>();
+  for (std::int32_t base = 0; base < args.count; base += W) {
+    const F idx = lanes + broadcast<F>(static_cast<float>(base));
+    emit<Arch>(p, args, base, args.count - base < W ? args.count - base : W, pixel(idx));
+  }
+}
