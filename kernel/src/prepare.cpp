@@ -178,4 +178,14 @@ Status shade_span(const Shader& shader, const Span& span, float* intensity, std:
   return Status::ok;
 }
 
+Status shade_spans(const Shader& shader, const SpanJob* jobs, std::int32_t n) noexcept {
+  if (n <= 0) return Status::ok;
+  if (jobs == nullptr) return Status::null_argument;
+  for (std::int32_t k = 0; k < n; ++k) {
+    const Status s = shade_span(shader, jobs[k].span, jobs[k].intensity, jobs[k].rgba);
+    if (s != Status::ok) return s;
+  }
+  return Status::ok;
+}
+
 }  // namespace spanshade

@@ -219,6 +219,19 @@ SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const flo
 SPANSHADE_API Status shade_span(const Shader& shader, const Span& span, float* intensity,
                                 std::uint32_t* rgba) noexcept;
 
+// A span and where its pixels go, for shade_spans().
+struct SpanJob {
+  Span span;
+  float* intensity = nullptr;     // span.count floats, or null
+  std::uint32_t* rgba = nullptr;  // span.count packed pixels, or null
+};
+
+// Shades n spans with one shader: the same output, bit for bit, as n calls of shade_span(), and the
+// entry point to use when a rasterizer can hand over a batch (a row, a triangle, a tile): per-span work
+// is shared across the batch. Stops at the first span that fails (those before it are shaded) and
+// returns its status; n <= 0 does nothing.
+SPANSHADE_API Status shade_spans(const Shader& shader, const SpanJob* jobs, std::int32_t n) noexcept;
+
 }  // namespace spanshade
 
 #endif  // SPANSHADE_SPANSHADE_H
