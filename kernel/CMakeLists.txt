@@ -1,10 +1,12 @@
 # The library: the public API, dispatch, and one translation unit of kernels per ISA.
+include(GNUInstallDirs)
 set(SPANSHADE_ISAS "sse41;avx2;avx512" CACHE STRING "SIMD ISAs compiled in (scalar is always built)")
 
 add_library(spanshade
   src/names.cpp
   src/prepare.cpp
   src/dispatch.cpp
+  src/c_api.cpp
   src/isa_scalar.cpp)
 add_library(spanshade::spanshade ALIAS spanshade)
 
@@ -37,3 +39,7 @@ set_target_properties(spanshade PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR})
 target_compile_features(spanshade PUBLIC cxx_std_17)
+
+if(SPANSHADE_INSTALL)
+  include(cmake/install.cmake)
+endif()

@@ -1,0 +1,185 @@
+/* spanshade C API: the same kernels as spanshade.h, for C and for foreign-function interfaces.
+ *
+ * Plain C99: fixed-width integers, floats, no allocation. Enum values are ints (SPANSHADE_METHOD_*,
+ * SPANSHADE_ISA_*, SPANSHADE_STATUS_*); structs that mirror the C++ API have the same layout as their
+ * C++ counterparts (checked with static_assert in c_api.cpp).
+ *
+ *   spanshade_setup setup;
+ *   spanshade_setup_init(&setup);                 // the C++ ShadingSetup defaults: one light, diffuse only
+ *   setup.method = SPANSHADE_METHOD_ADAPTIVE;
+ *   spanshade_shader shader;                      // fixed size, caller-owned: nothing to free
+ *   int s = spanshade_prepare(&setup, &shader);
+ *   if (s != SPANSHADE_STATUS_OK) fprintf(stderr, "%s\n", spanshade_status_message(s));
+ *   for each span:  spanshade_shade_span(&shader, &span, intensity_row + x0, rgba_row + x0);
+ *
+ * Shading model, numerical contract and thread safety are those of spanshade.h: a prepared shader is
+ * immutable and may be shared between threads (and copied with memcpy); shade_span never allocates and
+ * writes exactly span->count entries of each non-null output.
+ */
+#ifndef SPANSHADE_SPANSHADE_C_H
+#define SPANSHADE_SPANSHADE_C_H
+
+#include <stdint.h>
+
+/* Same definition as in spanshade.h, so the two headers may be included together in either order. */
+#ifndef SPANSHADE_API
+#if defined(_WIN32)
+#define SPANSHADE_API
+#else
+#define SPANSHADE_API __attribute__((visibility("default")))
+#endif
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- constants (equal to the C++ kMaxLights, kMaxExponent, kMaxSpanPixels, kMethodCount, kIsaCount) ---- */
+#define SPANSHADE_MAX_LIGHTS 4
+#define SPANSHADE_MAX_EXPONENT 4096.0f
+#define SPANSHADE_MAX_SPAN_PIXELS (1 << 20)
+#define SPANSHADE_METHOD_COUNT 9
+#define SPANSHADE_ISA_COUNT 4
+
+/* ---- methods: names "exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection",
+ *      "adaptive", "floor" (see spanshade.h for what each computes and its error bound) ---- */
+enum {
+  SPANSHADE_METHOD_EXACT_NAIVE = 0,
+  SPANSHADE_METHOD_EXACT = 1,
+  SPANSHADE_METHOD_EXACT_IEEE = 2,
+  SPANSHADE_METHOD_GOURAUD = 3,
+  SPANSHADE_METHOD_LYON = 4,
+  SPANSHADE_METHOD_ANGULAR = 5,
+  SPANSHADE_METHOD_BISECTION = 6,
+  SPANSHADE_METHOD_ADAPTIVE = 7,
+  SPANSHADE_METHOD_FLOOR = 8
+};
+
+/* ---- instruction sets: names "scalar", "sse41", "avx2", "avx512", "best" ---- */
+enum {
+  SPANSHADE_ISA_SCALAR = 0,
+  SPANSHADE_ISA_SSE41 = 1,
+  SPANSHADE_ISA_AVX2 = 2,
+  SPANSHADE_ISA_AVX512 = 3,
+  SPANSHADE_ISA_BEST = 255 /* the process default: SPANSHADE_ISA if set, else the best supported ISA */
+};
+
+/* ---- status codes (spanshade::Status); spanshade_status_message() explains each ---- */
+enum {
+  SPANSHADE_STATUS_OK = 0,
+  SPANSHADE_STATUS_BAD_METHOD,
+  SPANSHADE_STATUS_BAD_ISA,
+  SPANSHADE_STATUS_ISA_NOT_COMPILED,
+  SPANSHADE_STATUS_ISA_NOT_SUPPORTED,
+  SPANSHADE_STATUS_BAD_ENV_ISA,
+  SPANSHADE_STATUS_ENV_ISA_NOT_SUPPORTED,
+  SPANSHADE_STATUS_BAD_TOLERANCE,
+  SPANSHADE_STATUS_BAD_EXPONENT,
+  SPANSHADE_STATUS_BAD_COEFFICIENT,
+  SPANSHADE_STATUS_BAD_LIGHT_COUNT,
+  SPANSHADE_STATUS_BAD_LIGHT_DIRECTION,
+  SPANSHADE_STATUS_UNSUPPORTED_LIGHT,
+  SPANSHADE_STATUS_UNSUPPORTED_VIEWER,
+  SPANSHADE_STATUS_NULL_ARGUMENT,
+  SPANSHADE_STATUS_BAD_COUNT,
+  SPANSHADE_STATUS_BAD_SHADER
+};
+
+enum { SPANSHADE_LIGHT_DIRECTIONAL = 0, SPANSHADE_LIGHT_POINT = 1 };
+enum { SPANSHADE_VIEWER_INFINITE = 0, SPANSHADE_VIEWER_HALF_VECTOR = 1, SPANSHADE_VIEWER_LOCAL = 2 };
+
+/* ---- shading setup: mirrors spanshade::ShadingSetup field for field ---- */
+typedef struct spanshade_material {
+  float ambient;
+  float diffuse;
+  float specular; /* 0 selects the diffuse-only kernels */
+  float exponent; /* Blinn-Phong exponent in [0, SPANSHADE_MAX_EXPONENT] */
+  float colour[3];
+} spanshade_material;
+
+typedef struct spanshade_light {
+  uint8_t kind;        /* SPANSHADE_LIGHT_* */
+  float direction[3];  /* from the surface towards the light; normalized by prepare */
+  float position[3];   /* reserved for point lights */
+  float intensity;
+} spanshade_light;
+
+typedef struct spanshade_viewer {
+  uint8_t kind;        /* SPANSHADE_VIEWER_* */
+  float direction[3];  /* from the surface towards the viewer */
+  float position[3];   /* reserved for a local viewer */
+} spanshade_viewer;
+
+typedef struct spanshade_setup {
+  spanshade_material material;
+  spanshade_light lights[SPANSHADE_MAX_LIGHTS];
+  int32_t light_count;
+  spanshade_viewer viewer;
+  float half_vectors[SPANSHADE_MAX_LIGHTS][3]; /* only for SPANSHADE_VIEWER_HALF_VECTOR */
+  uint8_t method;                              /* SPANSHADE_METHOD_* */
+  float tolerance_lsb;                         /* adaptive's error budget in 8-bit LSB; 0 means exact */
+  uint8_t isa;                                 /* SPANSHADE_ISA_*; BEST or a forced ISA */
+} spanshade_setup;
+
+/* Fills *setup with the defaults of the C++ ShadingSetup{} (ambient 0.1, diffuse 0.9, one light along +z,
+ * infinite viewer along +z, method exact, tolerance 0.5 LSB, ISA best). Null is ignored. */
+SPANSHADE_API void spanshade_setup_init(spanshade_setup* setup);
+
+/* ---- prepared shader: opaque, fixed size, caller-owned (stack, struct member or array element) ---- */
+#define SPANSHADE_SHADER_SIZE 512
+typedef struct spanshade_shader {
+  union {
+    uint64_t align_; /* 8-byte alignment, enough for the C++ Shader it holds */
+    unsigned char bytes[SPANSHADE_SHADER_SIZE];
+  } opaque;
+} spanshade_shader;
+
+/* Validates *setup and fills *shader with everything shade_span needs (spanshade::prepare). Returns
+ * SPANSHADE_STATUS_OK, a parameter error, or NULL_ARGUMENT if either pointer is null. On failure the
+ * shader is left unusable: shade_span then returns SPANSHADE_STATUS_BAD_SHADER. */
+SPANSHADE_API int spanshade_prepare(const spanshade_setup* setup, spanshade_shader* shader);
+
+/* ---- spans: mirrors spanshade::Span. Pixel i has the unnormalized normal n0 + i*dn. ---- */
+typedef struct spanshade_span {
+  int32_t count;
+  float n0[3];
+  float dn[3];
+} spanshade_span;
+
+/* The span whose first pixel has normal na and whose last pixel (count - 1) has normal nb. */
+SPANSHADE_API spanshade_span spanshade_span_between(int32_t count, const float na[3], const float nb[3]);
+
+/* Shades one span into intensity (count floats) and rgba (count packed r | g<<8 | b<<16 | a<<24), either
+ * may be null. Returns OK, BAD_COUNT (count < 0 or > SPANSHADE_MAX_SPAN_PIXELS), BAD_SHADER (not prepared)
+ * or NULL_ARGUMENT (shader or span null); nothing is written unless OK. */
+SPANSHADE_API int spanshade_shade_span(const spanshade_shader* shader, const spanshade_span* span,
+                                       float* intensity, uint32_t* rgba);
+
+/* A span and where its pixels go (mirrors spanshade::SpanJob). */
+typedef struct spanshade_span_job {
+  spanshade_span span;
+  float* intensity; /* span.count floats, or null */
+  uint32_t* rgba;   /* span.count pixels, or null */
+} spanshade_span_job;
+
+/* Shades n spans: the same output as n calls of spanshade_shade_span. Stops at the first failing span
+ * and returns its status; n <= 0 does nothing. */
+SPANSHADE_API int spanshade_shade_spans(const spanshade_shader* shader, const spanshade_span_job* jobs, int32_t n);
+
+/* ---- names and queries. Names are static strings; unknown values give "unknown". ---- */
+SPANSHADE_API const char* spanshade_method_name(int method);
+SPANSHADE_API int spanshade_method_from_name(const char* name, int* method); /* 1 if found, else 0 */
+SPANSHADE_API int spanshade_method_uses_tolerance(int method);             /* 1 only for adaptive */
+SPANSHADE_API const char* spanshade_isa_name(int isa);
+SPANSHADE_API int spanshade_isa_from_name(const char* name, int* isa);      /* 1 if found ("best" too) */
+SPANSHADE_API int spanshade_isa_compiled(int isa);                          /* 1 if built into the library */
+SPANSHADE_API int spanshade_isa_supported(int isa);                         /* 1 if compiled and CPU + OS have it */
+SPANSHADE_API int spanshade_default_isa(void);                              /* what SPANSHADE_ISA_BEST resolves to */
+SPANSHADE_API int spanshade_default_isa_status(void);                       /* OK, or why SPANSHADE_ISA is refused */
+SPANSHADE_API const char* spanshade_status_message(int status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SPANSHADE_SPANSHADE_C_H */

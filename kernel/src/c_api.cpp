@@ -1,0 +1,185 @@
+// The C API (spanshade_c.h): thin wrappers over the C++ API. The mirrored structs have the C++ layout
+// (checked below), so they are copied with memcpy, never cast; the opaque shader holds a C++ Shader.
+#include <spanshade/spanshade_c.h>
+
+#include <spanshade/spanshade.h>
+
+#include <cstddef>
+#include <cstring>
+#include <new>
+#include <type_traits>
+
+namespace spanshade {
+namespace {
+
+// ---- the mirrors: same values, same sizes, same offsets ----
+static_assert(SPANSHADE_MAX_LIGHTS == kMaxLights && SPANSHADE_MAX_EXPONENT == kMaxExponent &&
+              SPANSHADE_MAX_SPAN_PIXELS == kMaxSpanPixels && SPANSHADE_METHOD_COUNT == kMethodCount &&
+              SPANSHADE_ISA_COUNT == kIsaCount);
+static_assert(SPANSHADE_METHOD_EXACT_NAIVE == int(Method::exact_naive) && SPANSHADE_METHOD_EXACT == int(Method::exact) &&
+              SPANSHADE_METHOD_EXACT_IEEE == int(Method::exact_ieee) && SPANSHADE_METHOD_GOURAUD == int(Method::gouraud) &&
+              SPANSHADE_METHOD_LYON == int(Method::lyon) && SPANSHADE_METHOD_ANGULAR == int(Method::angular) &&
+              SPANSHADE_METHOD_BISECTION == int(Method::bisection) &&
+              SPANSHADE_METHOD_ADAPTIVE == int(Method::adaptive) && SPANSHADE_METHOD_FLOOR == int(Method::floor));
+static_assert(SPANSHADE_ISA_SCALAR == int(Isa::scalar) && SPANSHADE_ISA_SSE41 == int(Isa::sse41) &&
+              SPANSHADE_ISA_AVX2 == int(Isa::avx2) && SPANSHADE_ISA_AVX512 == int(Isa::avx512) &&
+              SPANSHADE_ISA_BEST == int(Isa::best));
+static_assert(SPANSHADE_STATUS_OK == int(Status::ok) && SPANSHADE_STATUS_BAD_METHOD == int(Status::bad_method) &&
+              SPANSHADE_STATUS_BAD_ISA == int(Status::bad_isa) &&
+              SPANSHADE_STATUS_ISA_NOT_COMPILED == int(Status::isa_not_compiled) &&
+              SPANSHADE_STATUS_ISA_NOT_SUPPORTED == int(Status::isa_not_supported) &&
+              SPANSHADE_STATUS_BAD_ENV_ISA == int(Status::bad_env_isa) &&
+              SPANSHADE_STATUS_ENV_ISA_NOT_SUPPORTED == int(Status::env_isa_not_supported) &&
+              SPANSHADE_STATUS_BAD_TOLERANCE == int(Status::bad_tolerance) &&
+              SPANSHADE_STATUS_BAD_EXPONENT == int(Status::bad_exponent) &&
+              SPANSHADE_STATUS_BAD_COEFFICIENT == int(Status::bad_coefficient) &&
+              SPANSHADE_STATUS_BAD_LIGHT_COUNT == int(Status::bad_light_count) &&
+              SPANSHADE_STATUS_BAD_LIGHT_DIRECTION == int(Status::bad_light_direction) &&
+              SPANSHADE_STATUS_UNSUPPORTED_LIGHT == int(Status::unsupported_light) &&
+              SPANSHADE_STATUS_UNSUPPORTED_VIEWER == int(Status::unsupported_viewer) &&
+              SPANSHADE_STATUS_NULL_ARGUMENT == int(Status::null_argument) &&
+              SPANSHADE_STATUS_BAD_COUNT == int(Status::bad_count) &&
+              SPANSHADE_STATUS_BAD_SHADER == int(Status::bad_shader));
+static_assert(SPANSHADE_LIGHT_DIRECTIONAL == int(LightKind::directional) && SPANSHADE_LIGHT_POINT == int(LightKind::point));
+static_assert(SPANSHADE_VIEWER_INFINITE == int(ViewerKind::infinite) &&
+              SPANSHADE_VIEWER_HALF_VECTOR == int(ViewerKind::half_vector) &&
+              SPANSHADE_VIEWER_LOCAL == int(ViewerKind::local));
+// Enum fields are uint8_t in C: the C++ enums must have that underlying type.
+static_assert(std::is_same_v<std::underlying_type_t<Method>, std::uint8_t> &&
+              std::is_same_v<std::underlying_type_t<Isa>, std::uint8_t> &&
+              std::is_same_v<std::underlying_type_t<LightKind>, std::uint8_t> &&
+              std::is_same_v<std::underlying_type_t<ViewerKind>, std::uint8_t>);
+
+#define SPANSHADE_SAME_FIELD(C, Cxx, field) static_assert(offsetof(C, field) == offsetof(Cxx, field), #field)
+static_assert(sizeof(spanshade_material) == sizeof(Material));
+SPANSHADE_SAME_FIELD(spanshade_material, Material, ambient);
+SPANSHADE_SAME_FIELD(spanshade_material, Material, diffuse);
+SPANSHADE_SAME_FIELD(spanshade_material, Material, specular);
+SPANSHADE_SAME_FIELD(spanshade_material, Material, exponent);
+SPANSHADE_SAME_FIELD(spanshade_material, Material, colour);
+static_assert(sizeof(spanshade_light) == sizeof(Light));
+SPANSHADE_SAME_FIELD(spanshade_light, Light, kind);
+SPANSHADE_SAME_FIELD(spanshade_light, Light, direction);
+SPANSHADE_SAME_FIELD(spanshade_light, Light, position);
+SPANSHADE_SAME_FIELD(spanshade_light, Light, intensity);
+static_assert(sizeof(spanshade_viewer) == sizeof(Viewer));
+SPANSHADE_SAME_FIELD(spanshade_viewer, Viewer, kind);
+SPANSHADE_SAME_FIELD(spanshade_viewer, Viewer, direction);
+SPANSHADE_SAME_FIELD(spanshade_viewer, Viewer, position);
+static_assert(sizeof(spanshade_setup) == sizeof(ShadingSetup));
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, material);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, lights);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, light_count);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, viewer);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, half_vectors);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, method);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, tolerance_lsb);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, isa);
+static_assert(sizeof(spanshade_span) == sizeof(Span));
+SPANSHADE_SAME_FIELD(spanshade_span, Span, count);
+SPANSHADE_SAME_FIELD(spanshade_span, Span, n0);
+SPANSHADE_SAME_FIELD(spanshade_span, Span, dn);
+static_assert(sizeof(spanshade_span_job) == sizeof(SpanJob));
+SPANSHADE_SAME_FIELD(spanshade_span_job, SpanJob, span);
+SPANSHADE_SAME_FIELD(spanshade_span_job, SpanJob, intensity);
+SPANSHADE_SAME_FIELD(spanshade_span_job, SpanJob, rgba);
+#undef SPANSHADE_SAME_FIELD
+
+// The opaque handle must hold a Shader; memcpy'ing the handle must copy a valid Shader.
+static_assert(sizeof(Shader) <= SPANSHADE_SHADER_SIZE, "grow SPANSHADE_SHADER_SIZE (an ABI break)");
+static_assert(alignof(Shader) <= alignof(spanshade_shader));
+static_assert(std::is_trivially_copyable_v<Shader> && std::is_trivially_copyable_v<ShadingSetup> &&
+              std::is_trivially_copyable_v<Span> && std::is_trivially_copyable_v<SpanJob>);
+
+template <class To, class From>
+To copy_as(const From& from) noexcept {
+  static_assert(sizeof(To) == sizeof(From));
+  To to;
+  std::memcpy(static_cast<void*>(&to), &from, sizeof(To));
+  return to;
+}
+
+const Shader& shader_of(const spanshade_shader& s) noexcept {
+  return *std::launder(reinterpret_cast<const Shader*>(s.opaque.bytes));
+}
+
+// An int that is not a uint8_t value must not wrap into a valid enum.
+bool is_u8(int v) noexcept { return v >= 0 && v <= 255; }
+
+}  // namespace
+}  // namespace spanshade
+
+using namespace spanshade;
+
+extern "C" {
+
+void spanshade_setup_init(spanshade_setup* setup) {
+  if (setup != nullptr) *setup = copy_as<spanshade_setup>(ShadingSetup{});
+}
+
+int spanshade_prepare(const spanshade_setup* setup, spanshade_shader* shader) {
+  if (shader == nullptr) return int(Status::null_argument);
+  Shader* out = new (shader->opaque.bytes) Shader{};  // unprepared until prepare() succeeds
+  if (setup == nullptr) return int(Status::null_argument);
+  return int(prepare(copy_as<ShadingSetup>(*setup), out));
+}
+
+spanshade_span spanshade_span_between(int32_t count, const float na[3], const float nb[3]) {
+  return copy_as<spanshade_span>(span_between(count, na, nb));
+}
+
+int spanshade_shade_span(const spanshade_shader* shader, const spanshade_span* span, float* intensity,
+                         uint32_t* rgba) {
+  if (shader == nullptr || span == nullptr) return int(Status::null_argument);
+  return int(shade_span(shader_of(*shader), copy_as<Span>(*span), intensity, rgba));
+}
+
+int spanshade_shade_spans(const spanshade_shader* shader, const spanshade_span_job* jobs, int32_t n) {
+  if (n <= 0) return int(Status::ok);
+  if (shader == nullptr || jobs == nullptr) return int(Status::null_argument);
+  // Batches go through shade_spans() (which shares per-span work) via a small stack copy.
+  constexpr int32_t kChunk = 64;
+  SpanJob chunk[kChunk];
+  for (int32_t first = 0; first < n; first += kChunk) {
+    const int32_t m = n - first < kChunk ? n - first : kChunk;
+    std::memcpy(static_cast<void*>(chunk), jobs + first, sizeof(SpanJob) * static_cast<std::size_t>(m));
+    const Status s = shade_spans(shader_of(*shader), chunk, m);
+    if (s != Status::ok) return int(s);
+  }
+  return int(Status::ok);
+}
+
+const char* spanshade_method_name(int method) {
+  return is_u8(method) ? method_name(static_cast<Method>(method)) : "unknown";
+}
+
+int spanshade_method_from_name(const char* name, int* method) {
+  Method m{};
+  if (method == nullptr || !method_from_name(name, &m)) return 0;
+  *method = int(m);
+  return 1;
+}
+
+int spanshade_method_uses_tolerance(int method) {
+  return is_u8(method) && method_uses_tolerance(static_cast<Method>(method)) ? 1 : 0;
+}
+
+const char* spanshade_isa_name(int isa) { return is_u8(isa) ? isa_name(static_cast<Isa>(isa)) : "unknown"; }
+
+int spanshade_isa_from_name(const char* name, int* isa) {
+  Isa i{};
+  if (isa == nullptr || !isa_from_name(name, &i)) return 0;
+  *isa = int(i);
+  return 1;
+}
+
+int spanshade_isa_compiled(int isa) { return is_u8(isa) && isa_compiled(static_cast<Isa>(isa)) ? 1 : 0; }
+int spanshade_isa_supported(int isa) { return is_u8(isa) && isa_supported(static_cast<Isa>(isa)) ? 1 : 0; }
+int spanshade_default_isa(void) { return int(default_isa()); }
+int spanshade_default_isa_status(void) { return int(default_isa_status()); }
+
+const char* spanshade_status_message(int status) {
+  return is_u8(status) ? status_message(static_cast<Status>(status)) : "unknown status";
+}
+
+}  // extern "C"

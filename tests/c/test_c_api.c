@@ -1,0 +1,246 @@
+/* The C API, compiled as C99: every method on every supported ISA must give the C++ API's output bit for
+ * bit, the error paths must report the C++ statuses, and nothing may be written outside a span. */
+#include <spanshade/spanshade_c.h>
+
+#include <stdio.h>
+#include <string.h>
+
+#include "cxx_side.hpp"
+
+static int g_failures = 0;
+
+#define CHECK(cond, ...)                                        \
+  do {                                                          \
+    if (!(cond)) {                                              \
+      ++g_failures;                                             \
+      fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, #cond); \
+      fprintf(stderr, __VA_ARGS__);                             \
+      fputc('\n', stderr);                                      \
+    }                                                           \
+  } while (0)
+
+enum { kMaxCount = 100, kCanary = 8 };
+static const uint32_t kCanaryBits = 0xA5A5A5A5u;
+
+/* The CASE_* setup of cxx_side.cpp, built through the C API from spanshade_setup_init's defaults. */
+static spanshade_setup case_setup(int method, int isa, int specular) {
+  spanshade_setup s;
+  spanshade_setup_init(&s);
+  s.material.ambient = CASE_AMBIENT;
+  s.material.diffuse = CASE_DIFFUSE;
+  s.material.specular = specular ? CASE_SPECULAR : 0.0f;
+  s.material.exponent = CASE_EXPONENT;
+  s.light_count = 2;
+  s.lights[1].direction[0] = 1.0f;
+  s.lights[1].direction[1] = 1.0f;
+  s.lights[1].direction[2] = 2.0f;
+  s.lights[1].intensity = 0.5f;
+  s.method = (uint8_t)method;
+  s.isa = (uint8_t)isa;
+  s.tolerance_lsb = CASE_TOLERANCE;
+  return s;
+}
+
+/* Output buffers with kCanary guard words on both sides of the span. */
+typedef struct {
+  float intensity[kCanary + kMaxCount + kCanary];
+  uint32_t rgba[kCanary + kMaxCount + kCanary];
+} buffers;
+
+static void fill_canaries(buffers* b) {
+  int i;
+  for (i = 0; i < kCanary + kMaxCount + kCanary; ++i) {
+    memcpy(&b->intensity[i], &kCanaryBits, sizeof(float));
+    b->rgba[i] = kCanaryBits;
+  }
+}
+
+static int canaries_intact(const buffers* b, int count) {
+  int i;
+  for (i = 0; i < kCanary + kMaxCount + kCanary; ++i) {
+    uint32_t bits;
+    if (i >= kCanary && i < kCanary + count) continue;
+    memcpy(&bits, &b->intensity[i], sizeof bits);
+    if (bits != kCanaryBits || b->rgba[i] != kCanaryBits) return 0;
+  }
+  return 1;
+}
+
+static void test_names(void) {
+  int i, value = -1;
+  for (i = 0; i < SPANSHADE_METHOD_COUNT; ++i) {
+    const char* name = spanshade_method_name(i);
+    CHECK(spanshade_method_from_name(name, &value) == 1 && value == i, "method %d (%s)", i, name);
+    CHECK(spanshade_method_uses_tolerance(i) == (i == SPANSHADE_METHOD_ADAPTIVE), "method %s", name);
+  }
+  CHECK(strcmp(spanshade_method_name(SPANSHADE_METHOD_EXACT_IEEE), "exact-ieee") == 0, "exact-ieee");
+  CHECK(strcmp(spanshade_method_name(SPANSHADE_METHOD_COUNT), "unknown") == 0, "one past the last method");
+  CHECK(strcmp(spanshade_method_name(256), "unknown") == 0, "256 must not wrap to method 0");
+  CHECK(strcmp(spanshade_method_name(-1), "unknown") == 0, "-1");
+  CHECK(spanshade_method_from_name("phong", &value) == 0, "phong is no method");
+  CHECK(spanshade_method_from_name(NULL, &value) == 0, "null name");
+  for (i = 0; i < SPANSHADE_ISA_COUNT; ++i) {
+    const char* name = spanshade_isa_name(i);
+    CHECK(spanshade_isa_from_name(name, &value) == 1 && value == i, "isa %d (%s)", i, name);
+  }
+  CHECK(spanshade_isa_from_name("best", &value) == 1 && value == SPANSHADE_ISA_BEST, "best");
+  CHECK(strcmp(spanshade_isa_name(SPANSHADE_ISA_AVX512), "avx512") == 0, "avx512");
+  CHECK(strcmp(spanshade_isa_name(SPANSHADE_ISA_BEST + 1), "unknown") == 0, "256 must not wrap to scalar");
+  for (i = 0; i <= SPANSHADE_STATUS_BAD_SHADER; ++i) {
+    CHECK(strcmp(spanshade_status_message(i), cxx_status_message(i)) == 0, "status %d", i);
+  }
+  CHECK(strcmp(spanshade_status_message(SPANSHADE_STATUS_OK), "ok") == 0, "ok");
+}
+
+static void test_isa_queries(void) {
+  int i;
+  CHECK(spanshade_isa_compiled(SPANSHADE_ISA_SCALAR) && spanshade_isa_supported(SPANSHADE_ISA_SCALAR), "scalar");
+  for (i = 0; i < SPANSHADE_ISA_COUNT; ++i) {
+    CHECK(!spanshade_isa_supported(i) || spanshade_isa_compiled(i), "isa %s supported but not compiled",
+          spanshade_isa_name(i));
+  }
+  CHECK(!spanshade_isa_compiled(SPANSHADE_ISA_BEST) && !spanshade_isa_compiled(-3), "out of range");
+  if (spanshade_default_isa_status() == SPANSHADE_STATUS_OK) {
+    CHECK(spanshade_isa_supported(spanshade_default_isa()), "default isa %s", spanshade_isa_name(spanshade_default_isa()));
+  }
+}
+
+/* One span through both APIs; outputs must match bit for bit. */
+static void compare_span(int method, int isa, int specular, int count, const float n0[3], const float dn[3]) {
+  buffers c_out, cxx_out;
+  spanshade_setup setup = case_setup(method, isa, specular);
+  spanshade_shader shader;
+  spanshade_span span;
+  int c_status, cxx_status, i;
+  fill_canaries(&c_out);
+  fill_canaries(&cxx_out);
+  span.count = count;
+  memcpy(span.n0, n0, sizeof span.n0);
+  memcpy(span.dn, dn, sizeof span.dn);
+  c_status = spanshade_prepare(&setup, &shader);
+  if (c_status == SPANSHADE_STATUS_OK) {
+    c_status = spanshade_shade_span(&shader, &span, c_out.intensity + kCanary, c_out.rgba + kCanary);
+  }
+  cxx_status = cxx_shade(method, isa, specular, count, n0, dn, cxx_out.intensity + kCanary, cxx_out.rgba + kCanary);
+  CHECK(c_status == cxx_status, "%s/%s count %d: status %d vs %d", spanshade_method_name(method),
+        spanshade_isa_name(isa), count, c_status, cxx_status);
+  CHECK(c_status == SPANSHADE_STATUS_OK, "%s/%s: %s", spanshade_method_name(method), spanshade_isa_name(isa),
+        spanshade_status_message(c_status));
+  CHECK(canaries_intact(&c_out, count), "%s/%s count %d wrote outside the span", spanshade_method_name(method),
+        spanshade_isa_name(isa), count);
+  for (i = 0; i < count; ++i) {
+    const int k = kCanary + i;
+    if (memcmp(&c_out.intensity[k], &cxx_out.intensity[k], sizeof(float)) != 0 || c_out.rgba[k] != cxx_out.rgba[k]) {
+      CHECK(0, "%s/%s specular %d count %d pixel %d: C %.9g %08x, C++ %.9g %08x", spanshade_method_name(method),
+            spanshade_isa_name(isa), specular, count, i, c_out.intensity[k], (unsigned)c_out.rgba[k],
+            cxx_out.intensity[k], (unsigned)cxx_out.rgba[k]);
+      return;
+    }
+  }
+}
+
+static void test_same_as_cxx(void) {
+  static const int counts[] = {0, 1, 2, 7, 16, 33, kMaxCount};
+  const float n0[3] = {-0.8f, 0.3f, 0.55f};
+  const float dn[3] = {0.017f, -0.004f, 0.003f};
+  int method, isa, specular;
+  unsigned c;
+  int compared = 0;
+  for (isa = 0; isa < SPANSHADE_ISA_COUNT; ++isa) {
+    if (!spanshade_isa_supported(isa)) continue;
+    for (method = 0; method < SPANSHADE_METHOD_COUNT; ++method) {
+      for (specular = 0; specular < 2; ++specular) {
+        for (c = 0; c < sizeof counts / sizeof counts[0]; ++c) {
+          compare_span(method, isa, specular, counts[c], n0, dn);
+          ++compared;
+        }
+      }
+    }
+  }
+  printf("compared %d spans (methods x supported ISAs x materials x counts) with the C++ API\n", compared);
+}
+
+static void test_batch_and_copy(void) {
+  const float na[3] = {0.0f, -0.6f, 0.8f}, nb[3] = {0.7f, 0.1f, 0.7f};
+  spanshade_setup setup = case_setup(SPANSHADE_METHOD_ADAPTIVE, SPANSHADE_ISA_BEST, 1);
+  spanshade_shader shader, copy;
+  spanshade_span_job jobs[3];
+  float single[3][40], batched[3][40];
+  uint32_t rgba_single[3][40], rgba_batched[3][40];
+  int j;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "prepare");
+  memcpy(&copy, &shader, sizeof shader); /* a prepared shader is plain data */
+  for (j = 0; j < 3; ++j) {
+    jobs[j].span = spanshade_span_between(13 * j + 1, na, nb);
+    jobs[j].intensity = batched[j];
+    jobs[j].rgba = rgba_batched[j];
+    CHECK(spanshade_shade_span(&copy, &jobs[j].span, single[j], rgba_single[j]) == SPANSHADE_STATUS_OK, "span %d", j);
+  }
+  CHECK(spanshade_shade_spans(&shader, jobs, 3) == SPANSHADE_STATUS_OK, "shade_spans");
+  for (j = 0; j < 3; ++j) {
+    const size_t n = (size_t)jobs[j].span.count;
+    CHECK(memcmp(single[j], batched[j], n * sizeof(float)) == 0 &&
+              memcmp(rgba_single[j], rgba_batched[j], n * sizeof(uint32_t)) == 0,
+          "job %d differs from a single span", j);
+  }
+  /* span_between: the last pixel is nb */
+  CHECK(jobs[2].span.n0[0] + 26.0f * jobs[2].span.dn[0] > 0.69f, "span_between end %g",
+        jobs[2].span.n0[0] + 26.0f * jobs[2].span.dn[0]);
+}
+
+static void test_errors(void) {
+  spanshade_setup setup;
+  spanshade_shader shader;
+  spanshade_span span;
+  float out[4] = {-1.0f, -1.0f, -1.0f, -1.0f};
+  spanshade_setup_init(&setup);
+  memset(&span, 0, sizeof span);
+  span.count = 4;
+  span.n0[2] = 1.0f;
+  CHECK(spanshade_prepare(NULL, &shader) == SPANSHADE_STATUS_NULL_ARGUMENT, "null setup");
+  CHECK(spanshade_shade_span(&shader, &span, out, NULL) == SPANSHADE_STATUS_BAD_SHADER, "after a failed prepare");
+  CHECK(spanshade_prepare(&setup, NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null shader");
+  memset(&shader, 0, sizeof shader);
+  CHECK(spanshade_shade_span(&shader, &span, out, NULL) == SPANSHADE_STATUS_BAD_SHADER, "zeroed shader");
+  CHECK(out[0] == -1.0f && out[3] == -1.0f, "a failed span wrote output");
+
+  setup.method = SPANSHADE_METHOD_COUNT;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_METHOD, "bad method");
+  spanshade_setup_init(&setup);
+  setup.isa = SPANSHADE_ISA_COUNT;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_ISA, "bad isa");
+  spanshade_setup_init(&setup);
+  setup.light_count = SPANSHADE_MAX_LIGHTS + 1;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_LIGHT_COUNT, "light count");
+  spanshade_setup_init(&setup);
+  setup.material.exponent = SPANSHADE_MAX_EXPONENT * 2.0f;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_EXPONENT, "exponent");
+  spanshade_setup_init(&setup);
+  setup.viewer.kind = SPANSHADE_VIEWER_LOCAL;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_UNSUPPORTED_VIEWER, "local viewer");
+
+  spanshade_setup_init(&setup);
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "defaults prepare");
+  span.count = -1;
+  CHECK(spanshade_shade_span(&shader, &span, out, NULL) == SPANSHADE_STATUS_BAD_COUNT, "negative count");
+  span.count = SPANSHADE_MAX_SPAN_PIXELS + 1;
+  CHECK(spanshade_shade_span(&shader, &span, NULL, NULL) == SPANSHADE_STATUS_BAD_COUNT, "count too large");
+  CHECK(spanshade_shade_span(&shader, NULL, out, NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null span");
+  CHECK(spanshade_shade_span(NULL, &span, out, NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null shader");
+  CHECK(spanshade_shade_spans(&shader, NULL, 2) == SPANSHADE_STATUS_NULL_ARGUMENT, "null jobs");
+  CHECK(spanshade_shade_spans(&shader, NULL, 0) == SPANSHADE_STATUS_OK, "no jobs");
+}
+
+int main(void) {
+  test_names();
+  test_isa_queries();
+  test_same_as_cxx();
+  test_batch_and_copy();
+  test_errors();
+  if (g_failures != 0) {
+    fprintf(stderr, "test_c_api: %d check(s) failed\n", g_failures);
+    return 1;
+  }
+  printf("test_c_api: all checks passed (default isa %s)\n", spanshade_isa_name(spanshade_default_isa()));
+  return 0;
+}
