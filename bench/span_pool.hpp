@@ -1,0 +1,17 @@
+// Synthetic spans for the micro-benchmarks: a seeded pool of spans of one length whose end normals are
+// a fixed angle psi apart, with non-unit ends as edge interpolation of vertex normals produces them.
+#pragma once
+
+#include <spanshade/spanshade.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace spanshade::bench {
+
+// `spans` spans of `length` pixels. Each first-pixel normal points into the viewer's hemisphere
+// (z >= 0.2, as on a front-facing surface); the last-pixel normal is it rotated by psi_deg about a random
+// perpendicular axis. Both ends are then scaled by independent factors in [0.75, 1.25]. Same seed, same pool.
+std::vector<Span> make_span_pool(int length, double psi_deg, int spans, std::uint32_t seed);
+
+}  // namespace spanshade::bench
