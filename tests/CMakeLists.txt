@@ -13,7 +13,7 @@ target_link_libraries(spanshade_tests PRIVATE
 target_compile_definitions(spanshade_tests PRIVATE
   SPANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SPANSHADE_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
-  SPANSHADE_CLI="$<TARGET_FILE:spanshade_cli>")
+  SPANSHADE_CLI="$<$<TARGET_EXISTS:spanshade_cli>:$<TARGET_FILE:spanshade_cli>>")
 gtest_discover_tests(spanshade_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 file(GLOB SPANSHADE_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)

@@ -22,14 +22,9 @@ using detail::Variant;
 #include "method_slerp.hpp"
 #include "method_adaptive.hpp"
 
-// One entry of the kernel table: the span setup, then method M specialized for variant V.
+// Method M, specialized for variant V, on one span whose setup is lane s.k of a batch.
 template <class Arch, Method M, Variant V>
-void span_kernel(const Prepared& p, const SpanArgs& args) noexcept {
-  SpanSetup s;
-  if (!setup_span(p, args, s)) {
-    shade_ambient<Arch>(p, args);
-    return;
-  }
+inline void shade_one(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   if constexpr (M == Method::exact) {
     shade_exact<Arch, V, false>(p, args, s);
   } else if constexpr (M == Method::exact_ieee) {
@@ -48,6 +43,28 @@ void span_kernel(const Prepared& p, const SpanArgs& args) noexcept {
     if constexpr (M == Method::bisection) done = shade_bisection<Arch, V>(p, args, s);
     if constexpr (M == Method::adaptive) done = shade_adaptive<Arch, V>(p, args, s);
     if (!done) shade_exact<Arch, V, false>(p, args, s);  // the method's own fallback: exact per pixel
+  }
+}
+
+// One entry of the kernel table: spans [0, n), kBatch at a time: the setup in SIMD lanes across spans,
+// then each span's pixels. Counts were validated by the caller (shade_span / shade_spans).
+template <class Arch, Method M, Variant V>
+void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
+  SpanBatch batch;
+  for (std::int32_t first = 0; first < n; first += kBatch) {
+    const int in_batch = n - first < kBatch ? static_cast<int>(n - first) : kBatch;
+    setup_batch<Arch>(p, jobs + first, in_batch, batch);
+    for (int k = 0; k < in_batch; ++k) {
+      const SpanJob& job = jobs[first + k];
+      if (job.span.count <= 0) continue;
+      const SpanArgs args{job.span.count, job.span.n0, job.span.dn, job.intensity, job.rgba};
+      if (batch.state[k] == kSpanAmbient) {
+        shade_ambient<Arch>(p, args);
+        continue;
+      }
+      const SpanSetup s{batch, k, job.span.count, job.span.count - 1};
+      shade_one<Arch, M, V>(p, args, s);
+    }
   }
 }
 

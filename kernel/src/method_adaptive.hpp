@@ -18,7 +18,7 @@
 inline float arc_gap_bound(const SpanSetup& s, float tan_half) noexcept {
   const float psi_up = 2.0f * tan_half;
   const float slerp_gap = 1.05f * psi_up * psi_up * psi_up * (1.0f / (36.0f * 1.7320508f));
-  const float root_rho = std::sqrt(std::sqrt(s.qm / s.q0));
+  const float root_rho = std::sqrt(std::sqrt(s.qm() / s.q0()));
   const float shift = std::fabs(root_rho - 1.0f) / (root_rho + 1.0f);
   return slerp_gap + psi_up * shift;
 }

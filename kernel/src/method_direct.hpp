@@ -13,15 +13,15 @@ inline void exact_loop(const Prepared& p, const SpanArgs& args, const SpanSetup&
   using F = typename Lanes<Arch>::F;
   const auto madd = [](F x, F y, F z) { return Ieee ? x * y + z : vfma(x, y, z); };
   for_each_vector<Arch>(p, args, [&](F idx) {
-    const F q = madd(madd(broadcast<F>(s.q2), idx, broadcast<F>(s.q1)), idx, broadcast<F>(s.q0));
+    const F q = madd(madd(broadcast<F>(s.q2()), idx, broadcast<F>(s.q1())), idx, broadcast<F>(s.q0()));
     F r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
     if constexpr (Guard) r = vselect(q > broadcast<F>(detail::kTinyLengthSq), r, broadcast<F>(0.0f));
     F diffuse = broadcast<F>(0.0f);
     F spec = broadcast<F>(0.0f);
     for (int l = 0; l < p.light_count; ++l) {
-      diffuse = diffuse + vmax(madd(broadcast<F>(s.b[l]), idx, broadcast<F>(s.a[l])), broadcast<F>(0.0f));
+      diffuse = diffuse + vmax(madd(broadcast<F>(s.b(l)), idx, broadcast<F>(s.a(l))), broadcast<F>(0.0f));
       if constexpr (V != Variant::diffuse) {
-        const F h = madd(broadcast<F>(s.f[l]), idx, broadcast<F>(s.e[l])) * r;
+        const F h = madd(broadcast<F>(s.f(l)), idx, broadcast<F>(s.e(l))) * r;
         spec = spec + specular_term<V>(p, h, p.lights[l].ks);
       }
     }
@@ -32,7 +32,7 @@ inline void exact_loop(const Prepared& p, const SpanArgs& args, const SpanSetup&
 
 template <class Arch, Variant V, bool Ieee>
 inline void shade_exact(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
-  if (s.near_zero) {
+  if (s.near_zero()) {
     exact_loop<Arch, V, Ieee, true>(p, args, s);
   } else {
     exact_loop<Arch, V, Ieee, false>(p, args, s);
@@ -44,9 +44,9 @@ template <class Arch, Variant V>
 inline void shade_exact_naive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   for_each_vector<Arch>(p, args, [&](F idx) {
-    const F px = broadcast<F>(s.n0[0]) + idx * broadcast<F>(s.dn[0]);
-    const F py = broadcast<F>(s.n0[1]) + idx * broadcast<F>(s.dn[1]);
-    const F pz = broadcast<F>(s.n0[2]) + idx * broadcast<F>(s.dn[2]);
+    const F px = broadcast<F>(s.n0(0)) + idx * broadcast<F>(s.dn(0));
+    const F py = broadcast<F>(s.n0(1)) + idx * broadcast<F>(s.dn(1));
+    const F pz = broadcast<F>(s.n0(2)) + idx * broadcast<F>(s.dn(2));
     const F len = vsqrt(px * px + py * py + pz * pz);
     const auto live = len > broadcast<F>(0.0f);
     const F safe = vselect(live, len, broadcast<F>(1.0f));
@@ -68,8 +68,8 @@ inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup
   using F = typename Lanes<Arch>::F;
   for_each_vector<Arch>(p, args, [&](F idx) {
     return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
-      d = vfma(broadcast<F>(s.b[l]), idx, broadcast<F>(s.a[l]));
-      sp = vfma(broadcast<F>(s.f[l]), idx, broadcast<F>(s.e[l]));
+      d = vfma(broadcast<F>(s.b(l)), idx, broadcast<F>(s.a(l)));
+      sp = vfma(broadcast<F>(s.f(l)), idx, broadcast<F>(s.e(l)));
     });
   });
 }
@@ -81,17 +81,17 @@ inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup
 template <class Arch, Variant V>
 inline void shade_lyon(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
-  const float c2 = 1.0f / std::sqrt(std::sqrt(s.q0) * std::sqrt(s.qm));  // c^2
+  const float c2 = 1.0f / std::sqrt(std::sqrt(s.q0()) * std::sqrt(s.qm()));  // c^2
   const float c = std::sqrt(c2);
-  const F sq0 = broadcast<F>(c2 * s.q0), sq1 = broadcast<F>(c2 * s.q1), sq2 = broadcast<F>(c2 * s.q2);
+  const F sq0 = broadcast<F>(c2 * s.q0()), sq1 = broadcast<F>(c2 * s.q1()), sq2 = broadcast<F>(c2 * s.q2());
   const F k2 = broadcast<F>(3.0f * c / 8.0f), k1 = broadcast<F>(-10.0f * c / 8.0f),
           k0 = broadcast<F>(15.0f * c / 8.0f);
   for_each_vector<Arch>(p, args, [&](F idx) {
     const F sl = vfma(vfma(sq2, idx, sq1), idx, sq0);
     const F r = vfma(vfma(k2, sl, k1), sl, k0);  // c (15 - 10 s + 3 s^2) / 8, applied to the unscaled P
     return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
-      d = vfma(broadcast<F>(s.b[l]), idx, broadcast<F>(s.a[l])) * r;
-      sp = vfma(broadcast<F>(s.f[l]), idx, broadcast<F>(s.e[l])) * r;
+      d = vfma(broadcast<F>(s.b(l)), idx, broadcast<F>(s.a(l))) * r;
+      sp = vfma(broadcast<F>(s.f(l)), idx, broadcast<F>(s.e(l))) * r;
     });
   });
 }

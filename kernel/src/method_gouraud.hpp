@@ -16,8 +16,11 @@ inline float shade_point(const Prepared& p, const float* n) noexcept {
 template <class Arch, Variant V>
 inline void shade_gouraud(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
-  const float ia = shade_point<V>(p, s.n0);
-  const float ib = shade_point<V>(p, s.nm);
+  float na[3], nb[3];
+  s.first_normal(na);
+  s.last_normal(nb);
+  const float ia = shade_point<V>(p, na);
+  const float ib = shade_point<V>(p, nb);
   const float step = s.m > 0 ? (ib - ia) / static_cast<float>(s.m) : 0.0f;
   for_each_vector<Arch>(p, args, [&](F idx) {
     // Convex combination of two values in [0, 1]; the clamp only absorbs rounding.

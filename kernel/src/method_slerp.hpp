@@ -18,8 +18,11 @@ struct UnitEnds {
   float chord2;   // |Nb - Na|^2 = 2 (1 - cos psi)
 };
 inline bool unit_ends(const Prepared& p, const SpanSetup& s, UnitEnds& u) noexcept {
-  normalize3(s.n0, u.na);
-  normalize3(s.nm, u.nb);
+  float n0[3], nm[3];
+  s.first_normal(n0);
+  s.last_normal(nm);
+  normalize3(n0, u.na);
+  normalize3(nm, u.nb);
   float sum[3], diff[3];
   for (int k = 0; k < 3; ++k) {
     sum[k] = u.na[k] + u.nb[k];

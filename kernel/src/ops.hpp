@@ -112,21 +112,16 @@ template <class F>
 inline F broadcast(float v) noexcept { return F(v); }
 
 // Lane k holds base + k: the pixel indices of one vector.
-template <class Arch>
-inline typename Lanes<Arch>::F lane_indices(std::int32_t base) noexcept {
-  using F = typename Lanes<Arch>::F;
-  constexpr int W = Lanes<Arch>::kWidth;
-  if constexpr (W == 1) {
-    return static_cast<float>(base);
-  } else {
-    alignas(64) float idx[W];
-    for (int k = 0; k < W; ++k) idx[k] = static_cast<float>(base + k);
-    return F::load_aligned(idx);
-  }
-}
+alignas(64) inline constexpr float kLaneIndex[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
 
 template <class Arch>
-inline typename Lanes<Arch>::F iota() noexcept { return lane_indices<Arch>(0); }
+inline typename Lanes<Arch>::F iota() noexcept {
+  if constexpr (Lanes<Arch>::kWidth == 1) {
+    return 0.0f;
+  } else {
+    return Lanes<Arch>::F::load_aligned(kLaneIndex);
+  }
+}
 
 }  // namespace spanshade::SPANSHADE_ISA_NS
 
@@ -139,5 +134,39 @@ inline typename Lanes<Arch>::F vload_lanes(const float* ptr) noexcept {
   } else {
     return Lanes<Arch>::F::load_unaligned(ptr);
   }
+}
+}  // namespace spanshade::SPANSHADE_ISA_NS
+
+namespace spanshade::SPANSHADE_ISA_NS {
+// Stores lanes [0, valid) of v to p[0, valid), touching nothing past them. AVX-512 and AVX2 have masked
+// stores that never fault on masked-off lanes; SSE4.1 and scalar go through a stack buffer.
+template <class Arch, class V, class T>
+inline void store_first(T* p, V v, int valid) noexcept {
+  constexpr int W = Lanes<Arch>::kWidth;
+  if constexpr (W == 1) {
+    (void)valid;
+    *p = v;
+  }
+#if SPANSHADE_ISA_SIMD
+  else if constexpr (std::is_base_of_v<xsimd::avx512f, Arch>) {
+    const __mmask16 mask = static_cast<__mmask16>((1u << valid) - 1u);
+    if constexpr (std::is_same_v<T, float>) {
+      _mm512_mask_storeu_ps(p, mask, v);
+    } else {
+      _mm512_mask_storeu_epi32(p, mask, v);
+    }
+  } else if constexpr (std::is_base_of_v<xsimd::avx2, Arch>) {
+    const __m256i mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(valid), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    if constexpr (std::is_same_v<T, float>) {
+      _mm256_maskstore_ps(p, mask, v);
+    } else {
+      _mm256_maskstore_epi32(reinterpret_cast<int*>(p), mask, v);
+    }
+  } else {
+    alignas(64) T tmp[W];
+    v.store_aligned(reinterpret_cast<std::conditional_t<std::is_same_v<T, float>, float, std::int32_t>*>(tmp));
+    for (int k = 0; k < valid; ++k) p[k] = tmp[k];
+  }
+#endif
 }
 }  // namespace spanshade::SPANSHADE_ISA_NS

@@ -173,19 +173,20 @@ Status shade_span(const Shader& shader, const Span& span, float* intensity, std:
   if (shader.magic != kShaderMagic || shader.fn == nullptr) return Status::bad_shader;
   if (span.count < 0 || span.count > kMaxSpanPixels) return Status::bad_count;
   if (span.count == 0) return Status::ok;
-  const detail::SpanArgs args{span.count, span.n0, span.dn, intensity, rgba};
-  shader.fn(shader.prepared, args);
+  const SpanJob job{span, intensity, rgba};
+  shader.fn(shader.prepared, &job, 1);
   return Status::ok;
 }
 
 Status shade_spans(const Shader& shader, const SpanJob* jobs, std::int32_t n) noexcept {
+  if (shader.magic != kShaderMagic || shader.fn == nullptr) return Status::bad_shader;
   if (n <= 0) return Status::ok;
   if (jobs == nullptr) return Status::null_argument;
-  for (std::int32_t k = 0; k < n; ++k) {
-    const Status s = shade_span(shader, jobs[k].span, jobs[k].intensity, jobs[k].rgba);
-    if (s != Status::ok) return s;
-  }
-  return Status::ok;
+  // Validate first, then shade the valid prefix in one call, so the kernels see only valid counts.
+  std::int32_t valid = 0;
+  while (valid < n && jobs[valid].span.count >= 0 && jobs[valid].span.count <= kMaxSpanPixels) ++valid;
+  shader.fn(shader.prepared, jobs, valid);
+  return valid == n ? Status::ok : Status::bad_count;
 }
 
 }  // namespace spanshade

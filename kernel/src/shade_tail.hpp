@@ -36,7 +36,8 @@ inline F specular_term(const Prepared& p, F s, float ks) noexcept {
 }
 
 // Writes lanes [0, valid) of the intensity vector to pixels [base, base + valid) of the outputs.
-// Full vectors store directly; a partial one goes through a stack buffer, so a pixel's value is the
+// Full vectors store directly; a partial one goes through a masked store (AVX2, AVX-512) or a stack
+// buffer (SSE4.1), so a pixel's value is the
 // same arithmetic whether it sits in the body or the tail, and nothing past `count` is touched.
 template <class Arch>
 inline void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std::int32_t valid,
@@ -47,9 +48,7 @@ inline void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std
     if (valid == W) {
       vstore(args.intensity + base, intensity);
     } else {
-      alignas(64) float tmp[W];
-      vstore(tmp, intensity);
-      for (int k = 0; k < valid; ++k) args.intensity[base + k] = tmp[k];
+      store_first<Arch>(args.intensity + base, intensity, valid);
     }
   }
   if (args.rgba) {
@@ -61,9 +60,7 @@ inline void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std
     if (valid == W) {
       vstore_u32(args.rgba + base, packed);
     } else {
-      alignas(64) std::uint32_t tmp[W];
-      vstore_u32(tmp, packed);
-      for (int k = 0; k < valid; ++k) args.rgba[base + k] = tmp[k];
+      store_first<Arch>(args.rgba + base, packed, valid);
     }
   }
 }

@@ -1,89 +1,151 @@
-// Per-span setup shared by every method: sanitize the normals, rescale them into a safe range, and
-// turn the span into "dot form": every quantity a pixel needs is a polynomial in its index i.
+// Per-span setup shared by every method, done for kBatch spans at once in SIMD lanes (one span per lane):
+// sanitize the normals, rescale them into a safe range, and turn each span into "dot form", where every
+// quantity a pixel needs is a polynomial in its index i:
 //   P(i)   = n0 + i dn                      (unnormalized normal, affine in screen x; MATH.md 8.1)
 //   |P|^2  = q0 + i (q1 + i q2)             (quadratic)
 //   kd L.P = a + i b,   H.P = e + i f       (linear; MATH.md 5, "exact, scalar form")
-// Scalar float code with no FMA (the library is built with -ffp-contract=off), so it rounds the same
-// in every ISA translation unit: the ISAs differ only where the per-pixel code lets them.
+// Spans are short (4-9 px median on real meshes), so this setup costs as much as the pixels; across spans
+// it vectorizes perfectly. Plain IEEE float operations without FMA (the library is built with
+// -ffp-contract=off), the same per lane on every ISA, so the ISAs differ only where per-pixel code lets them.
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
 using detail::Prepared;
 using detail::SpanArgs;
 
+inline constexpr int kBatch = 16;  // spans per setup batch: a multiple of every ISA's width
+
+enum SpanState : std::int32_t { kSpanOk = 0, kSpanAmbient = 1, kSpanNearZero = 2 };
+
+// Structure of arrays: field[lane]. Filled by setup_batch().
+struct SpanBatch {
+  alignas(64) float n0[3][kBatch];
+  alignas(64) float dn[3][kBatch];
+  alignas(64) float nm[3][kBatch];  // normal at the last pixel, n0 + m dn
+  alignas(64) float mf[kBatch];     // m = count - 1, as float
+  alignas(64) float q0[kBatch], q1[kBatch], q2[kBatch], qm[kBatch];
+  alignas(64) float a[kMaxLights][kBatch], b[kMaxLights][kBatch];
+  alignas(64) float e[kMaxLights][kBatch], f[kMaxLights][kBatch];
+  alignas(64) std::int32_t state[kBatch];
+};
+
+// One span of a batch, as the methods see it.
 struct SpanSetup {
+  const SpanBatch& batch;
+  int k;          // lane
   std::int32_t count;
-  std::int32_t m;           // intervals between the first and last pixel (count - 1)
-  float n0[3], dn[3];       // rescaled by a power of two (direction and ratios unchanged)
-  float nm[3];              // normal at the last pixel, n0 + m dn
-  float q0, q1, q2;         // |P(i)|^2 = q0 + i (q1 + i q2)
-  float qm;                 // |P(m)|^2
-  float a[kMaxLights], b[kMaxLights];  // kd_l L_l.P(i) = a + i b
-  float e[kMaxLights], f[kMaxLights];  // H_l.P(i) = e + i f
-  bool near_zero;           // |P| may come close to 0 inside the span: per-pixel guard needed
+  std::int32_t m;  // intervals between the first and last pixel (count - 1)
+  float q0() const noexcept { return batch.q0[k]; }
+  float q1() const noexcept { return batch.q1[k]; }
+  float q2() const noexcept { return batch.q2[k]; }
+  float qm() const noexcept { return batch.qm[k]; }
+  float a(int l) const noexcept { return batch.a[l][k]; }
+  float b(int l) const noexcept { return batch.b[l][k]; }
+  float e(int l) const noexcept { return batch.e[l][k]; }
+  float f(int l) const noexcept { return batch.f[l][k]; }
+  float n0(int c) const noexcept { return batch.n0[c][k]; }
+  float dn(int c) const noexcept { return batch.dn[c][k]; }
+  void first_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.n0[c][k]; }
+  void last_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.nm[c][k]; }
+  bool near_zero() const noexcept { return batch.state[k] == kSpanNearZero; }
 };
 
 inline float dot3(const float* x, const float* y) noexcept { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
+inline float max2(float x, float y) noexcept { return x > y ? x : y; }  // maxss; no libm call
+inline float min2(float x, float y) noexcept { return x < y ? x : y; }
 
-inline float max_abs3(const float* v) noexcept {
-  float r = std::fabs(v[0]);
-  r = std::fabs(v[1]) > r ? std::fabs(v[1]) : r;
-  return std::fabs(v[2]) > r ? std::fabs(v[2]) : r;
-}
+template <class F>
+inline F vabs(F x) noexcept { return vmax(x, broadcast<F>(0.0f) - x); }
 
-// Fills s; returns false when the span must be shaded with ambient only (NaN/Inf input or all-zero normal).
-inline bool setup_span(const Prepared& p, const SpanArgs& args, SpanSetup& s) noexcept {
-  s.count = args.count;
-  s.m = args.count - 1;
-  const float mf = static_cast<float>(s.m);
-  float n0[3], dn[3], nm[3];
-  for (int k = 0; k < 3; ++k) {
-    n0[k] = args.n0[k];
-    dn[k] = args.dn[k];
-    nm[k] = n0[k] + mf * dn[k];
+// The dot-form coefficients of lanes [v, v + W) of the batch (inputs n0, dn and mf already in place).
+// Returns the lanes that need a rescale (largest end component outside [2^-40, 2^40]).
+template <class Arch>
+inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
+  using F = typename Lanes<Arch>::F;
+  const F zero = broadcast<F>(0.0f);
+  F n0[3], dn[3], nm[3];
+  const F mf = vload_lanes<Arch>(&s.mf[v]);
+  for (int c = 0; c < 3; ++c) {
+    n0[c] = vload_lanes<Arch>(&s.n0[c][v]);
+    dn[c] = vload_lanes<Arch>(&s.dn[c][v]);
+    nm[c] = n0[c] + mf * dn[c];
+    vstore(&s.nm[c][v], nm[c]);
   }
-  // One test catches NaN and Inf anywhere (Inf - Inf and NaN compare false): x - x == 0 only for finite x.
-  float probe = 0.0f;
-  for (int k = 0; k < 3; ++k) probe += (n0[k] - n0[k]) + (dn[k] - dn[k]) + (nm[k] - nm[k]);
-  if (!(probe == 0.0f)) return false;
-
-  // Rescale so the largest end component lies in [2^-1, 2^1): squares can neither overflow nor go denormal,
-  // whatever the caller's normal lengths (exact: a power of two changes no direction and no ratio).
-  const float big = std::fmax(max_abs3(n0), max_abs3(nm));
-  if (!(big > 0.0f)) return false;
-  if (big < 0x1p-40f || big > 0x1p40f) {
-    int exp2 = 0;
-    std::frexp(big, &exp2);
-    for (int k = 0; k < 3; ++k) {
-      n0[k] = std::ldexp(n0[k], -exp2);
-      dn[k] = std::ldexp(dn[k], -exp2);
-      nm[k] = std::ldexp(nm[k], -exp2);
-    }
-  }
-  for (int k = 0; k < 3; ++k) {
-    s.n0[k] = n0[k];
-    s.dn[k] = dn[k];
-    s.nm[k] = nm[k];
-  }
-  s.q0 = dot3(n0, n0);
-  s.q1 = 2.0f * dot3(n0, dn);
-  s.q2 = dot3(dn, dn);
-  s.qm = dot3(nm, nm);
+  // x - x == 0 only for finite x: one test catches NaN and Inf anywhere.
+  F probe = zero;
+  for (int c = 0; c < 3; ++c) probe = probe + (n0[c] - n0[c]) + (dn[c] - dn[c]) + (nm[c] - nm[c]);
+  F big = zero;
+  for (int c = 0; c < 3; ++c) big = vmax(big, vmax(vabs(n0[c]), vabs(nm[c])));
+  const auto dot = [](const F* x, const F* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const F q0 = dot(n0, n0), q1 = broadcast<F>(2.0f) * dot(n0, dn), q2 = dot(dn, dn), qm = dot(nm, nm);
+  vstore(&s.q0[v], q0);
+  vstore(&s.q1[v], q1);
+  vstore(&s.q2[v], q2);
+  vstore(&s.qm[v], qm);
   for (int l = 0; l < p.light_count; ++l) {
     const detail::PreparedLight& L = p.lights[l];
-    s.a[l] = L.kd * dot3(L.l, n0);
-    s.b[l] = L.kd * dot3(L.l, dn);
-    s.e[l] = dot3(L.h, n0);
-    s.f[l] = dot3(L.h, dn);
+    const F ld[3] = {broadcast<F>(L.l[0]), broadcast<F>(L.l[1]), broadcast<F>(L.l[2])};
+    vstore(&s.a[l][v], broadcast<F>(L.kd) * dot(ld, n0));
+    vstore(&s.b[l][v], broadcast<F>(L.kd) * dot(ld, dn));
+    const F hd[3] = {broadcast<F>(L.h[0]), broadcast<F>(L.h[1]), broadcast<F>(L.h[2])};  // zero if no specular
+    vstore(&s.e[l][v], dot(hd, n0));
+    vstore(&s.f[l][v], dot(hd, dn));
   }
-  // |P|^2 is convex in i; its minimum over [0, m] is at an end unless the vertex lies inside.
-  float qmin = std::fmin(s.q0, s.qm);
-  if (s.q2 > 0.0f) {
-    const float vertex = -s.q1 / (2.0f * s.q2);
-    if (vertex > 0.0f && vertex < mf) qmin = s.q0 - s.q1 * s.q1 / (4.0f * s.q2);
+  // |P|^2 is convex in i; its minimum over [0, m] is at an end unless the vertex -q1 / (2 q2) lies inside,
+  // where it is q0 - q1^2 / (4 q2). Below 1e-4 of the larger end, cancellation in q0 + i (q1 + i q2) could
+  // matter, so such spans take the guarded path. Tested without division: q2 > 0 scales both sides.
+  const F floor_q = broadcast<F>(1e-4f) * vmax(q0, qm);
+  const F four_q2 = broadcast<F>(4.0f) * q2;
+  const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
+  const auto dips = vertex_inside & !(four_q2 * q0 - q1 * q1 > four_q2 * floor_q);
+  const auto near_zero = (!(vmin(q0, qm) > floor_q)) | dips;
+  const auto ambient = (!(probe == zero)) | (!(big > zero));
+  const F state = vselect(ambient, broadcast<F>(float(kSpanAmbient)),
+                          vselect(near_zero, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk))));
+  alignas(64) float st[Lanes<Arch>::kWidth];
+  vstore(st, state);
+  for (int k = 0; k < Lanes<Arch>::kWidth; ++k) s.state[v + k] = static_cast<std::int32_t>(st[k]);
+  return (!ambient) & ((big < broadcast<F>(0x1p-40f)) | (big > broadcast<F>(0x1p40f)));
+}
+
+inline bool any_lane(bool m) noexcept { return m; }
+#if SPANSHADE_ISA_SIMD
+template <class A>
+inline bool any_lane(xsimd::batch_bool<float, A> m) noexcept { return xsimd::any(m); }
+#endif
+
+// Loads spans [0, n) of jobs (n <= kBatch) into the batch and computes their setup. Unused lanes get a
+// harmless unit normal and count 0.
+template <class Arch>
+inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s) noexcept {
+  constexpr int W = Lanes<Arch>::kWidth;
+  const int lanes = (n + W - 1) / W * W;
+  for (int k = 0; k < lanes; ++k) {
+    const Span& sp = jobs[k < n ? k : 0].span;
+    const bool live = k < n;
+    for (int c = 0; c < 3; ++c) {
+      s.n0[c][k] = live ? sp.n0[c] : (c == 2 ? 1.0f : 0.0f);
+      s.dn[c][k] = live ? sp.dn[c] : 0.0f;
+    }
+    s.mf[k] = live ? static_cast<float>(sp.count - 1) : 0.0f;
   }
-  // Below 1e-4 of the larger end, cancellation in q0 + i(q1 + i q2) could matter: take the guarded path.
-  s.near_zero = !(qmin > 1e-4f * std::fmax(s.q0, s.qm));
-  return true;
+  bool rescale = false;
+  for (int v = 0; v < lanes; v += W) rescale = any_lane(setup_lanes<Arch>(p, s, v)) || rescale;
+  if (__builtin_expect(!rescale, 1)) return;
+  // Rare: a span whose normals are huge or tiny. Scale its inputs by a power of two so squares can neither
+  // overflow nor go denormal (exact: no direction and no ratio changes), then redo the batch.
+  for (int k = 0; k < n; ++k) {
+    float big = 0.0f;
+    for (int c = 0; c < 3; ++c) big = max2(big, max2(std::fabs(s.n0[c][k]), std::fabs(s.nm[c][k])));
+    if (!(big >= 0x1p-40f && big <= 0x1p40f) && big > 0.0f && std::isfinite(big)) {
+      int exp2 = 0;
+      std::frexp(big, &exp2);
+      for (int c = 0; c < 3; ++c) {
+        s.n0[c][k] = std::ldexp(s.n0[c][k], -exp2);
+        s.dn[c][k] = std::ldexp(s.dn[c][k], -exp2);
+      }
+    }
+  }
+  for (int v = 0; v < lanes; v += W) setup_lanes<Arch>(p, s, v);
 }
 
 // Unit vector and length of v (IEEE sqrt and division; identical on every ISA).

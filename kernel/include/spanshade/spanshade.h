@@ -180,7 +180,10 @@ struct SpanArgs {
   float* intensity;
   std::uint32_t* rgba;
 };
-using SpanFn = void (*)(const Prepared&, const SpanArgs&) noexcept;
+}  // namespace detail
+struct SpanJob;
+namespace detail {
+using SpanFn = void (*)(const Prepared&, const SpanJob* jobs, std::int32_t n) noexcept;
 }  // namespace detail
 
 // A prepared shading state. Fill it with prepare(); it is then immutable, copyable and thread-safe.
