@@ -6,6 +6,13 @@ include(CMakePackageConfigHelpers)
 set(SPANSHADE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/spanshade CACHE STRING
     "Where spanshadeConfig.cmake is installed, relative to the prefix")
 
+# A static libspanshade is C++ inside. CMake links C++ consumers with the C++ driver; a project that
+# enables only C links with the C driver and needs the C++ runtime and libm spelled out.
+get_target_property(_spanshade_type spanshade TYPE)
+if(_spanshade_type STREQUAL "STATIC_LIBRARY")
+  target_link_libraries(spanshade INTERFACE $<INSTALL_INTERFACE:$<$<LINK_LANGUAGE:C>:stdc++$<SEMICOLON>m>>)
+endif()
+
 install(TARGETS spanshade EXPORT spanshadeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
