@@ -14,6 +14,7 @@ option(SPANSHADE_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(SPANSHADE_BUILD_TOOLS "Build the CLI and the rasterizer" ${PROJECT_IS_TOP_LEVEL})
 option(SPANSHADE_WERROR "Treat warnings as errors" OFF)
 option(SPANSHADE_SANITIZE "Build with ASan and UBSan" OFF)
+option(SPANSHADE_TSAN "Build with ThreadSanitizer (not together with SPANSHADE_SANITIZE)" OFF)
 option(SPANSHADE_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 
 if(PROJECT_IS_TOP_LEVEL)
@@ -27,6 +28,10 @@ target_compile_options(spanshade_warnings INTERFACE -Wall -Wextra -Wshadow $<$<B
 if(SPANSHADE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SPANSHADE_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 add_subdirectory(kernel)
