@@ -53,7 +53,11 @@ void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcep
   SpanBatch batch;
   for (std::int32_t first = 0; first < n; first += kBatch) {
     const int in_batch = n - first < kBatch ? static_cast<int>(n - first) : kBatch;
-    setup_batch<Arch>(p, jobs + first, in_batch, batch);
+    if constexpr (M == Method::adaptive) {
+      setup_batch<Arch>(p, jobs + first, in_batch, batch, [&](SpanBatch& b, int v) { classify_lanes<Arch, V>(p, b, v); });
+    } else {
+      setup_batch<Arch>(p, jobs + first, in_batch, batch, [](SpanBatch&, int) {});
+    }
     for (int k = 0; k < in_batch; ++k) {
       const SpanJob& job = jobs[first + k];
       if (job.span.count <= 0) continue;

@@ -1,4 +1,15 @@
-// `adaptive`: the paper's method with MATH.md's corrections. Per span:
+// `adaptive`: normalize only where the tolerance says it matters. Decided per span, in SIMD lanes across
+// the batch of spans (classify_lanes), from the span's own residual:
+//   tier 0: the span's P(i) = n0 + i dn has exactly standard Phong's direction, so only its length matters.
+//           If |P| varies little enough over the span (value-aware: weighted by the largest N.L and
+//           (N.H)^n the span can reach), one constant s ~ 1/|P| folded into the dot products replaces the
+//           normalization: the pixels cost what the no-normalization floor costs.
+//   tier 1: otherwise, if one Newton step from that constant is enough (error (3/8) w^2 instead of w/2),
+//           r(i) = s (3 - s^2 |P(i)|^2) / 2 is a quadratic in i: two FMAs instead of rsqrt + Newton.
+//   tier 2: otherwise long spans take the paper's bisection, short ones exact per-pixel shading.
+// Both residual tests are bounds on the error against float64 standard Phong, so max error <= tolerance.
+//
+// The paper's bisection, for long spans (tier 2), with MATH.md's corrections:
 //   1. normalize the ends; fall back to exact where the arc is not worth following: psi > 45 deg, or the
 //      slerp/Phong gap plus the end-length term exceeds its share of the tolerance (MATH.md 2.1-2.3);
 //   2. pick the stop level j: the first with d_(j+1) = 1 - cos(psi/2^(j+1)) <= d_max, by comparing
@@ -23,11 +34,84 @@ inline float arc_gap_bound(const SpanSetup& s, float tan_half) noexcept {
   return slerp_gap + psi_up * shift;
 }
 
+// Spans shorter than this never bisect: on SIMD, exact pixels beat segment setup (MATH.md 5, break-even).
+inline constexpr std::int32_t kBisectMinPixels = 128;
+
+// The tier of lanes [v, v + W) of the batch and the constants the tier needs (see the top of this file).
+template <class Arch, Variant V>
+inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
+  using F = typename Lanes<Arch>::F;
+  const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f), half = broadcast<F>(0.5f);
+  const F q0 = vload_lanes<Arch>(&s.q0[v]), q1 = vload_lanes<Arch>(&s.q1[v]), q2 = vload_lanes<Arch>(&s.q2[v]);
+  const F qm = vload_lanes<Arch>(&s.qm[v]), mf = vload_lanes<Arch>(&s.mf[v]);
+  // Range of |P|^2 over the span: the ends, or the vertex of the convex quadratic when it lies inside.
+  const F qmax = vmax(q0, qm);
+  const auto inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
+  const F qvertex = q0 - q1 * q1 / vmax(broadcast<F>(4.0f) * q2, broadcast<F>(1e-30f));
+  const F qmin = vmax(vselect(inside, qvertex, vmin(q0, qm)), broadcast<F>(1e-30f));
+  const F rmin = vsqrt(qmin), rmax = vsqrt(qmax);
+  const F inv_rmin = one / rmin;
+  // Tier 0: s = 2 / (rmin + rmax) makes s |P| - 1 lie within +-e0.
+  const F e0 = (rmax - rmin) / (rmax + rmin);
+  // Tier 1: x = s1^2 |P|^2 lies in [1 - w, 1 + w]; the relative error of s1 (3 - x) / 2 is
+  // g(x) = sqrt(x) (3 - x) / 2 - 1 <= 0, monotone on each side of x = 1, so it peaks at an end.
+  const F w = (qmax - qmin) / (qmax + qmin);
+  const auto g = [&](F x) { return one - vsqrt(x) * (broadcast<F>(3.0f) - x) * half; };
+  const F e1 = vmax(g(one - w), g(one + w));
+  // Value-aware bounds: kd (N.L)+ <= max(0, a, a + m b) / rmin over the span (a + i b is linear), likewise H.
+  F lit = zero, spec_weight[kMaxLights];
+  for (int l = 0; l < p.light_count; ++l) {
+    const F a = vload_lanes<Arch>(&s.a[l][v]), b = vload_lanes<Arch>(&s.b[l][v]);
+    lit = lit + vmax(zero, vmax(a, a + mf * b)) * inv_rmin;
+    if constexpr (V != Variant::diffuse) {
+      const F e = vload_lanes<Arch>(&s.e[l][v]), f = vload_lanes<Arch>(&s.f[l][v]);
+      const F top = vmin(one, vmax(zero, vmax(e, e + mf * f)) * inv_rmin);
+      const F topn = V == Variant::specular_int ? pow_int(top, p.int_exponent) : pow_general(top, p.exponent);
+      spec_weight[l] = broadcast<F>(p.lights[l].ks) * topn;
+    }
+  }
+  // Error of a relative length error within +-err: diffuse lit * err; specular ks top^n ((1 + err)^n - 1),
+  // bounded by n err (1 + 2 (n - 1) err) while (n - 1) err <= 1/2.
+  const auto error = [&](F err) {
+    F total = lit * err;
+    if constexpr (V != Variant::diffuse) {
+      const float n = p.exponent;
+      const F nm1e = broadcast<F>(n > 1.0f ? n - 1.0f : 0.0f) * err;
+      F growth = broadcast<F>(n) * err * (one + broadcast<F>(2.0f) * nm1e);
+      growth = vselect(nm1e <= half, growth, broadcast<F>(1e30f));
+      for (int l = 0; l < p.light_count; ++l) total = total + spec_weight[l] * growth;
+    }
+    return total;
+  };
+  const F budget = broadcast<F>(p.budget);
+  const F tier = vselect(error(e0) <= budget, zero, vselect(error(e1) <= budget, one, broadcast<F>(2.0f)));
+  const F scale = broadcast<F>(2.0f) / (rmin + rmax);
+  // r(i) = s1 (3 - s1^2 q(i)) / 2 = c0 + c1 q(i), c0 = 1.5 s1, c1 = -0.5 s1^3: a quadratic in i.
+  // Tier 0 is the same quadratic with r1 = r2 = 0, so both tiers run one loop with no branch between them.
+  const F s1 = vsqrt(broadcast<F>(2.0f) / (qmin + qmax));
+  const F c0 = broadcast<F>(1.5f) * s1, c1 = zero - half * s1 * s1 * s1;
+  const auto flat = tier == zero;
+  vstore(&s.scale[v], scale);
+  vstore(&s.r0[v], vselect(flat, scale, c0 + c1 * q0));
+  vstore(&s.r1[v], vselect(flat, zero, c1 * q1));
+  vstore(&s.r2[v], vselect(flat, zero, c1 * q2));
+  alignas(64) float t[Lanes<Arch>::kWidth];
+  vstore(t, tier);
+  for (int k = 0; k < Lanes<Arch>::kWidth; ++k) {
+    // Spans that come near zero length keep the guarded exact path.
+    s.tier[v + k] = s.state[v + k] == kSpanOk ? static_cast<std::int32_t>(t[k]) : 2;
+  }
+}
+
 template <class Arch, Variant V>
 inline bool shade_adaptive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
-  if (s.m == 0 || !(p.gap_max > 0.0f)) return false;
+  if (s.tier() <= 1) {
+    dot_form_loop<Arch, V, RFrom::quadratic, false>(p, args, s);
+    return true;
+  }
+  if (s.count < kBisectMinPixels || s.m == 0 || !(p.gap_max > 0.0f)) return false;
   UnitEnds u;
   if (!unit_ends(p, s, u)) return false;
   const float tan_half = std::sqrt(u.chord2) / u.z1;   // |Nb - Na| / |Nb + Na| = tan(psi/2)

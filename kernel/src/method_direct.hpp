@@ -8,14 +8,25 @@
 //   Ieee = true:  IEEE sqrt and one division, no FMA: bit-identical across ISAs (`exact-ieee`).
 //   Guard: a pixel whose |P|^2 falls below kTinyLengthSq gets r = 0 (ambient only); only spans that
 //   come near zero length pay for the test.
-template <class Arch, Variant V, bool Ieee, bool Guard>
-inline void exact_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+// How a dot-form loop gets r = 1/|P(i)|.
+enum class RFrom { rsqrt_nr, ieee, quadratic };
+
+template <class Arch, Variant V, RFrom Mode, bool Guard>
+inline void dot_form_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
+  constexpr bool Ieee = Mode == RFrom::ieee;
   const auto madd = [](F x, F y, F z) { return Ieee ? x * y + z : vfma(x, y, z); };
   for_each_vector<Arch>(p, args, [&](F idx) {
-    const F q = madd(madd(broadcast<F>(s.q2()), idx, broadcast<F>(s.q1())), idx, broadcast<F>(s.q0()));
-    F r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
-    if constexpr (Guard) r = vselect(q > broadcast<F>(detail::kTinyLengthSq), r, broadcast<F>(0.0f));
+    F r;
+    if constexpr (Mode == RFrom::quadratic) {
+      // adaptive tier 1: one Newton step from a constant, expanded into a quadratic in i (see classify_lanes).
+      const SpanBatch& b = s.batch;
+      r = vfma(vfma(broadcast<F>(b.r2[s.k]), idx, broadcast<F>(b.r1[s.k])), idx, broadcast<F>(b.r0[s.k]));
+    } else {
+      const F q = madd(madd(broadcast<F>(s.q2()), idx, broadcast<F>(s.q1())), idx, broadcast<F>(s.q0()));
+      r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
+      if constexpr (Guard) r = vselect(q > broadcast<F>(detail::kTinyLengthSq), r, broadcast<F>(0.0f));
+    }
     F diffuse = broadcast<F>(0.0f);
     F spec = broadcast<F>(0.0f);
     for (int l = 0; l < p.light_count; ++l) {
@@ -32,10 +43,11 @@ inline void exact_loop(const Prepared& p, const SpanArgs& args, const SpanSetup&
 
 template <class Arch, Variant V, bool Ieee>
 inline void shade_exact(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+  constexpr RFrom mode = Ieee ? RFrom::ieee : RFrom::rsqrt_nr;
   if (s.near_zero()) {
-    exact_loop<Arch, V, Ieee, true>(p, args, s);
+    dot_form_loop<Arch, V, mode, true>(p, args, s);
   } else {
-    exact_loop<Arch, V, Ieee, false>(p, args, s);
+    dot_form_loop<Arch, V, mode, false>(p, args, s);
   }
 }
 
@@ -63,13 +75,14 @@ inline void shade_exact_naive(const Prepared& p, const SpanArgs& args, const Spa
 
 // No normalization at all: the dot products of the unnormalized, linearly interpolated normal.
 // Not a shading method (its error is unbounded); the speed floor every method is measured against.
+// scale multiplies every dot product (1 for the floor; adaptive tier 0 passes its constant 1/|P| stand-in).
 template <class Arch, Variant V>
-inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup& s, float scale = 1.0f) noexcept {
   using F = typename Lanes<Arch>::F;
   for_each_vector<Arch>(p, args, [&](F idx) {
     return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
-      d = vfma(broadcast<F>(s.b(l)), idx, broadcast<F>(s.a(l)));
-      sp = vfma(broadcast<F>(s.f(l)), idx, broadcast<F>(s.e(l)));
+      d = vfma(broadcast<F>(scale * s.b(l)), idx, broadcast<F>(scale * s.a(l)));
+      sp = vfma(broadcast<F>(scale * s.f(l)), idx, broadcast<F>(scale * s.e(l)));
     });
   });
 }
@@ -81,7 +94,7 @@ inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup
 template <class Arch, Variant V>
 inline void shade_lyon(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
-  const float c2 = 1.0f / std::sqrt(std::sqrt(s.q0()) * std::sqrt(s.qm()));  // c^2
+  const float c2 = 1.0f / (std::sqrt(s.q0()) * std::sqrt(s.qm()));  // c^2 = 1 / (|P(0)| |P(m)|)
   const float c = std::sqrt(c2);
   const F sq0 = broadcast<F>(c2 * s.q0()), sq1 = broadcast<F>(c2 * s.q1()), sq2 = broadcast<F>(c2 * s.q2());
   const F k2 = broadcast<F>(3.0f * c / 8.0f), k1 = broadcast<F>(-10.0f * c / 8.0f),

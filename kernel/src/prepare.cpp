@@ -46,9 +46,11 @@ double residual_budget(double kd, double ks, double n, double budget) noexcept {
 void prepare_adaptive(const ShadingSetup& setup, detail::Prepared& p) noexcept {
   p.d_max = 0.0f;
   p.gap_max = 0.0f;
+  p.budget = 0.0f;
   for (float& e : p.stop_e0) e = -1.0f;  // never stop: exact
   const double budget = 0.98 * setup.tolerance_lsb / 255.0;
   if (setup.method != Method::adaptive || !(budget > 0.0)) return;
+  p.budget = static_cast<float>(budget);
   double kd = 0.0, ks = 0.0;
   for (int l = 0; l < p.light_count; ++l) {
     kd += p.lights[l].kd;

@@ -26,6 +26,10 @@ struct SpanBatch {
   alignas(64) float a[kMaxLights][kBatch], b[kMaxLights][kBatch];
   alignas(64) float e[kMaxLights][kBatch], f[kMaxLights][kBatch];
   alignas(64) std::int32_t state[kBatch];
+  // adaptive only (classify_lanes in method_adaptive.hpp): which normalization each span needs.
+  alignas(64) std::int32_t tier[kBatch];
+  alignas(64) float scale[kBatch];                   // tier 0: constant 1/|P| stand-in
+  alignas(64) float r0[kBatch], r1[kBatch], r2[kBatch];  // tier 1: 1/|P(i)| ~ r0 + i (r1 + i r2)
 };
 
 // One span of a batch, as the methods see it.
@@ -47,6 +51,7 @@ struct SpanSetup {
   void first_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.n0[c][k]; }
   void last_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.nm[c][k]; }
   bool near_zero() const noexcept { return batch.state[k] == kSpanNearZero; }
+  int tier() const noexcept { return batch.tier[k]; }
 };
 
 inline float dot3(const float* x, const float* y) noexcept { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
@@ -115,8 +120,8 @@ inline bool any_lane(xsimd::batch_bool<float, A> m) noexcept { return xsimd::any
 
 // Loads spans [0, n) of jobs (n <= kBatch) into the batch and computes their setup. Unused lanes get a
 // harmless unit normal and count 0.
-template <class Arch>
-inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s) noexcept {
+template <class Arch, class Classify>
+inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, Classify&& classify) noexcept {
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;
   for (int k = 0; k < lanes; ++k) {
@@ -130,7 +135,10 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
   }
   bool rescale = false;
   for (int v = 0; v < lanes; v += W) rescale = any_lane(setup_lanes<Arch>(p, s, v)) || rescale;
-  if (__builtin_expect(!rescale, 1)) return;
+  if (__builtin_expect(!rescale, 1)) {
+    for (int v = 0; v < lanes; v += W) classify(s, v);
+    return;
+  }
   // Rare: a span whose normals are huge or tiny. Scale its inputs by a power of two so squares can neither
   // overflow nor go denormal (exact: no direction and no ratio changes), then redo the batch.
   for (int k = 0; k < n; ++k) {
@@ -146,6 +154,7 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
     }
   }
   for (int v = 0; v < lanes; v += W) setup_lanes<Arch>(p, s, v);
+  for (int v = 0; v < lanes; v += W) classify(s, v);
 }
 
 // Unit vector and length of v (IEEE sqrt and division; identical on every ISA).

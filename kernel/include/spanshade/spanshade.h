@@ -50,9 +50,16 @@ enum class Method : std::uint8_t {
   angular,      // "angular": sphere-angle (Chebyshev) recurrence between the unit ends, stable form (ref. [6]):
                 //   slerp, so it carries the slerp-vs-Phong gap of MATH.md Table A.
   bisection,    // "bisection": recursive bisection z <- sqrt(2+z) down to pixel level (ref. [5]): slerp.
-  adaptive,     // "adaptive": the paper's method with MATH.md's corrections: bisection until the residual
-                //   d <= d_max(tolerance), linear dot products inside segments, exact fallback where the
-                //   slerp/Phong gap or the end-length term would exceed the tolerance. Max error <= tolerance.
+  adaptive,     // "adaptive": normalize only where the tolerance says it matters, decided per span from its own
+                //   residual (value-aware bounds against float64 standard Phong, computed in SIMD across spans):
+                //   tier 0: |P| varies so little over the span that one constant stands in for 1/|P| (direction
+                //           exactly Phong's; the pixels cost what the no-normalization floor costs);
+                //   tier 1: one Newton step from that constant, a quadratic in i (2 FMA per pixel);
+                //   tier 2: spans >= 128 px take the paper's bisection z <- sqrt(2+z) with MATH.md's corrections
+                //           (residual d <= d_max, linear dot products inside segments, slerp/Phong gap bounded),
+                //           everything else exact per pixel.
+                //   Max error <= tolerance_lsb against standard Phong on every pixel. Only tier-2 bisected spans
+                //   follow slerp (so the paper's d bound against slerp applies to them alone).
   floor,        // "floor": no normalization at all (linear unnormalized normal). Not a shading method: the
                 //   speed floor the benchmarks time beside the others. Its error is unbounded.
 };
@@ -167,6 +174,7 @@ struct Prepared {
   float tolerance_lsb;
   float d_max;                    // adaptive: residual budget d_max (MATH.md 1), 0 if adaptive never bisects
   float stop_e0[16];              // adaptive: stop at the first level j with 1 - cos(psi) <= stop_e0[j]
+  float budget;                   // adaptive: the tolerance in intensity units, less a float32 margin
   float gap_max;                  // adaptive: largest direction gap (rad) left for the slerp/Phong and
                                   //   end-length terms (MATH.md 2.1, 2.2); beyond it, exact fallback
   bool specular;                  // any ks > 0
