@@ -11,34 +11,66 @@
 // How a dot-form loop gets r = 1/|P(i)|.
 enum class RFrom { rsqrt_nr, ieee, quadratic };
 
-template <class Arch, Variant V, RFrom Mode, bool Guard>
-inline void dot_form_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+// Per-span coefficients, broadcast to every lane (one span per loop).
+template <class Arch>
+struct Broadcast {
+  using F = typename Lanes<Arch>::F;
+  const SpanSetup& s;
+  F q0() const noexcept { return broadcast<F>(s.q0()); }
+  F q1() const noexcept { return broadcast<F>(s.q1()); }
+  F q2() const noexcept { return broadcast<F>(s.q2()); }
+  F a(int l) const noexcept { return broadcast<F>(s.a(l)); }
+  F b(int l) const noexcept { return broadcast<F>(s.b(l)); }
+  F e(int l) const noexcept { return broadcast<F>(s.e(l)); }
+  F f(int l) const noexcept { return broadcast<F>(s.f(l)); }
+  F r0() const noexcept { return broadcast<F>(s.batch.r0[s.k]); }
+  F r1() const noexcept { return broadcast<F>(s.batch.r1[s.k]); }
+  F r2() const noexcept { return broadcast<F>(s.batch.r2[s.k]); }
+};
+
+// One vector of pixels of exact Phong in dot form (or adaptive tier 1 with Mode = quadratic).
+template <class Arch, Variant V, RFrom Mode, bool Guard, class Coef>
+inline typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr bool Ieee = Mode == RFrom::ieee;
   const auto madd = [](F x, F y, F z) { return Ieee ? x * y + z : vfma(x, y, z); };
-  for_each_vector<Arch>(p, args, [&](F idx) {
-    F r;
-    if constexpr (Mode == RFrom::quadratic) {
-      // adaptive tier 1: one Newton step from a constant, expanded into a quadratic in i (see classify_lanes).
-      const SpanBatch& b = s.batch;
-      r = vfma(vfma(broadcast<F>(b.r2[s.k]), idx, broadcast<F>(b.r1[s.k])), idx, broadcast<F>(b.r0[s.k]));
-    } else {
-      const F q = madd(madd(broadcast<F>(s.q2()), idx, broadcast<F>(s.q1())), idx, broadcast<F>(s.q0()));
-      r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
-      if constexpr (Guard) r = vselect(q > broadcast<F>(detail::kTinyLengthSq), r, broadcast<F>(0.0f));
+  F r;
+  if constexpr (Mode == RFrom::quadratic) {
+    // adaptive tier 1: one Newton step from a constant, expanded into a quadratic in i (see classify_lanes).
+    r = vfma(vfma(c.r2(), idx, c.r1()), idx, c.r0());
+  } else {
+    const F q = madd(madd(c.q2(), idx, c.q1()), idx, c.q0());
+    r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
+    if constexpr (Guard) r = vselect(q > broadcast<F>(detail::kTinyLengthSq), r, broadcast<F>(0.0f));
+  }
+  F diffuse = broadcast<F>(0.0f);
+  F spec = broadcast<F>(0.0f);
+  for (int l = 0; l < p.light_count; ++l) {
+    diffuse = diffuse + vmax(madd(c.b(l), idx, c.a(l)), broadcast<F>(0.0f));
+    if constexpr (V != Variant::diffuse) {
+      const F h = madd(c.f(l), idx, c.e(l)) * r;
+      spec = spec + specular_term<V>(p, h, p.lights[l].ks);
     }
-    F diffuse = broadcast<F>(0.0f);
-    F spec = broadcast<F>(0.0f);
-    for (int l = 0; l < p.light_count; ++l) {
-      diffuse = diffuse + vmax(madd(broadcast<F>(s.b(l)), idx, broadcast<F>(s.a(l))), broadcast<F>(0.0f));
-      if constexpr (V != Variant::diffuse) {
-        const F h = madd(broadcast<F>(s.f(l)), idx, broadcast<F>(s.e(l))) * r;
-        spec = spec + specular_term<V>(p, h, p.lights[l].ks);
-      }
-    }
-    // r > 0, so max(a + i b, 0) r = max((a + i b) r, 0): one multiply for all lights.
-    return vmin(madd(diffuse, r, broadcast<F>(p.ambient)) + spec, broadcast<F>(1.0f));
+  }
+  // r > 0, so max(a + i b, 0) r = max((a + i b) r, 0): one multiply for all lights.
+  return vmin(madd(diffuse, r, broadcast<F>(p.ambient)) + spec, broadcast<F>(1.0f));
+}
+
+// One vector of pixels with no normalization: the dot products of the unnormalized normal as they are.
+template <class Arch, Variant V, class Coef>
+inline typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
+  using F = typename Lanes<Arch>::F;
+  return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
+    d = vfma(c.b(l), idx, c.a(l));
+    sp = vfma(c.f(l), idx, c.e(l));
   });
+}
+
+template <class Arch, Variant V, RFrom Mode, bool Guard>
+inline void dot_form_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  const Broadcast<Arch> c{s};
+  for_each_vector<Arch>(p, args, [&](F idx) { return dot_form_pixel<Arch, V, Mode, Guard>(p, c, idx); });
 }
 
 template <class Arch, Variant V, bool Ieee>
@@ -75,16 +107,11 @@ inline void shade_exact_naive(const Prepared& p, const SpanArgs& args, const Spa
 
 // No normalization at all: the dot products of the unnormalized, linearly interpolated normal.
 // Not a shading method (its error is unbounded); the speed floor every method is measured against.
-// scale multiplies every dot product (1 for the floor; adaptive tier 0 passes its constant 1/|P| stand-in).
 template <class Arch, Variant V>
-inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup& s, float scale = 1.0f) noexcept {
+inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
-  for_each_vector<Arch>(p, args, [&](F idx) {
-    return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
-      d = vfma(broadcast<F>(scale * s.b(l)), idx, broadcast<F>(scale * s.a(l)));
-      sp = vfma(broadcast<F>(scale * s.f(l)), idx, broadcast<F>(scale * s.e(l)));
-    });
-  });
+  const Broadcast<Arch> c{s};
+  for_each_vector<Arch>(p, args, [&](F idx) { return floor_pixel<Arch, V>(p, c, idx); });
 }
 
 // Lyon-style: 1/|P| by the 3-term Taylor series about |P| = 1, r ~ (15 - 10 s + 3 s^2)/8 with s = |P|^2

@@ -35,14 +35,24 @@ inline F specular_term(const Prepared& p, F s, float ks) noexcept {
   }
 }
 
+// Packed 8-bit RGBA of an intensity vector: intensity and colour lie in [0, 1], so i*c*255 + 0.5
+// truncates to round-to-nearest in [0, 255].
+template <class Arch>
+inline auto rgba_of(const Prepared& p, typename Lanes<Arch>::F intensity) noexcept {
+  using F = typename Lanes<Arch>::F;
+  const auto r = vtrunc(intensity * broadcast<F>(p.colour[0] * 255.0f) + broadcast<F>(0.5f));
+  const auto g = vtrunc(intensity * broadcast<F>(p.colour[1] * 255.0f) + broadcast<F>(0.5f));
+  const auto b = vtrunc(intensity * broadcast<F>(p.colour[2] * 255.0f) + broadcast<F>(0.5f));
+  return vpack_rgba(r, g, b);
+}
+
 // Writes lanes [0, valid) of the intensity vector to pixels [base, base + valid) of the outputs.
 // Full vectors store directly; a partial one goes through a masked store (AVX2, AVX-512) or a stack
-// buffer (SSE4.1), so a pixel's value is the
-// same arithmetic whether it sits in the body or the tail, and nothing past `count` is touched.
+// buffer (SSE4.1), so a pixel's value is the same arithmetic whether it sits in the body or the tail,
+// and nothing past `count` is touched.
 template <class Arch>
 inline void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std::int32_t valid,
                  typename Lanes<Arch>::F intensity) noexcept {
-  using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   if (args.intensity) {
     if (valid == W) {
@@ -52,11 +62,7 @@ inline void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std
     }
   }
   if (args.rgba) {
-    // intensity in [0, 1] and colour in [0, 1], so i*c*255 + 0.5 truncates to round-to-nearest in [0, 255].
-    const auto r = vtrunc(intensity * broadcast<F>(p.colour[0] * 255.0f) + broadcast<F>(0.5f));
-    const auto g = vtrunc(intensity * broadcast<F>(p.colour[1] * 255.0f) + broadcast<F>(0.5f));
-    const auto b = vtrunc(intensity * broadcast<F>(p.colour[2] * 255.0f) + broadcast<F>(0.5f));
-    const auto packed = vpack_rgba(r, g, b);
+    const auto packed = rgba_of<Arch>(p, intensity);
     if (valid == W) {
       vstore_u32(args.rgba + base, packed);
     } else {
