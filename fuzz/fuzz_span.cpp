@@ -1,0 +1,330 @@
+// libFuzzer harness for the span API: the bytes become a ShadingSetup (any floats, including NaN, Inf,
+// denormals and out-of-range values; any method, light and viewer kind; only ISAs this CPU supports) and
+// a few spans. prepare() must either refuse the setup or accept only what spanshade.h allows; a prepared
+// shader must then, for every span:
+//   - write exactly `count` entries (canaries on both sides; ASan catches reads),
+//   - give intensities in [0, 1], never NaN, and rgba = round(255 * clamp(I * colour)) +-1 with alpha 255,
+//   - give the same bits through shade_spans() as through shade_span(),
+//   - for exact-ieee, give the same bits on every supported ISA,
+//   - on well-conditioned spans with exponent <= 64: stay within the method's bound of float64 Phong
+//     (exact family 1e-5; adaptive tolerance + 1e-5).
+// Any violation aborts with a message naming the check. Build: scripts/fuzz.sh (clang, -DSPANSHADE_FUZZ=ON).
+#include <fuzzer/FuzzedDataProvider.h>
+#include <spanshade/spanshade.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "reference.hpp"
+
+namespace {
+
+using spanshade::Isa;
+using spanshade::Method;
+
+constexpr int kMaxFuzzPixels = 2048;  // keeps memory and time per input small
+constexpr int kMaxFuzzSpans = 6;
+constexpr int kCanary = 16;
+constexpr std::uint32_t kCanaryBits = 0xDEADBEEFu;
+
+// What is being checked, printed on failure with %a floats so a regression test can rebuild it exactly.
+const spanshade::ShadingSetup* g_setup = nullptr;
+const spanshade::Span* g_span = nullptr;
+
+void print_vec(const char* name, const float* v) { std::fprintf(stderr, " %s {%a, %a, %a}", name, v[0], v[1], v[2]); }
+
+void print_case() {
+  if (g_setup != nullptr) {
+    const spanshade::ShadingSetup& s = *g_setup;
+    const spanshade::Material& m = s.material;
+    std::fprintf(stderr, "setup: method %s isa %s tolerance %a ambient %a diffuse %a specular %a exponent %a",
+                 spanshade::method_name(s.method), spanshade::isa_name(s.isa), s.tolerance_lsb, m.ambient,
+                 m.diffuse, m.specular, m.exponent);
+    print_vec("colour", m.colour);
+    std::fprintf(stderr, "\n  viewer kind %d", static_cast<int>(s.viewer.kind));
+    print_vec("direction", s.viewer.direction);
+    std::fprintf(stderr, "\n  light_count %d\n", s.light_count);
+    for (int l = 0; l < s.light_count && l < spanshade::kMaxLights; ++l) {
+      std::fprintf(stderr, "  light %d kind %d intensity %a", l, static_cast<int>(s.lights[l].kind),
+                   s.lights[l].intensity);
+      print_vec("direction", s.lights[l].direction);
+      print_vec("half_vector", s.half_vectors[l]);
+      std::fprintf(stderr, "\n");
+    }
+  }
+  if (g_span != nullptr) {
+    std::fprintf(stderr, "span: count %d", g_span->count);
+    print_vec("n0", g_span->n0);
+    print_vec("dn", g_span->dn);
+    std::fprintf(stderr, "\n");
+  }
+}
+
+[[noreturn]] void fail(const char* check, const char* detail) {
+  std::fprintf(stderr, "fuzz_span: check failed: %s (%s)\n", check, detail);
+  print_case();
+  std::abort();
+}
+
+// Mostly ordinary values, often edge cases, sometimes raw bit patterns.
+float fuzz_float(FuzzedDataProvider& fdp) {
+  static const float kSpecial[] = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, 1e-30f, -1e-30f, 1e30f, -1e30f,
+                                   std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::min(),
+                                   std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(),
+                                   std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                                   std::numeric_limits<float>::quiet_NaN(), 4096.0f, 4096.5f, 1e-7f, 255.0f};
+  switch (fdp.ConsumeIntegralInRange<int>(0, 7)) {
+    case 0: {
+      const auto bits = fdp.ConsumeIntegral<std::uint32_t>();
+      float f;
+      std::memcpy(&f, &bits, sizeof f);
+      return f;
+    }
+    case 1: return kSpecial[fdp.ConsumeIntegralInRange<std::size_t>(0, sizeof kSpecial / sizeof kSpecial[0] - 1)];
+    default: return fdp.ConsumeFloatingPointInRange<float>(-2.0f, 2.0f);
+  }
+}
+
+void fuzz_vec(FuzzedDataProvider& fdp, float* v) {
+  for (int k = 0; k < 3; ++k) v[k] = fuzz_float(fdp);
+}
+
+std::vector<Isa> supported_isas() {
+  std::vector<Isa> isas;
+  for (int i = 0; i < spanshade::kIsaCount; ++i) {
+    if (spanshade::isa_supported(static_cast<Isa>(i))) isas.push_back(static_cast<Isa>(i));
+  }
+  return isas;
+}
+
+spanshade::ShadingSetup fuzz_setup(FuzzedDataProvider& fdp, const std::vector<Isa>& isas) {
+  spanshade::ShadingSetup s;
+  // Values one past the valid range too, so the refusals are exercised.
+  s.method = static_cast<Method>(fdp.ConsumeIntegralInRange<int>(0, spanshade::kMethodCount));
+  const int isa_pick = fdp.ConsumeIntegralInRange<int>(0, static_cast<int>(isas.size()));
+  s.isa = isa_pick == static_cast<int>(isas.size()) ? Isa::best : isas[static_cast<std::size_t>(isa_pick)];
+  const bool plain = fdp.ConsumeBool();  // half the inputs keep sane materials to reach the kernels more often
+  s.material.ambient = plain ? fdp.ConsumeFloatingPointInRange<float>(0.0f, 0.5f) : fuzz_float(fdp);
+  s.material.diffuse = plain ? fdp.ConsumeFloatingPointInRange<float>(0.0f, 1.0f) : fuzz_float(fdp);
+  s.material.specular = plain ? fdp.ConsumeFloatingPointInRange<float>(0.0f, 1.0f) : fuzz_float(fdp);
+  s.material.exponent = plain ? static_cast<float>(fdp.ConsumeIntegralInRange<int>(0, 128)) : fuzz_float(fdp);
+  for (float& c : s.material.colour) c = plain ? fdp.ConsumeFloatingPointInRange<float>(0.0f, 1.0f) : fuzz_float(fdp);
+  s.light_count = fdp.ConsumeIntegralInRange<int>(0, spanshade::kMaxLights + 1);
+  for (spanshade::Light& l : s.lights) {
+    l.kind = static_cast<spanshade::LightKind>(fdp.ConsumeIntegralInRange<int>(0, 2));
+    if (fdp.ConsumeBool()) l.kind = spanshade::LightKind::directional;
+    fuzz_vec(fdp, l.direction);
+    l.intensity = plain ? fdp.ConsumeFloatingPointInRange<float>(0.0f, 1.0f) : fuzz_float(fdp);
+  }
+  s.viewer.kind = static_cast<spanshade::ViewerKind>(fdp.ConsumeIntegralInRange<int>(0, 3));
+  if (fdp.ConsumeBool()) s.viewer.kind = spanshade::ViewerKind::infinite;
+  fuzz_vec(fdp, s.viewer.direction);
+  for (auto& h : s.half_vectors) fuzz_vec(fdp, h);
+  s.tolerance_lsb = plain ? fdp.ConsumeFloatingPointInRange<float>(0.0f, 8.0f) : fuzz_float(fdp);
+  return s;
+}
+
+bool finite_nonneg(float x) { return std::isfinite(x) && x >= 0.0f; }
+
+// prepare() said ok: the setup must be one spanshade.h allows.
+void check_accepted(const spanshade::ShadingSetup& s) {
+  const spanshade::Material& m = s.material;
+  if (!finite_nonneg(m.ambient) || !finite_nonneg(m.diffuse) || !finite_nonneg(m.specular)) fail("accepted", "coefficient");
+  if (!finite_nonneg(m.exponent) || m.exponent > spanshade::kMaxExponent) fail("accepted", "exponent");
+  if (!finite_nonneg(s.tolerance_lsb)) fail("accepted", "tolerance");
+  for (float c : m.colour) {
+    if (!finite_nonneg(c) || c > 1.0f) fail("accepted", "colour");
+  }
+  if (s.light_count < 1 || s.light_count > spanshade::kMaxLights) fail("accepted", "light_count");
+  if (static_cast<int>(s.method) >= spanshade::kMethodCount) fail("accepted", "method");
+}
+
+struct Buffers {
+  std::vector<float> intensity;
+  std::vector<std::uint32_t> rgba;
+  explicit Buffers(int count) : intensity(count + 2 * kCanary), rgba(count + 2 * kCanary, kCanaryBits) {
+    float canary;
+    std::memcpy(&canary, &kCanaryBits, sizeof canary);
+    intensity.assign(intensity.size(), canary);
+  }
+  float* i_out() { return intensity.data() + kCanary; }
+  std::uint32_t* rgba_out() { return rgba.data() + kCanary; }
+  bool same_bits(const Buffers& o) const {
+    return intensity.size() == o.intensity.size() &&
+           std::memcmp(intensity.data(), o.intensity.data(), intensity.size() * sizeof(float)) == 0 &&
+           std::memcmp(rgba.data(), o.rgba.data(), rgba.size() * sizeof(std::uint32_t)) == 0;
+  }
+  // Only entries [0, i_count) of intensity and [0, rgba_count) of rgba may have been written.
+  void check_canaries(int i_count, int rgba_count) const {
+    auto inside = [](std::size_t k, int n) { return k >= kCanary && k < kCanary + static_cast<std::size_t>(n); };
+    for (std::size_t k = 0; k < rgba.size(); ++k) {
+      std::uint32_t bits;
+      std::memcpy(&bits, &intensity[k], sizeof bits);
+      if (!inside(k, i_count) && bits != kCanaryBits) fail("canary", "an intensity write outside [0, count)");
+      if (!inside(k, rgba_count) && rgba[k] != kCanaryBits) fail("canary", "an rgba write outside [0, count)");
+    }
+  }
+};
+
+void check_pixels(const spanshade::ShadingSetup& s, const float* intensity, const std::uint32_t* rgba, int count) {
+  for (int i = 0; i < count; ++i) {
+    const float v = intensity[i];
+    if (!(v >= 0.0f && v <= 1.0f)) fail("intensity in [0, 1]", std::isnan(v) ? "NaN" : "out of range");
+    if ((rgba[i] >> 24) != 0xFFu) fail("rgba", "alpha is not 255");
+    for (int c = 0; c < 3; ++c) {
+      const int got = static_cast<int>((rgba[i] >> (8 * c)) & 0xFFu);
+      const int want = spanshade::reference::to_lsb(v, s.material.colour[c]);
+      if (std::abs(got - want) > 1) fail("rgba", "channel differs from round(255 * I * colour) by more than 1");
+    }
+  }
+}
+
+// Every pixel's normal is at least a quarter of the length its inputs suggest: no cancellation, so float32
+// rounding of n0 + i*dn cannot move the direction by more than a few ulp.
+bool well_conditioned(const spanshade::Span& span) {
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(span.n0[k]) || !std::isfinite(span.dn[k])) return false;
+    if (!std::isfinite(span.n0[k] + static_cast<float>(span.count) * span.dn[k])) return false;
+  }
+  const double n0 = std::hypot(span.n0[0], span.n0[1], span.n0[2]);
+  const double dn = std::hypot(span.dn[0], span.dn[1], span.dn[2]);
+  if (!(n0 > 1e-30 && n0 < 1e30) || !(dn < 1e30)) return false;
+  const double last = std::hypot(span.n0[0] + double(span.count - 1) * span.dn[0],
+                                 span.n0[1] + double(span.count - 1) * span.dn[1],
+                                 span.n0[2] + double(span.count - 1) * span.dn[2]);
+  for (int i = 0; i < span.count; ++i) {
+    const double p = std::hypot(span.n0[0] + double(i) * span.dn[0], span.n0[1] + double(i) * span.dn[1],
+                                span.n0[2] + double(i) * span.dn[2]);
+    if (!(p >= 0.25 * (n0 + double(i) * dn))) return false;
+    // The kernels scale a span by one power of two, so |P|^2 of a pixel 2^-64 below the span's largest
+    // normal underflows in float32 and shades as a zero normal: a dynamic-range limit, not checked here.
+    if (!(p >= 1e-6 * std::fmax(n0, last))) return false;
+  }
+  return true;
+}
+
+void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& shader, const spanshade::Span& span,
+                    const float* intensity) {
+  const bool exact_family = s.method == Method::exact || s.method == Method::exact_ieee || s.method == Method::exact_naive;
+  if (!(exact_family || s.method == Method::adaptive) || s.material.exponent > 64.0f) return;
+  if (!well_conditioned(span)) return;
+  const double bound = 1e-5 + (s.method == Method::adaptive ? s.tolerance_lsb / 255.0 : 0.0);
+  // The kernels are judged with prepare()'s unit vectors: when L is nearly -V the half vector is ill-conditioned
+  // and prepare() (float sum) and the reference (double sum) legitimately pick different ones.
+  spanshade::reference::Lighting lit = spanshade::reference::lighting_from(s);
+  for (int l = 0; l < lit.light_count; ++l) {
+    const spanshade::detail::PreparedLight& pl = shader.prepared.lights[l];
+    lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
+    lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
+  }
+  for (int i = 0; i < span.count; ++i) {
+    const double ref = spanshade::reference::phong_pixel(lit, span, i);
+    if (std::abs(intensity[i] - ref) > bound) {
+      char detail[200];
+      std::snprintf(detail, sizeof detail, "%s pixel %d of %d: %.9g vs float64 %.9g (bound %.3g)",
+                    spanshade::method_name(s.method), i, span.count, intensity[i], ref, bound);
+      fail("accuracy", detail);
+    }
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const std::vector<Isa> isas = supported_isas();
+  FuzzedDataProvider fdp(data, size);
+  const spanshade::ShadingSetup setup = fuzz_setup(fdp, isas);
+  g_setup = &setup;
+  g_span = nullptr;
+  spanshade::Shader shader;
+  const spanshade::Status status = spanshade::prepare(setup, &shader);
+  if (spanshade::status_message(status) == nullptr) fail("status_message", "null");
+  if (status != spanshade::Status::ok) {
+    float out = 0.0f;
+    if (spanshade::shade_span(shader, spanshade::Span{}, &out, nullptr) != spanshade::Status::bad_shader) {
+      fail("refused shader", "a shader prepare() refused still shades");
+    }
+    return 0;
+  }
+  check_accepted(setup);
+
+  const int span_count = fdp.ConsumeIntegralInRange<int>(1, kMaxFuzzSpans);
+  std::vector<spanshade::Span> spans(static_cast<std::size_t>(span_count));
+  std::vector<Buffers> outs;
+  std::vector<spanshade::SpanJob> jobs;
+  for (spanshade::Span& span : spans) {
+    // Mostly valid counts; sometimes negative or beyond kMaxSpanPixels (nothing may be written then).
+    const int pick = fdp.ConsumeIntegralInRange<int>(0, 15);
+    span.count = pick == 0   ? -fdp.ConsumeIntegralInRange<int>(1, 3)
+                 : pick == 1 ? spanshade::kMaxSpanPixels + 1
+                 : pick < 8  ? fdp.ConsumeIntegralInRange<int>(0, 40)
+                             : fdp.ConsumeIntegralInRange<int>(0, kMaxFuzzPixels);
+    fuzz_vec(fdp, span.n0);
+    if (fdp.ConsumeBool()) {
+      fuzz_vec(fdp, span.dn);
+    } else {  // small steps, as a rasterizer makes them
+      for (float& d : span.dn) d = fdp.ConsumeFloatingPointInRange<float>(-0.05f, 0.05f);
+    }
+    g_span = &span;
+    const bool valid = span.count >= 0 && span.count <= spanshade::kMaxSpanPixels;
+    const int n = valid ? span.count : 0;
+    outs.emplace_back(n);
+    Buffers& b = outs.back();
+    const bool want_i = fdp.ConsumeIntegralInRange<int>(0, 7) != 0, want_rgba = fdp.ConsumeIntegralInRange<int>(0, 7) != 0;
+    const spanshade::Status s = spanshade::shade_span(shader, span, want_i ? b.i_out() : nullptr,
+                                                      want_rgba ? b.rgba_out() : nullptr);
+    if (s != (valid ? spanshade::Status::ok : spanshade::Status::bad_count)) fail("shade_span status", spanshade::status_message(s));
+    b.check_canaries(want_i ? n : 0, want_rgba ? n : 0);
+    if (!valid || !want_i || !want_rgba) {
+      span.count = n;  // shade again with both outputs for the remaining checks
+      Buffers full(n);
+      if (spanshade::shade_span(shader, span, full.i_out(), full.rgba_out()) != spanshade::Status::ok) fail("shade_span", "retry");
+      b = full;
+    }
+    check_pixels(setup, b.i_out(), b.rgba_out(), n);
+    check_accuracy(setup, shader, span, b.i_out());
+    jobs.push_back(spanshade::SpanJob{span, nullptr, nullptr});
+  }
+
+  g_span = nullptr;
+  // shade_spans(): the same bits as the single calls.
+  std::vector<Buffers> batch;
+  for (const spanshade::SpanJob& j : jobs) batch.emplace_back(j.span.count);
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    jobs[k].intensity = batch[k].i_out();
+    jobs[k].rgba = batch[k].rgba_out();
+  }
+  if (spanshade::shade_spans(shader, jobs.data(), static_cast<std::int32_t>(jobs.size())) != spanshade::Status::ok) {
+    fail("shade_spans", "status");
+  }
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    batch[k].check_canaries(jobs[k].span.count, jobs[k].span.count);
+    if (!batch[k].same_bits(outs[k])) fail("shade_spans", "differs from shade_span");
+  }
+
+  // exact-ieee: the same bits on every supported ISA.
+  if (setup.method == Method::exact_ieee) {
+    for (Isa isa : isas) {
+      spanshade::ShadingSetup other = setup;
+      other.isa = isa;
+      spanshade::Shader other_shader;
+      if (spanshade::prepare(other, &other_shader) != spanshade::Status::ok) fail("exact-ieee", "prepare on another ISA");
+      for (std::size_t k = 0; k < spans.size(); ++k) {
+        Buffers b(spans[k].count);
+        spanshade::shade_span(other_shader, spans[k], b.i_out(), b.rgba_out());
+        if (!b.same_bits(outs[k])) {
+          char detail[120];
+          std::snprintf(detail, sizeof detail, "%s differs from %s", spanshade::isa_name(isa),
+                        spanshade::isa_name(shader.prepared.isa));
+          fail("exact-ieee bit-identical across ISAs", detail);
+        }
+      }
+    }
+  }
+  return 0;
+}

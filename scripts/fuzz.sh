@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses (fuzz/) with clang-14 + ASan + UBSan into build-fuzz/ and runs each one
+# for a bounded time, starting from its seed corpus fuzz/corpus/<name>/ (never modified: new inputs go to
+# build-fuzz/corpus/<name>/, crashes to build-fuzz/crashes/<name>/).
+#   scripts/fuzz.sh [seconds-per-fuzzer (default 45)] [fuzzer names... (default: all built)]
+# Exit status is non-zero if any fuzzer found a failing input; replay one with
+#   build-fuzz/bin/<name> build-fuzz/crashes/<name>/crash-...
+# and turn it into a regression test in tests/ (see tests/test_fuzz_regressions.cpp).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+seconds=${1:-45}
+shift || true
+build=build-fuzz
+
+CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPANSHADE_FUZZ=ON \
+  -DSPANSHADE_BUILD_TESTS=OFF -DSPANSHADE_BUILD_BENCH=OFF -DSPANSHADE_INSTALL=OFF >/dev/null
+fuzzers=("$@")
+if [ ${#fuzzers[@]} -eq 0 ]; then
+  for f in fuzz/fuzz_*.cpp; do
+    name=$(basename "$f" .cpp)
+    # fuzz_mesh exists only when the rasterizer library is in the build.
+    if ninja -C "$build" -t targets all | grep -q "^$name: phony"; then fuzzers+=("$name"); fi
+  done
+fi
+cmake --build "$build" -j2 --target "${fuzzers[@]}"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+status=0
+for name in "${fuzzers[@]}"; do
+  corpus=$build/corpus/$name crashes=$build/crashes/$name
+  mkdir -p "$corpus" "$crashes"
+  echo "== $name: ${seconds}s =="
+  start=$SECONDS
+  if ! "$build/bin/$name" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
+      -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" "fuzz/corpus/$name" \
+      >"$build/$name.log" 2>&1; then
+    status=1
+    echo "$name: FAILED, see $build/$name.log and $crashes/" >&2
+    grep -E "check failed|ERROR: |SUMMARY|runtime error" "$build/$name.log" | head -n 5 >&2 || true
+  fi
+  grep -E "^stat::(number_of_executed_units|peak_rss_mb)|cov: .*ft:" "$build/$name.log" | tail -n 3 || true
+  echo "$name: $((SECONDS - start)) s, corpus $(ls "$corpus" | wc -l) inputs"
+done
+exit $status
