@@ -5,3 +5,11 @@ add_executable(spanshade_cli ${SPANSHADE_CLI_SOURCES})
 set_target_properties(spanshade_cli PROPERTIES OUTPUT_NAME spanshade)
 target_include_directories(spanshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(spanshade_cli PRIVATE spanshade spanshade_reference spanshade_warnings)
+
+# `spanshade bench` (cli/cmd_bench.cpp) runs on tools/bench/: timing, error statistics, JSON records.
+file(GLOB SPANSHADE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+target_sources(spanshade_cli PRIVATE ${SPANSHADE_BENCH_SOURCES})
+target_include_directories(spanshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+target_link_libraries(spanshade_cli PRIVATE $<TARGET_NAME_IF_EXISTS:spanshade_raster>)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench/build_info.cmake)
+spanshade_bench_build_info(spanshade_cli)

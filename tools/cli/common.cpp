@@ -42,6 +42,14 @@ std::optional<std::string> Options::value(const std::string& flag) const {
   return std::nullopt;
 }
 
+std::vector<std::string> Options::values(const std::string& flag) const {
+  std::vector<std::string> out;
+  for (const auto& f : flags_) {
+    if (f.first == flag && f.second) out.push_back(*f.second);
+  }
+  return out;
+}
+
 std::string Options::unknown(const std::vector<std::string>& known) const {
   for (const auto& f : flags_) {
     bool ok = false;

@@ -1,0 +1,54 @@
+#include "bench_configs.hpp"
+
+#include <cstdio>
+
+namespace spanshade::bench {
+
+bool make_configs(const ShadingSetup& material, const std::vector<Isa>& isas, const std::vector<float>& tolerances,
+                  std::vector<Config>* out, std::string* error) {
+  out->clear();
+  for (Isa isa : isas) {
+    for (int mi = 0; mi < kMethodCount; ++mi) {
+      const auto method = static_cast<Method>(mi);
+      std::vector<float> tols = method_uses_tolerance(method) ? tolerances : std::vector<float>{NAN};
+      for (float tol : tols) {
+        ShadingSetup s = material;
+        s.method = method;
+        s.isa = isa;
+        if (!std::isnan(tol)) s.tolerance_lsb = tol;
+        Config c{method, isa, tol, Shader{}};
+        const Status st = prepare(s, &c.shader);
+        if (st != Status::ok) {
+          *error = "prepare(" + config_label(c) + "): " + status_message(st);
+          return false;
+        }
+        out->push_back(c);
+      }
+    }
+  }
+  return true;
+}
+
+std::string config_label(const Config& c) {
+  std::string s = method_name(c.method);
+  if (!std::isnan(c.tolerance_lsb)) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "@%g", static_cast<double>(c.tolerance_lsb));
+    s += buf;
+  }
+  return s + "/" + isa_name(c.isa);
+}
+
+double contract_lsb(Method m, float tolerance_lsb) {
+  switch (m) {
+    case Method::exact_naive:
+    case Method::exact:
+    case Method::exact_ieee: return 2e-6 * 255.0;  // "<= 2e-6 absolute on the intensity"
+    case Method::adaptive: return tolerance_lsb;   // "<= tolerance_lsb"
+    default: return -1.0;
+  }
+}
+
+bool slerp_based(Method m) { return m == Method::angular || m == Method::bisection || m == Method::adaptive; }
+
+}  // namespace spanshade::bench

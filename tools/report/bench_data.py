@@ -1,0 +1,75 @@
+"""Reading `spanshade bench --json` output, shared by the report scripts.
+
+Every figure the reports print is computed here or in the scripts from the records; nothing is typed in.
+"""
+import json
+import math
+from collections import defaultdict
+
+METHOD_ORDER = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection", "adaptive", "floor"]
+ISA_ORDER = ["scalar", "sse41", "avx2", "avx512"]
+MATERIALS = ["diffuse", "specular"]
+REQUIRED_FIELDS = ["mesh", "triangles", "view", "material", "width", "height", "method", "isa", "tolerance_lsb",
+                   "spans", "pixels", "mean_span_px", "ns_per_pixel_median", "ns_per_pixel_min",
+                   "ns_per_pixel_max", "speedup_vs_exact", "speedup_vs_exact_naive", "max_err_lsb", "p999_err_lsb"]
+
+
+def load(path):
+    with open(path) as f:
+        doc = json.load(f)
+    return doc.get("metadata", {}), doc.get("records", [])
+
+
+def method_label(r):
+    """"adaptive@0.5" for methods that take a tolerance, else the method name."""
+    t = r.get("tolerance_lsb")
+    return r["method"] if t is None else f"{r['method']}@{t:g}"
+
+
+def sort_key_label(label):
+    method, _, tol = label.partition("@")
+    return (METHOD_ORDER.index(method) if method in METHOD_ORDER else 99, float(tol) if tol else -1.0)
+
+
+def geomean(values):
+    vals = [v for v in values if v is not None and v > 0 and math.isfinite(v)]
+    if not vals:
+        return None
+    return math.exp(sum(math.log(v) for v in vals) / len(vals))
+
+
+def median(values):
+    vals = sorted(v for v in values if v is not None)
+    if not vals:
+        return None
+    n = len(vals)
+    return vals[n // 2] if n % 2 else 0.5 * (vals[n // 2 - 1] + vals[n // 2])
+
+
+def shade_records(records):
+    return [r for r in records if r.get("kind", "shade") == "shade"]
+
+
+def frame_records(records):
+    return [r for r in records if r.get("kind") == "frame"]
+
+
+def per_method_summary(records, material):
+    """{(label, isa): dict(ns=total time / total pixels, max_err, p999 (max over cases), n=cases)}."""
+    acc = defaultdict(lambda: {"time_ns": 0.0, "pixels": 0, "max_err": 0.0, "p999": 0.0, "n": 0,
+                               "max_err_slerp": None})
+    for r in shade_records(records):
+        if r["material"] != material:
+            continue
+        a = acc[(method_label(r), r["isa"])]
+        a["time_ns"] += r["ns_per_pixel_median"] * r["pixels"]
+        a["pixels"] += r["pixels"]
+        a["max_err"] = max(a["max_err"], r["max_err_lsb"] if r["max_err_lsb"] is not None else math.inf)
+        a["p999"] = max(a["p999"], r["p999_err_lsb"] if r["p999_err_lsb"] is not None else math.inf)
+        if r.get("max_err_lsb_slerp") is not None:
+            a["max_err_slerp"] = max(a["max_err_slerp"] or 0.0, r["max_err_lsb_slerp"])
+        a["n"] += 1
+    out = {}
+    for k, a in acc.items():
+        out[k] = dict(a, ns=a["time_ns"] / a["pixels"] if a["pixels"] else None)
+    return out

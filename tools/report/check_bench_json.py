@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""Checks that benchmark JSON output is complete (for CI; never looks at a timing's value).
+
+  check_bench_json.py --bench BENCH.json [--micro MICRO.json]
+
+bench: metadata present; records present; every required field in every record; every method of the
+metadata's method list present for every ISA listed, as a "shade" record, and `adaptive` at every
+listed tolerance; "frame" records for exact-naive, exact and adaptive; errors finite for every method
+(a NaN or Inf error is a broken kernel, not noise).
+micro: at least one span benchmark per method, none reported an error, counters present.
+Exits 1 with one line per problem.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bench_data as bd  # noqa: E402
+import micro_table  # noqa: E402
+
+META_FIELDS = ["cpu_model", "compiler", "flags", "commit", "date", "command_line", "isas", "methods", "tolerances_lsb"]
+
+
+def check_bench(path):
+    problems = []
+    with open(path) as f:
+        doc = json.load(f)
+    meta = doc.get("metadata")
+    records = doc.get("records")
+    if not isinstance(meta, dict):
+        return [f"{path}: no metadata object"]
+    if not records:
+        return [f"{path}: no records"]
+    problems += [f"{path}: metadata lacks '{k}'" for k in META_FIELDS if k not in meta]
+    for i, r in enumerate(records):
+        missing = [k for k in bd.REQUIRED_FIELDS if k not in r]
+        if missing:
+            problems.append(f"{path}: record {i} lacks {', '.join(missing)}")
+    if problems:
+        return problems
+    shade = [r for r in records if r.get("kind") == "shade"]
+    for isa in meta["isas"]:
+        for method in meta["methods"]:
+            got = [r for r in shade if r["isa"] == isa and r["method"] == method]
+            if not got:
+                problems.append(f"{path}: no shade record for {method}/{isa}")
+            if method == "adaptive":
+                tols = {r["tolerance_lsb"] for r in got}
+                problems += [f"{path}: no adaptive@{t:g}/{isa} record" for t in meta["tolerances_lsb"] if t not in tols]
+        for method in ("exact-naive", "exact", "adaptive"):
+            if not any(r.get("kind") == "frame" and r["isa"] == isa and r["method"] == method for r in records):
+                problems.append(f"{path}: no frame record for {method}/{isa}")
+    for r in shade:
+        for k in ("max_err_lsb", "p999_err_lsb", "ns_per_pixel_median", "speedup_vs_exact", "speedup_vs_exact_naive"):
+            v = r[k]
+            if v is None or not math.isfinite(v):
+                problems.append(f"{path}: {r['method']}/{r['isa']} on {r['mesh']} view {r['view']}: {k} = {v}")
+    return problems
+
+
+def check_micro(path):
+    problems = []
+    _, results = micro_table.load(path)
+    if not results:
+        return [f"{path}: no span/... benchmarks"]
+    methods = {k[0] for k in results}
+    problems += [f"{path}: no benchmark of method {m}" for m in bd.METHOD_ORDER if m not in methods]
+    for k, r in sorted(results.items()):
+        name = f"span/{k[0]}/{k[1]}/{k[2]}/len:{k[3]}/psi:{k[4]}"
+        if r["error"]:
+            problems.append(f"{path}: {name}: {r['error']}")
+        elif r.get("err") is None or "ns" not in r or "tsc" not in r:
+            problems.append(f"{path}: {name}: counters missing")
+    return problems
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bench")
+    ap.add_argument("--micro")
+    a = ap.parse_args()
+    if not a.bench and not a.micro:
+        ap.error("give --bench and/or --micro")
+    problems = (check_bench(a.bench) if a.bench else []) + (check_micro(a.micro) if a.micro else [])
+    for p in problems:
+        print(p, file=sys.stderr)
+    if problems:
+        sys.exit(1)
+    print("benchmark JSON complete:", ", ".join(p for p in (a.bench, a.micro) if p))
+
+
+if __name__ == "__main__":
+    main()
