@@ -13,3 +13,4 @@ target_include_directories(spanshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ben
 target_link_libraries(spanshade_cli PRIVATE $<TARGET_NAME_IF_EXISTS:spanshade_raster>)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/build_info.cmake)
 spanshade_bench_build_info(spanshade_cli)
+add_subdirectory(example)  # tools/example: the minimal embedding example (spanshade_example)
