@@ -9,8 +9,8 @@
 // Dot values carried per node or pixel: kd_l L_l.N in [0, L), H_l.N in [kMaxLights, kMaxLights + L).
 inline constexpr int kValues = 2 * kMaxLights;
 
-// The unit ends and their dot values. Returns false when the ends are too close to antipodal for an arc
-// to be defined (|Na + Nb| < 1e-3, psi > 179.9 deg): the caller falls back to exact shading.
+// The unit ends and their dot values. Returns false when an end has zero length or the ends are too close to
+// antipodal for an arc to be defined (|Na + Nb| < 1e-3, psi > 179.9 deg): the caller falls back to exact shading.
 struct UnitEnds {
   float na[3], nb[3];
   float va[kValues], vb[kValues];
@@ -21,8 +21,8 @@ inline bool unit_ends(const Prepared& p, const SpanSetup& s, UnitEnds& u) noexce
   float n0[3], nm[3];
   s.first_normal(n0);
   s.last_normal(nm);
-  normalize3(n0, u.na);
-  normalize3(nm, u.nb);
+  // A zero-length end has no direction: no arc (MATH.md 8.2), the caller falls back to exact.
+  const float len_a = normalize3(n0, u.na), len_b = normalize3(nm, u.nb);
   float sum[3], diff[3];
   for (int k = 0; k < 3; ++k) {
     sum[k] = u.na[k] + u.nb[k];
@@ -36,7 +36,7 @@ inline bool unit_ends(const Prepared& p, const SpanSetup& s, UnitEnds& u) noexce
     u.va[kMaxLights + l] = dot3(p.lights[l].h, u.na);
     u.vb[kMaxLights + l] = dot3(p.lights[l].h, u.nb);
   }
-  return u.z1 >= 1e-3f;
+  return len_a > 0.0f && len_b > 0.0f && u.z1 >= 1e-3f;
 }
 
 // Collects per-pixel dot values in order and shades them a chunk at a time with full vectors.
