@@ -1,0 +1,24 @@
+# Reruns the test binary under qemu-user CPU models that lack the host's higher ISAs (STYLE.md pitfall 6):
+#   -cpu Nehalem: SSE4.1, no AVX: dispatch must pick sse41;   -cpu Haswell: AVX2+FMA, no AVX-512: avx2.
+# A higher instruction leaking into a lower path (for example a COMDAT the linker took from the AVX2 or AVX-512
+# object in a Debug build) is SIGILL there. Works in any build type (the binary is whatever was built).
+# SPANSHADE_TEST_QUICK shrinks the random sweeps so each run stays well under 2 minutes of emulation;
+# SPANSHADE_TEST_LAUNCHER lets the dispatch tests run their child processes under the same CPU model.
+find_program(SPANSHADE_QEMU_X86_64 qemu-x86_64)
+if(SPANSHADE_QEMU_X86_64)
+  # Every kernel suite (each runs per ISA; the unsupported ISAs skip) and the dispatch checks.
+  set(_qemu_filter "Dispatch*:AllIsas/*:Names.*")
+  foreach(model_isa IN ITEMS "Nehalem:sse41" "Haswell:avx2")
+    string(REPLACE ":" ";" _pair ${model_isa})
+    list(GET _pair 0 _model)
+    list(GET _pair 1 _isa)
+    add_test(NAME qemu_${_model}
+             COMMAND ${SPANSHADE_QEMU_X86_64} -cpu ${_model} $<TARGET_FILE:spanshade_tests>
+                     --gtest_filter=${_qemu_filter})
+    set_tests_properties(qemu_${_model} PROPERTIES
+      TIMEOUT 300
+      ENVIRONMENT "SPANSHADE_EXPECT_ISA=${_isa};SPANSHADE_TEST_QUICK=1;SPANSHADE_TEST_LAUNCHER=${SPANSHADE_QEMU_X86_64} -cpu ${_model}")
+  endforeach()
+else()
+  message(STATUS "qemu-x86_64 not found: the Nehalem/Haswell CPU-model tests are not registered")
+endif()
