@@ -1,0 +1,125 @@
+// Inputs fuzz/fuzz_span.cpp found, replayed as ordinary tests (values copied exactly, as %a, from the
+// harness's failure report). Each one pins down the behaviour the fuzz oracle relies on.
+#include <gtest/gtest.h>
+#include <reference.hpp>
+#include <spanshade/spanshade.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+using spanshade::Isa;
+using spanshade::Method;
+
+std::vector<Isa> supported() {
+  std::vector<Isa> out;
+  for (int i = 0; i < spanshade::kIsaCount; ++i) {
+    if (spanshade::isa_supported(static_cast<Isa>(i))) out.push_back(static_cast<Isa>(i));
+  }
+  return out;
+}
+
+std::vector<float> shade(spanshade::ShadingSetup setup, Method m, Isa isa, const spanshade::Span& span,
+                         spanshade::Shader* shader) {
+  setup.method = m;
+  setup.isa = isa;
+  EXPECT_EQ(spanshade::prepare(setup, shader), spanshade::Status::ok) << spanshade::method_name(m);
+  std::vector<float> out(static_cast<std::size_t>(span.count), -1.0f);
+  EXPECT_EQ(spanshade::shade_span(*shader, span, out.data(), nullptr), spanshade::Status::ok);
+  return out;
+}
+
+// float64 Phong with prepare()'s own unit vectors: judges the kernels, not the conditioning of L + V.
+spanshade::reference::Lighting lighting_of(const spanshade::ShadingSetup& setup, const spanshade::Shader& shader) {
+  spanshade::reference::Lighting lit = spanshade::reference::lighting_from(setup);
+  for (int l = 0; l < lit.light_count; ++l) {
+    const auto& pl = shader.prepared.lights[l];
+    lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
+    lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
+  }
+  return lit;
+}
+
+// Found as: n0 = (0, 0, 0x1.f3f3f2p-96), dn = -0.05 per component, 474 pixels: pixel 0 has a perfectly good
+// direction (+z) but is 2^-100 below the span's largest normal, and the kernels shaded it as a zero normal
+// (ambient only; MATH.md's rescale is one power of two per span). Pixels 2^-30 below the largest normal must
+// still be shaded exactly; the fuzz oracle checks accuracy only above 1e-6 (about 2^-20) of it.
+TEST(FuzzRegressions, SmallNormalInsideALargeSpanIsLit) {
+  spanshade::ShadingSetup setup;
+  setup.lights[0].direction[0] = setup.lights[0].direction[1] = setup.lights[0].direction[2] = 1.0f;
+  spanshade::Span span;
+  span.count = 474;
+  span.n0[0] = span.n0[1] = 0.0f;
+  span.n0[2] = std::ldexp(1.0f, -26);  // the far end is about 2^4.5 long: a ratio of 2^-30.5
+  span.dn[0] = span.dn[1] = span.dn[2] = -0x1.99999ap-5f;
+  for (Isa isa : supported()) {
+    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
+      spanshade::Shader shader;
+      const std::vector<float> out = shade(setup, m, isa, span, &shader);
+      const double want = spanshade::reference::phong_pixel(lighting_of(setup, shader), span, 0);
+      EXPECT_NEAR(out[0], want, 1e-5) << spanshade::isa_name(isa) << " " << spanshade::method_name(m)
+                                      << ": pixel 0 shaded as " << (out[0] == 0.1f ? "ambient only" : "wrong");
+    }
+  }
+}
+
+// Found as an exact-ieee accuracy failure: light 2 points along +y, the viewer along -y (both given with
+// denormal side components), so L + V is almost zero and the half vector is ill-conditioned. prepare()
+// rounds L + V to float before normalizing, so its H differs from a float64 H (by up to 6e-4 in intensity
+// at exponent 58). The kernels must still be finite, in [0, 1], bit-identical across ISAs for exact-ieee,
+// and exact against float64 with prepare()'s own vectors; every prepared H is unit length or zero.
+TEST(FuzzRegressions, NearlyOppositeLightAndViewer) {
+  spanshade::ShadingSetup setup;
+  setup.material.ambient = 0x1.ef9p-13f;
+  setup.material.diffuse = 0x1.ef9fap-4f;
+  setup.material.specular = 0x1.f3f20ep-1f;
+  setup.material.exponent = 0x1.dp+5f;
+  const float colour[3] = {0x1.f3f24ap-1f, 0x1.f20004p-1f, 0x1.f3f3f4p-1f};
+  for (int k = 0; k < 3; ++k) setup.material.colour[k] = colour[k];
+  const float viewer[3] = {0x1p-149f, -0x1.fffffap+0f, 0x1p-149f};
+  const float dirs[3][3] = {{0x1p-149f, 0x1.e7e7e8p+0f, -0x1.d2675p+0f},
+                            {-0x1.8fe07p-2f, -0x1.e90038p-1f, -0x1.e90558p-1f},
+                            {0x1.92p-142f, 0x1.6fe7e8p+0f, 0x1p-149f}};
+  const float intensities[3] = {0x1.27e442p-2f, 0x1.05a038p-3f, 0x1.f3f3f4p-1f};
+  for (int k = 0; k < 3; ++k) setup.viewer.direction[k] = viewer[k];
+  setup.light_count = 3;
+  for (int l = 0; l < 3; ++l) {
+    for (int k = 0; k < 3; ++k) setup.lights[l].direction[k] = dirs[l][k];
+    setup.lights[l].intensity = intensities[l];
+  }
+  spanshade::Span span;
+  span.count = 474;
+  const float n0[3] = {0x1.9be7e4p+0f, 0x1p-149f, 0.0f}, dn[3] = {0x1.3468p-11f, 0x1.34c8p-11f, 0x1.865322p-5f};
+  for (int k = 0; k < 3; ++k) {
+    span.n0[k] = n0[k];
+    span.dn[k] = dn[k];
+  }
+
+  std::vector<float> first_ieee;
+  for (Isa isa : supported()) {
+    for (int mi = 0; mi < spanshade::kMethodCount; ++mi) {
+      const auto m = static_cast<Method>(mi);
+      const std::string label = std::string(spanshade::isa_name(isa)) + " " + spanshade::method_name(m);
+      spanshade::Shader shader;
+      const std::vector<float> out = shade(setup, m, isa, span, &shader);
+      for (int l = 0; l < setup.light_count; ++l) {
+        const float* h = shader.prepared.lights[l].h;
+        const double len = std::sqrt(double{h[0]} * h[0] + double{h[1]} * h[1] + double{h[2]} * h[2]);
+        EXPECT_TRUE(len == 0.0 || std::fabs(len - 1.0) < 1e-6) << label << ": |H| of light " << l << " is " << len;
+      }
+      for (float v : out) ASSERT_TRUE(v >= 0.0f && v <= 1.0f) << label << ": " << v;
+      if (m != Method::exact_ieee) continue;
+      if (first_ieee.empty()) first_ieee = out;
+      EXPECT_EQ(out, first_ieee) << label << " differs from the first ISA";
+      const spanshade::reference::Lighting lit = lighting_of(setup, shader);
+      for (int i = 0; i < span.count; ++i) {
+        ASSERT_NEAR(out[static_cast<std::size_t>(i)], spanshade::reference::phong_pixel(lit, span, i), 1e-5)
+            << label << " pixel " << i;
+      }
+    }
+  }
+}
+
+}  // namespace
