@@ -21,14 +21,16 @@ class Tally {
  public:
   void add(const std::string& key, double err, double bound) {
     Entry& e = worst_[key];
-    if (bound > 0.0 && err / bound > e.ratio) e.ratio = err / bound;
-    e.err = std::max(e.err, err);
+    if (bound > 0.0 && err / bound > e.ratio) {
+      e.ratio = err / bound;
+      e.err = err;
+    }
     ++e.spans;
   }
   void print(Isa isa) const {
     for (const auto& [key, e] : worst_) {
-      std::printf("[ measured ] %-7s %-34s max |err| %.3g, max err/bound %.3f (%d spans)\n", isa_name(isa),
-                  key.c_str(), e.err, e.ratio, e.spans);
+      std::printf("[ measured ] %-7s %-34s worst err/bound %.3f (|err| %.3g there) (%d spans)\n", isa_name(isa),
+                  key.c_str(), e.ratio, e.err, e.spans);
     }
   }
 
