@@ -1,0 +1,46 @@
+// One rasterized frame: the spans a rasterizer hands to a span shader, before any shading.
+#pragma once
+
+#include <glm/vec3.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace spanshade::raster {
+
+// One horizontal run of pixels of one triangle on row y: pixels x0 .. x0+count-1. n0 is the interpolated,
+// unnormalized view-space normal at the first pixel centre and dn its per-pixel step: the normal is affine
+// in screen x (MATH.md 8.1), exactly the spanshade::Span a kernel takes.
+struct SpanRecord {
+  std::int32_t y = 0;
+  std::int32_t x0 = 0;
+  std::int32_t count = 0;
+  float n0[3] = {0.0f, 0.0f, 0.0f};
+  float dn[3] = {0.0f, 0.0f, 0.0f};
+  std::uint32_t triangle = 0;  // index into Mesh::triangles and Frame::triangle_normals
+};
+
+// The view-space unit vertex normals a triangle's spans interpolate (after the two-sided flip, see
+// rasterizer.hpp), for later per-triangle decisions.
+struct TriangleNormals {
+  glm::vec3 n[3];
+};
+
+struct Frame {
+  std::int32_t width = 0;
+  std::int32_t height = 0;
+  std::uint32_t triangle_count = 0;              // triangles of the mesh drawn
+  std::vector<TriangleNormals> triangle_normals;  // triangle_count entries
+  std::vector<SpanRecord> spans;    // every span, sorted by row, then by triangle order
+  // The depth-visible runs: the maximal pieces of each span whose pixels survived the depth test against
+  // the whole frame. Each covered pixel lies in exactly one run; shading the runs shades each pixel once.
+  // Same order as spans (row, triangle, x).
+  std::vector<SpanRecord> visible;
+
+  double mean_span_length() const;   // pixels per span over `spans` (0 if none)
+  std::uint64_t span_pixels() const;  // sum of span counts
+  std::uint64_t visible_pixels() const;
+};
+
+}  // namespace spanshade::raster

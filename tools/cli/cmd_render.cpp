@@ -1,0 +1,142 @@
+// `spanshade render`: rasterize a mesh, shade it with the kernel, write a PNG, and report the error
+// against float64 Phong. The rasterizer calls the kernel only through its public API.
+#include <spanshade/spanshade.h>
+#include <spanshade_raster/error.hpp>
+#include <spanshade_raster/error_map.hpp>
+#include <spanshade_raster/mesh_set.hpp>
+#include <spanshade_raster/png_io.hpp>
+#include <spanshade_raster/procedural.hpp>
+#include <spanshade_raster/rasterizer.hpp>
+#include <spanshade_raster/shade_frame.hpp>
+#include <spanshade_raster/span_capture.hpp>
+#include <spanshade_raster/staged_output.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "common.hpp"
+
+namespace spanshade::cli {
+namespace {
+
+constexpr const char* kName = "render";
+
+void usage() {
+  std::printf(
+      "usage: spanshade render [MESH] [options]\n\n"
+      "Rasterizes MESH (.obj .ply .off .stl, or procedural:sphere-N|torus-N|icosphere-N; default: the embedded\n"
+      "procedural:%s), shades it with the kernel and reports the error against float64 Phong.\n\n"
+      "  --method M          exact-naive exact exact-ieee gouraud lyon angular bisection adaptive floor (exact)\n"
+      "  --tolerance T       adaptive's error budget in LSB (0.5)\n"
+      "  --size WxH          image size (512x512)\n"
+      "  --isa I             scalar sse41 avx2 avx512 (default: the best this CPU has)\n"
+      "  -o FILE             write the image as PNG\n"
+      "  --error-map FILE    write the per-pixel error against float64 Phong, false colour, legend in LSB\n"
+      "  --threads N         split rows across N threads (1); the image is the same for any N\n"
+      "  --view V            fixed view 0..%d orbiting the mesh (0)\n"
+      "  --material K        diffuse or specular (diffuse)\n"
+      "  --capture FILE      save the frame's spans and visible runs for replay\n",
+      raster::kDefaultProcedural, raster::kViewCount - 1);
+}
+
+bool parse_size(const std::string& text, long long* w, long long* h) {
+  const std::size_t x = text.find('x');
+  return x != std::string::npos && parse_int(text.substr(0, x), 0, 1ll << 40, w) &&
+         parse_int(text.substr(x + 1), 0, 1ll << 40, h);
+}
+
+int run(const Args& args) {
+  const Options opt(args);
+  if (opt.has("--help")) {
+    usage();
+    return 0;
+  }
+  const std::string unknown = opt.unknown({"--method", "--tolerance", "--size", "--isa", "-o", "--error-map",
+                                           "--threads", "--view", "--material", "--capture", "--help"});
+  if (!unknown.empty()) return fail(kName, "unknown option '" + unknown + "' (see spanshade render --help)");
+  for (const char* flag : {"--method", "--tolerance", "--size", "--isa", "-o", "--error-map", "--threads", "--view",
+                           "--material", "--capture"}) {
+    if (opt.has(flag) && !opt.value(flag)) return fail(kName, std::string(flag) + " needs a value");
+  }
+  if (opt.positional().size() > 1) return fail(kName, "more than one mesh given: '" + opt.positional()[1] + "'");
+
+  const std::string material = opt.value("--material").value_or("diffuse");
+  if (material != "diffuse" && material != "specular") {
+    return fail(kName, "--material '" + material + "': expected diffuse or specular");
+  }
+  ShadingSetup setup = material_setup(material == "specular");
+  std::string error;
+  if (!parse_method(opt.value("--method").value_or("exact"), &setup.method, &error)) return fail(kName, error);
+  if (opt.value("--tolerance") && !parse_float(*opt.value("--tolerance"), &setup.tolerance_lsb)) {
+    return fail(kName, "--tolerance '" + *opt.value("--tolerance") + "': not a number");
+  }
+  setup.isa = Isa::best;
+  if (opt.value("--isa") ? !parse_isa(*opt.value("--isa"), &setup.isa, &error) : !check_isa(Isa::best, &error)) {
+    return fail(kName, error);
+  }
+  long long width = 512, height = 512, threads = 1, view = 0;
+  if (opt.value("--size") && !parse_size(*opt.value("--size"), &width, &height)) {
+    return fail(kName, "--size '" + *opt.value("--size") + "': expected WxH, e.g. 512x512");
+  }
+  if (opt.value("--threads") && !parse_int(*opt.value("--threads"), 1, 64, &threads)) {
+    return fail(kName, "--threads '" + *opt.value("--threads") + "': expected 1..64");
+  }
+  if (opt.value("--view") && !parse_int(*opt.value("--view"), 0, raster::kViewCount - 1, &view)) {
+    return fail(kName, "--view '" + *opt.value("--view") + "': expected 0.." + std::to_string(raster::kViewCount - 1));
+  }
+
+  Shader shader;
+  const Status prepared = prepare(setup, &shader);
+  if (prepared != Status::ok) return fail(kName, std::string("cannot prepare the shader: ") + status_message(prepared));
+
+  try {
+    raster::check_image_size(width, height);
+    const raster::MeshSource source = opt.positional().empty()
+                                          ? raster::mesh_source_from_arg(std::string(raster::kProceduralPrefix) +
+                                                                         raster::kDefaultProcedural)
+                                          : raster::mesh_source_from_arg(opt.positional()[0]);
+    const raster::Mesh mesh = raster::load_mesh_source(source);
+    const int w = static_cast<int>(width), h = static_cast<int>(height), n = static_cast<int>(threads);
+    const raster::Frame frame = raster::capture_frame(mesh, raster::View{static_cast<int>(view)}, w, h, n);
+    const raster::ShadedFrame shaded = raster::shade_frame(frame, shader, n);
+    const std::vector<float> err = raster::error_lsb(frame, shaded, setup);
+    const raster::ErrorStats stats = raster::error_stats(err);
+    const double scale = raster::error_scale(stats.max_lsb);
+
+    // Every output is staged and renamed only once all are written: an error leaves none behind.
+    raster::StagedOutputs outputs;
+    if (opt.value("-o")) raster::write_png(outputs.stage(*opt.value("-o")), shaded.image);
+    if (opt.value("--error-map")) {
+      raster::write_png(outputs.stage(*opt.value("--error-map")), raster::error_map_image(err, w, h, scale));
+    }
+    if (opt.value("--capture")) raster::write_capture(outputs.stage(*opt.value("--capture")), {frame});
+    outputs.commit();
+
+    std::printf("mesh: %s (%zu vertices, %zu degenerate triangles dropped)\n", mesh.name.c_str(),
+                mesh.positions.size(), mesh.dropped_degenerate);
+    std::printf("setup: method %s, isa %s, material %s, view %lld, %lldx%lld, %lld thread%s\n",
+                method_name(setup.method), isa_name(shader.prepared.isa), material.c_str(), view, width, height,
+                threads, threads == 1 ? "" : "s");
+    if (method_uses_tolerance(setup.method)) std::printf("tolerance: %g LSB\n", double(setup.tolerance_lsb));
+    std::printf("triangles: %u\n", frame.triangle_count);
+    std::printf("spans: %zu\n", frame.spans.size());
+    std::printf("mean span length: %.2f px\n", frame.mean_span_length());
+    std::printf("visible runs: %zu (%llu pixels shaded)\n", frame.visible.size(),
+                static_cast<unsigned long long>(stats.pixels));
+    std::printf("error vs float64 Phong: max %.4g LSB, mean %.4g LSB, p99.9 %.4g LSB\n", stats.max_lsb,
+                stats.mean_lsb, stats.p999_lsb);
+    if (opt.value("-o")) std::printf("image: %s\n", opt.value("-o")->c_str());
+    if (opt.value("--error-map")) std::printf("error map: %s (colour scale 0 .. %g LSB)\n", opt.value("--error-map")->c_str(), scale);
+    if (opt.value("--capture")) std::printf("capture: %s\n", opt.value("--capture")->c_str());
+    return 0;
+  } catch (const raster::Error& e) {
+    return fail(kName, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(kName, "out of memory");
+  }
+}
+
+const Register reg{{kName, "rasterize a mesh, shade it, write a PNG and the error against float64 Phong", &run}};
+
+}  // namespace
+}  // namespace spanshade::cli
