@@ -75,6 +75,7 @@ def load(path):
                 continue
             r["err"] = src.get("max_err_lsb")
             r["err_slerp"] = src.get("max_err_lsb_slerp")
+            r["within_contract"] = src.get("within_contract", 1.0) >= 0.5
         results[key] = r
     return doc.get("context", {}), results
 
@@ -126,6 +127,12 @@ def speed_tables(results, materials=None, psis=None):
                     cells.append(f"{fmt_ns(r['ns'])}{rng}{speed}")
                 out.append(f"| {me} | {isa} | " + " | ".join(cells) + " |")
             out.append("")
+    outside = sorted(f"span/{k[0]}/{k[1]}/{k[2]}/len:{k[3]}/psi:{k[4]} ({r['err']:.3g} LSB)"
+                     for k, r in results.items() if not r["error"] and not r.get("within_contract", True)
+                     and (not materials or k[2] in materials) and (not psis or k[4] in psis))
+    if outside:
+        out.append("Timed, but outside the header's stated bound (2e-6 = 5.1e-4 LSB for the exact family): "
+                   + ", ".join(outside) + ".\n")
     if errors:
         out.append("Benchmarks that reported an error (not timed):\n")
         out.extend(f"- {e}" for e in sorted(set(errors)))
