@@ -1,7 +1,68 @@
 #!/usr/bin/env bash
-# The main job: build spanshade, then produce the accuracy summary of every method.
-# (Replaced by the full benchmark report once `spanshade bench` lands.)
+# Builds spanshade, runs `spanshade bench` on the default mesh set and the micro-benchmarks, and writes
+# BENCHMARKS.md with its plots in docs/images/. Takes about 15-20 minutes; run it on an otherwise idle
+# machine (timings are recorded, never judged, but noise shows in every number).
+#
+#   ./scripts/report.sh           the full report: BENCHMARKS.md, docs/images/*.png
+#   ./scripts/report.sh --quick   the same pipeline in about a minute, written to build/report/quick/
+#                                 (never overwrites BENCHMARKS.md)
+#   --bin DIR                     use the executables in DIR (e.g. build-foo/bin) instead of building
+#                                 build/; output then goes to DIR/../report/
+# Raw JSON goes to build/report/ (bench.json, micro.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/build.sh
-build/bin/spanshade accuracy
+
+quick=0
+bin=
+args=("$@")
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) quick=1 ;;
+    --bin) bin=${2:?--bin needs a directory}; shift ;;
+    *) echo "usage: $0 [--quick] [--bin DIR]" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+if [ -z "$bin" ]; then
+  scripts/build.sh
+  bin=build/bin
+fi
+py=/usr/bin/python3
+report_dir=$(dirname "$bin")/report
+
+if [ "$quick" -eq 1 ]; then
+  out=$report_dir/quick
+  md=$out/BENCHMARKS.md
+  images=$out/images
+  bench_args=(--quick)
+  micro_args=(--quick --benchmark_repetitions=2)
+else
+  out=$report_dir
+  md=BENCHMARKS.md
+  images=docs/images
+  bench_args=()
+  # A moderate subset: every method, ISA, material and length at psi 10 and 30 deg, 5 interleaved repetitions.
+  micro_args=("--benchmark_filter=^span/.*/psi:(10|30)$" --benchmark_min_time=0.03 --benchmark_repetitions=5)
+fi
+micro_args+=(--benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+             --benchmark_format=json)
+mkdir -p "$out" "$images"
+
+echo "report: spanshade bench ${bench_args[*]} (progress on stderr)" >&2
+"$bin/spanshade" bench "${bench_args[@]}" --json "$out/bench.json" > "$out/bench_summary.txt"
+
+echo "report: spanshade_bench_micro ${micro_args[*]}" >&2
+"$bin/spanshade_bench_micro" "${micro_args[@]}" > "$out/micro.json"
+
+# Incomplete output (a missing method, a benchmark that failed its accuracy check) is reported, and the
+# report is still written: it shows the failures too.
+"$py" tools/report/check_bench_json.py --bench "$out/bench.json" --micro "$out/micro.json" ||
+  echo "report: the JSON check found problems (listed above)" >&2
+"$py" tools/report/plot_error_vs_time.py "$out/bench.json" --outdir "$images"
+"$py" tools/report/make_benchmarks_md.py --bench "$out/bench.json" --micro "$out/micro.json" --images "$images" \
+  --command "./scripts/report.sh ${args[*]}" \
+  --command "$bin/spanshade bench ${bench_args[*]} --json $out/bench.json" \
+  --command "$bin/spanshade_bench_micro ${micro_args[*]}" \
+  -o "$md"
+echo "report: wrote $md" >&2

@@ -1,0 +1,178 @@
+#include "frame_bench.hpp"
+
+#include <spanshade_raster/camera.hpp>
+#include <spanshade_raster/rasterizer.hpp>
+#include <spanshade_raster/shade_frame.hpp>
+
+#include <stdexcept>
+
+#include "bench_support.hpp"
+#include "interleaved.hpp"
+#include "reference.hpp"
+
+namespace spanshade::bench {
+namespace {
+
+Span to_span(const raster::SpanRecord& r) {
+  Span s;
+  s.count = r.count;
+  for (int k = 0; k < 3; ++k) {
+    s.n0[k] = r.n0[k];
+    s.dn[k] = r.dn[k];
+  }
+  return s;
+}
+
+// The visible runs as shade_spans() jobs, grouped into one batch per row.
+struct Batches {
+  std::vector<SpanJob> jobs;
+  std::vector<std::size_t> row_begin;  // batch b is jobs[row_begin[b], row_begin[b+1])
+  std::vector<std::size_t> pixel_offset;  // first pixel of run k in run-pixel order
+  std::size_t pixels = 0;
+};
+
+Batches make_batches(const raster::Frame& frame, std::uint32_t* rgba) {
+  Batches b;
+  b.jobs.reserve(frame.visible.size());
+  for (std::size_t k = 0; k < frame.visible.size(); ++k) {
+    const raster::SpanRecord& r = frame.visible[k];
+    if (k == 0 || r.y != frame.visible[k - 1].y) b.row_begin.push_back(k);
+    SpanJob j;
+    j.span = to_span(r);
+    j.rgba = rgba + static_cast<std::size_t>(r.y) * static_cast<std::size_t>(frame.width) + static_cast<std::size_t>(r.x0);
+    b.jobs.push_back(j);
+    b.pixel_offset.push_back(b.pixels);
+    b.pixels += static_cast<std::size_t>(r.count);
+  }
+  b.row_begin.push_back(b.jobs.size());
+  return b;
+}
+
+void shade_batches(const Shader& shader, const Batches& b) {
+  for (std::size_t i = 0; i + 1 < b.row_begin.size(); ++i) {
+    const std::size_t first = b.row_begin[i];
+    const Status st =
+        shade_spans(shader, b.jobs.data() + first, static_cast<std::int32_t>(b.row_begin[i + 1] - first));
+    if (st != Status::ok) throw std::runtime_error(std::string("shade_spans: ") + status_message(st));
+  }
+}
+
+Record base_record(const CaseInfo& info, const raster::Frame& frame, const Config& c, const char* kind) {
+  Record r;
+  r.kind = kind;
+  r.mesh = info.mesh;
+  r.triangles = info.triangles;
+  r.view = info.view;
+  r.material = info.material;
+  r.width = info.width;
+  r.height = info.height;
+  r.method = method_name(c.method);
+  r.isa = isa_name(c.isa);
+  r.tolerance_lsb = c.tolerance_lsb;
+  r.spans = static_cast<long long>(frame.visible.size());
+  r.pixels = static_cast<long long>(frame.visible_pixels());
+  r.mean_span_px = r.spans > 0 ? double(r.pixels) / double(r.spans) : 0.0;
+  r.captured_spans = static_cast<long long>(frame.spans.size());
+  r.mean_captured_span_px = frame.mean_span_length();
+  return r;
+}
+
+void set_times(Record& r, const std::vector<double>& seconds) {
+  std::vector<double> ns;
+  ns.reserve(seconds.size());
+  for (double s : seconds) ns.push_back(1e9 * s / double(r.pixels > 0 ? r.pixels : 1));
+  const Summary sum = summarize(ns);
+  r.rounds = static_cast<int>(seconds.size());
+  r.ns_per_pixel_median = sum.median;
+  r.ns_per_pixel_min = sum.min;
+  r.ns_per_pixel_max = sum.max;
+  r.ms_per_frame_median = summarize(seconds).median * 1e3;
+}
+
+}  // namespace
+
+std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& frame, const std::vector<Config>& configs,
+                                  const ShadingSetup& material, const CaseOptions& options) {
+  std::vector<std::uint32_t> framebuffer(static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height));
+  Batches batches = make_batches(frame, framebuffer.data());
+
+  // float64 references per visible pixel, in run order.
+  const reference::Lighting lit = reference::lighting_from(material);
+  std::vector<double> phong(batches.pixels), slerp(batches.pixels);
+  for (std::size_t k = 0; k < batches.jobs.size(); ++k) {
+    reference::phong_span(lit, batches.jobs[k].span, phong.data() + batches.pixel_offset[k]);
+    reference::slerp_span(lit, batches.jobs[k].span, slerp.data() + batches.pixel_offset[k]);
+  }
+
+  // Check before timing: each configuration's float intensity against the references.
+  std::vector<Record> records;
+  std::vector<float> intensity(batches.pixels);
+  Batches checked = batches;
+  for (std::size_t k = 0; k < checked.jobs.size(); ++k) checked.jobs[k].intensity = intensity.data() + checked.pixel_offset[k];
+  for (const Config& c : configs) {
+    shade_batches(c.shader, checked);
+    ErrorStats vs_phong, vs_slerp;
+    vs_phong.reserve(batches.pixels);
+    if (slerp_based(c.method)) vs_slerp.reserve(batches.pixels);
+    for (std::size_t i = 0; i < batches.pixels; ++i) {
+      vs_phong.add(error_lsb(intensity[i], phong[i]));
+      if (slerp_based(c.method)) vs_slerp.add(error_lsb(intensity[i], slerp[i]));
+    }
+    Record r = base_record(info, frame, c, "shade");
+    r.max_err_lsb = vs_phong.max();
+    r.p999_err_lsb = vs_phong.quantile(0.999);
+    if (slerp_based(c.method)) {
+      r.max_err_lsb_slerp = vs_slerp.max();
+      r.p999_err_lsb_slerp = vs_slerp.quantile(0.999);
+    }
+    const double bound = contract_lsb(c.method, c.tolerance_lsb);
+    r.within_contract = bound < 0.0 || r.max_err_lsb <= bound;
+    records.push_back(r);
+  }
+
+  const int n = static_cast<int>(configs.size());
+  const auto seconds = time_interleaved(
+      n, options.rounds, [&](int c) { shade_batches(configs[static_cast<std::size_t>(c)].shader, batches); },
+      options.seed, [&](int round) {
+        if (options.progress && (round + 1) % 5 == 0) {
+          options.progress("shading round " + std::to_string(round + 1) + "/" + std::to_string(options.rounds));
+        }
+      });
+  for (int c = 0; c < n; ++c) set_times(records[static_cast<std::size_t>(c)], seconds[static_cast<std::size_t>(c)]);
+  fill_speedups(records);
+  return records;
+}
+
+std::vector<Record> bench_whole_frame(const CaseInfo& info, const raster::Mesh& mesh, const raster::Frame& frame,
+                                      const std::vector<const Config*>& configs,
+                                      const std::vector<Record>& shade_records, const CaseOptions& options) {
+  const raster::View view{info.view};
+  const auto seconds = time_interleaved(
+      static_cast<int>(configs.size()), options.frame_rounds,
+      [&](int c) {
+        const raster::Frame f = raster::capture_frame(mesh, view, info.width, info.height);
+        const raster::ShadedFrame shaded = raster::shade_frame(f, configs[static_cast<std::size_t>(c)]->shader);
+        if (shaded.image.rgba.empty()) throw std::runtime_error("shade_frame returned no image");
+      },
+      options.seed + 1);
+  std::vector<Record> records;
+  for (std::size_t c = 0; c < configs.size(); ++c) {
+    Record r = base_record(info, frame, *configs[c], "frame");
+    set_times(r, seconds[c]);
+    for (const Record& s : shade_records) {
+      if (s.method == r.method && s.isa == r.isa &&
+          (s.tolerance_lsb == r.tolerance_lsb || (std::isnan(s.tolerance_lsb) && std::isnan(r.tolerance_lsb)))) {
+        r.max_err_lsb = s.max_err_lsb;
+        r.p999_err_lsb = s.p999_err_lsb;
+        r.max_err_lsb_slerp = s.max_err_lsb_slerp;
+        r.p999_err_lsb_slerp = s.p999_err_lsb_slerp;
+        r.within_contract = s.within_contract;
+      }
+    }
+    records.push_back(r);
+  }
+  fill_speedups(records);
+  return records;
+}
+
+}  // namespace spanshade::bench

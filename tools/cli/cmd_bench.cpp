@@ -1,0 +1,285 @@
+// `spanshade bench`: every method x ISA x tolerance on captured frames of real meshes.
+//
+// For each mesh, view, size and material the frame is rasterized once (capture_frame); its depth-visible
+// runs are then shaded with every configuration through shade_spans() (one batch per row), first
+// untimed to measure the error per pixel against float64 Phong (and slerp), then timed in interleaved,
+// shuffled rounds. The whole frame (raster + shade) is timed too for exact-naive, exact and adaptive.
+// Speedups are ratios of medians measured in the same rounds, against exact and exact-naive at the same
+// ISA. The process is pinned to one CPU. Timings are recorded, never judged.
+#include <spanshade_raster/camera.hpp>
+#include <spanshade_raster/error.hpp>
+#include <spanshade_raster/mesh_set.hpp>
+#include <spanshade_raster/rasterizer.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench_configs.hpp"
+#include "bench_record.hpp"
+#include "bench_support.hpp"
+#include "common.hpp"
+#include "frame_bench.hpp"
+#include "interleaved.hpp"
+
+namespace spanshade::cli {
+namespace {
+
+constexpr const char* kName = "bench";
+
+void usage() {
+  std::printf(
+      "usage: spanshade bench [--mesh FILE|procedural:NAME]... [--json FILE] [--quick] [--isa ISA]\n"
+      "                       [--rounds N] [--frame-rounds N] [--cpu N]\n\n"
+      "Times every shading method x ISA x tolerance on captured frames of each mesh (default: the default\n"
+      "mesh set), views 0-2, sizes 1024x1024 and 512x512, materials diffuse and specular (n = 32), and the\n"
+      "whole frame (raster + shade) for exact-naive, exact and adaptive. Prints a summary; --json FILE\n"
+      "writes every record with the run's metadata.\n\n"
+      "  --quick          CI mode: view 0, 512x512 only, 3 rounds (same code path; under a minute)\n"
+      "  --isa ISA        only this ISA (scalar, sse41, avx2, avx512; one the CPU lacks is an error)\n"
+      "  --rounds N       interleaved shading rounds per frame (default 15, quick 3)\n"
+      "  --frame-rounds N interleaved raster+shade rounds per frame (default 5, quick 2)\n"
+      "  --cpu N          pin to CPU N (default: the CPU the command starts on)\n");
+}
+
+const std::vector<float> kTolerances = {0.25f, 0.5f, 1.0f, 2.0f};
+constexpr int kBatchIsRow = 0;  // recorded as batch_spans = 0: one shade_spans() batch per row
+
+struct Plan {
+  std::vector<raster::MeshSource> meshes;
+  std::vector<Isa> isas;
+  std::vector<int> views;
+  std::vector<int> sizes;
+  bench::CaseOptions options;
+  bool quick = false;
+  int cpu = -1;
+  std::string json_path;
+};
+
+bool parse_count(const Options& opt, const char* flag, int* out, std::string* error) {
+  const auto v = opt.value(flag);
+  if (!v) return true;
+  long long n = 0;
+  if (!parse_int(*v, 1, 100000, &n)) {
+    *error = std::string(flag) + " expects an integer in [1, 100000], got '" + *v + "'";
+    return false;
+  }
+  *out = static_cast<int>(n);
+  return true;
+}
+
+bool make_plan(const Args& args, Plan* plan, std::string* error) {
+  const Options opt(args);
+  const std::string bad =
+      opt.unknown({"--mesh", "--json", "--quick", "--isa", "--rounds", "--frame-rounds", "--cpu", "--help"});
+  if (!bad.empty()) {
+    *error = "unknown option '" + bad + "' (see spanshade bench --help)";
+    return false;
+  }
+  if (!opt.positional().empty()) {
+    *error = "unexpected argument '" + opt.positional().front() + "'";
+    return false;
+  }
+  plan->quick = opt.has("--quick");
+  plan->views = plan->quick ? std::vector<int>{0} : std::vector<int>{0, 1, 2};
+  plan->sizes = plan->quick ? std::vector<int>{512} : std::vector<int>{1024, 512};
+  plan->options.rounds = plan->quick ? 3 : 15;
+  plan->options.frame_rounds = plan->quick ? 2 : 5;
+  if (!parse_count(opt, "--rounds", &plan->options.rounds, error)) return false;
+  if (!parse_count(opt, "--frame-rounds", &plan->options.frame_rounds, error)) return false;
+  if (const auto cpu = opt.value("--cpu")) {
+    long long n = 0;
+    if (!parse_int(*cpu, 0, 4095, &n)) {
+      *error = "--cpu expects a CPU number, got '" + *cpu + "'";
+      return false;
+    }
+    plan->cpu = static_cast<int>(n);
+  }
+  if (opt.has("--json")) {
+    const auto path = opt.value("--json");
+    if (!path || path->empty()) {
+      *error = "--json expects a file name";
+      return false;
+    }
+    plan->json_path = *path;
+  }
+  if (opt.has("--isa")) {
+    const auto text = opt.value("--isa");
+    Isa isa{};
+    if (!text || !parse_isa(*text, &isa, error)) {
+      if (!text) *error = "--isa expects an ISA name";
+      return false;
+    }
+    if (isa == Isa::best) isa = default_isa();
+    plan->isas = {isa};
+  } else {
+    for (int i = 0; i < kIsaCount; ++i) {
+      if (isa_supported(static_cast<Isa>(i))) plan->isas.push_back(static_cast<Isa>(i));
+    }
+  }
+  const auto mesh_args = opt.values("--mesh");
+  if (opt.has("--mesh") && mesh_args.empty()) {
+    *error = "--mesh expects a file name or procedural:NAME";
+    return false;
+  }
+  try {
+    if (mesh_args.empty()) {
+      plan->meshes = raster::default_mesh_set(SPANSHADE_SOURCE_DIR);
+    } else {
+      for (const auto& m : mesh_args) plan->meshes.push_back(raster::mesh_source_from_arg(m));
+    }
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+std::string joined_command(const Args& args) {
+  std::string s = "spanshade bench";
+  for (const auto& a : args) s += " " + a;
+  return s;
+}
+
+// One line per method x ISA over all cases of a material: pixel-weighted ns/pixel, geometric-mean speedup
+// against exact at the same ISA, and the largest error.
+void print_summary(const std::vector<bench::Record>& records) {
+  struct Acc {
+    double time_ns = 0.0, pixels = 0.0, log_speedup = 0.0, max_err = 0.0;
+    int n = 0;
+  };
+  std::map<std::string, Acc> acc;
+  std::vector<std::string> order;
+  for (const auto& r : records) {
+    if (r.kind != "shade") continue;
+    std::string label = r.method;
+    if (!std::isnan(r.tolerance_lsb)) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "@%g", r.tolerance_lsb);
+      label += buf;
+    }
+    const std::string key = r.material + " " + r.isa + " " + label;
+    if (acc.find(key) == acc.end()) order.push_back(key);
+    Acc& a = acc[key];
+    a.time_ns += r.ns_per_pixel_median * double(r.pixels);
+    a.pixels += double(r.pixels);
+    a.log_speedup += std::log(r.speedup_vs_exact);
+    a.max_err = std::max(a.max_err, r.max_err_lsb);
+    ++a.n;
+  }
+  std::printf("%-9s %-7s %-16s %10s %12s %12s\n", "material", "isa", "method", "ns/pixel", "vs exact", "max err LSB");
+  for (const auto& key : order) {
+    const Acc& a = acc[key];
+    char material[16], isa[16], label[32];
+    std::sscanf(key.c_str(), "%15s %15s %31s", material, isa, label);
+    std::printf("%-9s %-7s %-16s %10.3f %11.2fx %12.4g\n", material, isa, label, a.time_ns / a.pixels,
+                std::exp(a.log_speedup / a.n), a.max_err);
+  }
+}
+
+int run(const Args& args) {
+  for (const auto& a : args) {
+    if (a == "--help" || a == "-h") {
+      usage();
+      return 0;
+    }
+  }
+  Plan plan;
+  std::string error;
+  if (!make_plan(args, &plan, &error)) return fail(kName, error);
+
+  bench::RunInfo info;
+  info.pinned_cpu = bench::pin_to_cpu(plan.cpu, &error);
+  if (info.pinned_cpu < 0) return fail(kName, error);
+  info.cpu_model = bench::cpu_model();
+  info.cpu_mhz_cpuinfo = bench::cpuinfo_mhz_hz() * 1e-6;
+  info.tsc_mhz_calibrated = bench::calibrate_tsc_hz(0.1) * 1e-6;
+  info.compiler = bench::compiler_id();
+  info.flags = bench::build_flags();
+  info.commit = bench::source_commit();
+  info.date = bench::utc_now_iso8601();
+  info.command_line = joined_command(args);
+  info.default_isa = isa_name(default_isa());
+  info.quick = plan.quick;
+  info.rounds = plan.options.rounds;
+  info.frame_rounds = plan.options.frame_rounds;
+  info.batch_spans = kBatchIsRow;
+  for (Isa i : plan.isas) info.isas.push_back(isa_name(i));
+  for (int m = 0; m < kMethodCount; ++m) info.methods.push_back(method_name(static_cast<Method>(m)));
+  for (float t : kTolerances) info.tolerances.push_back(t);
+  info.views = plan.views;
+  for (int s : plan.sizes) info.sizes.push_back(std::to_string(s) + "x" + std::to_string(s));
+
+  const double t_start = bench::now_seconds();
+  std::vector<bench::Record> records;
+  const std::size_t total_cases = plan.meshes.size() * plan.views.size() * plan.sizes.size() * 2;
+  std::size_t case_no = 0;
+  try {
+    for (const auto& source : plan.meshes) {
+      const raster::Mesh mesh = raster::load_mesh_source(source);
+      info.meshes.push_back(source.name);
+      for (int view : plan.views) {
+        for (int size : plan.sizes) {
+          const raster::Frame frame = raster::capture_frame(mesh, raster::View{view}, size, size);
+          for (bool specular : {false, true}) {
+            ++case_no;
+            bench::CaseInfo ci{source.name, static_cast<long long>(mesh.triangles.size()), view,
+                               specular ? "specular" : "diffuse", size, size};
+            char head[192];
+            std::snprintf(head, sizeof head, "bench [%zu/%zu] %s (%lld tris) view %d %dx%d %s, %zu px:", case_no,
+                          total_cases, ci.mesh.c_str(), ci.triangles, view, size, size, ci.material.c_str(),
+                          static_cast<std::size_t>(frame.visible_pixels()));
+            std::fprintf(stderr, "%s checking and timing\n", head);
+            plan.options.progress = [&](const std::string& what) { std::fprintf(stderr, "%s %s\n", head, what.c_str()); };
+            plan.options.seed = static_cast<std::uint32_t>(case_no);
+            const ShadingSetup material = material_setup(specular);
+            std::vector<bench::Config> configs;
+            if (!bench::make_configs(material, plan.isas, kTolerances, &configs, &error)) return fail(kName, error);
+            if (frame.visible.empty()) {
+              std::fprintf(stderr, "%s nothing visible, skipped\n", head);
+              continue;
+            }
+            std::vector<bench::Record> shade = bench::bench_shading(ci, frame, configs, material, plan.options);
+            for (const auto& r : shade) {
+              if (!r.within_contract) {
+                std::fprintf(stderr, "%s warning: %s/%s max error %.4g LSB exceeds the header's bound\n", head,
+                             r.method.c_str(), r.isa.c_str(), r.max_err_lsb);
+              }
+            }
+            std::vector<const bench::Config*> frame_configs;
+            for (const auto& c : configs) {
+              if (c.method == Method::exact_naive || c.method == Method::exact || c.method == Method::adaptive) {
+                frame_configs.push_back(&c);
+              }
+            }
+            plan.options.progress("raster + shade rounds");
+            std::vector<bench::Record> whole = bench::bench_whole_frame(ci, mesh, frame, frame_configs, shade, plan.options);
+            records.insert(records.end(), shade.begin(), shade.end());
+            records.insert(records.end(), whole.begin(), whole.end());
+          }
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    return fail(kName, e.what());
+  }
+  info.elapsed_s = bench::now_seconds() - t_start;
+  std::fprintf(stderr, "bench: %zu records in %.1f s\n", records.size(), info.elapsed_s);
+
+  print_summary(records);
+  if (!plan.json_path.empty()) {
+    std::FILE* out = std::fopen(plan.json_path.c_str(), "w");
+    if (out == nullptr) return fail(kName, "cannot write '" + plan.json_path + "'");
+    bench::write_bench_json(out, info, records);
+    if (std::fclose(out) != 0) return fail(kName, "error writing '" + plan.json_path + "'");
+  }
+  return 0;
+}
+
+static Register reg{{kName, "time every method x ISA x tolerance on captured frames (--json for the report)", &run}};
+
+}  // namespace
+}  // namespace spanshade::cli
