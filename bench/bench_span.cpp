@@ -20,6 +20,7 @@
 #include <spanshade/spanshade.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -173,7 +174,22 @@ void verify(const Shader& shader, const Case& c, Verified* v) {
   v->rgba_hash = fnv1a(rgba);
 }
 
+// A line on stderr every 10 s, so a long run shows it is alive (the JSON goes to stdout).
+void progress_tick() {
+  using Clock = std::chrono::steady_clock;
+  static const Clock::time_point start = Clock::now();
+  static Clock::time_point last = start;
+  static long runs = 0;
+  ++runs;
+  const Clock::time_point now = Clock::now();
+  if (now - last < std::chrono::seconds(10)) return;
+  last = now;
+  std::fprintf(stderr, "spanshade_bench_micro: %ld benchmark runs, %.0f s\n", runs,
+               std::chrono::duration<double>(now - start).count());
+}
+
 void run_case(benchmark::State& state, const Case& c, Verified* verified) {
+  progress_tick();
   ShadingSetup setup = cli::material_setup(c.specular);
   setup.method = c.method;
   setup.isa = c.isa;
