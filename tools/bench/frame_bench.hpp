@@ -24,7 +24,7 @@ struct CaseInfo {
 
 struct CaseOptions {
   int rounds = 15;        // interleaved rounds of shading the captured frame
-  int frame_rounds = 5;   // interleaved rounds of raster + shade
+  int frame_rounds = 9;   // interleaved rounds of raster + shade
   std::uint32_t seed = 1;
   std::function<void(const std::string&)> progress;  // optional status line
 };

@@ -3,7 +3,8 @@
 // For each mesh, view, size and material the frame is rasterized once (capture_frame); its depth-visible
 // runs are then shaded with every configuration through shade_spans() (one batch per row), first
 // untimed to measure the error per pixel against float64 Phong (and slerp), then timed in interleaved,
-// shuffled rounds. The whole frame (raster + shade) is timed too for exact-naive, exact and adaptive.
+// shuffled rounds. The whole frame (raster + shade) is timed too for exact-naive, exact and adaptive
+// (at 0.5 LSB).
 // Speedups are ratios of medians measured in the same rounds, against exact and exact-naive at the same
 // ISA. The process is pinned to one CPU. Timings are recorded, never judged.
 #include <spanshade_raster/camera.hpp>
@@ -36,16 +37,19 @@ void usage() {
       "                       [--rounds N] [--frame-rounds N] [--cpu N]\n\n"
       "Times every shading method x ISA x tolerance on captured frames of each mesh (default: the default\n"
       "mesh set), views 0-2, sizes 1024x1024 and 512x512, materials diffuse and specular (n = 32), and the\n"
-      "whole frame (raster + shade) for exact-naive, exact and adaptive. Prints a summary; --json FILE\n"
+      "whole frame (raster + shade) for exact-naive, exact and adaptive at 0.5 LSB. Prints a summary; --json FILE\n"
       "writes every record with the run's metadata.\n\n"
       "  --quick          CI mode: view 0, 512x512 only, 3 rounds (same code path; under a minute)\n"
       "  --isa ISA        only this ISA (scalar, sse41, avx2, avx512; one the CPU lacks is an error)\n"
       "  --rounds N       interleaved shading rounds per frame (default 15, quick 3)\n"
-      "  --frame-rounds N interleaved raster+shade rounds per frame (default 5, quick 2)\n"
+      "  --frame-rounds N interleaved raster+shade rounds per frame (default 9, quick 2)\n"
       "  --cpu N          pin to CPU N (default: the CPU the command starts on)\n");
 }
 
 const std::vector<float> kTolerances = {0.25f, 0.5f, 1.0f, 2.0f};
+// The whole frame is raster-dominated, so its rounds are long and the shading difference small: it is timed
+// for the two exact baselines and adaptive at the library's default tolerance only, with more rounds.
+constexpr float kFrameTolerance = 0.5f;
 constexpr int kBatchIsRow = 0;  // recorded as batch_spans = 0: one shade_spans() batch per row
 
 struct Plan {
@@ -87,7 +91,7 @@ bool make_plan(const Args& args, Plan* plan, std::string* error) {
   plan->views = plan->quick ? std::vector<int>{0} : std::vector<int>{0, 1, 2};
   plan->sizes = plan->quick ? std::vector<int>{512} : std::vector<int>{1024, 512};
   plan->options.rounds = plan->quick ? 3 : 15;
-  plan->options.frame_rounds = plan->quick ? 2 : 5;
+  plan->options.frame_rounds = plan->quick ? 2 : 9;
   if (!parse_count(opt, "--rounds", &plan->options.rounds, error)) return false;
   if (!parse_count(opt, "--frame-rounds", &plan->options.frame_rounds, error)) return false;
   if (const auto cpu = opt.value("--cpu")) {
@@ -251,7 +255,8 @@ int run(const Args& args) {
             }
             std::vector<const bench::Config*> frame_configs;
             for (const auto& c : configs) {
-              if (c.method == Method::exact_naive || c.method == Method::exact || c.method == Method::adaptive) {
+              if (c.method == Method::exact_naive || c.method == Method::exact ||
+                  (c.method == Method::adaptive && c.tolerance_lsb == kFrameTolerance)) {
                 frame_configs.push_back(&c);
               }
             }

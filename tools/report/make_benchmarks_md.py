@@ -84,8 +84,8 @@ def section_method(meta, records):
         "(and slerp for angular, bisection, adaptive): max and 99.9th percentile, in LSB = 1/255.",
         f"- Timing: the process is pinned to one CPU; each round times every method x ISA x tolerance once, in a "
         f"shuffled order, after one untimed warm-up round; {meta.get('rounds')} rounds for shading, "
-        f"{meta.get('frame_rounds')} for the whole frame (capture_frame + shade_frame, exact-naive, exact and "
-        "adaptive). Reported: median, min and max ns per shaded pixel.",
+        f"{meta.get('frame_rounds')} for the whole frame (capture_frame + shade_frame; exact-naive, exact and "
+        f"adaptive at {PRIMARY_TOLERANCE:g} LSB). Reported: median, min and max ns per shaded pixel.",
         "- Every speedup is a ratio of medians from the same rounds of the same frame, against `exact` (or "
         "`exact-naive`) at the same ISA. Aggregates over frames are geometric means of those per-frame ratios.",
         "",
