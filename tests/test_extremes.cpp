@@ -344,7 +344,10 @@ TEST_P(Extremes, LightParallelToSurface) {
 // DAZ they read as zero before the per-span rescale, and the results differ; reported to the lead.)
 TEST_P(Extremes, FlushToZeroFlagsChangeNothing) {
   std::mt19937 rng(4009);
-  const unsigned saved = _mm_getcsr();
+  // MXCSR bits 0-5 are sticky exception flags that any inexact or denormal operation sets (the caller's own
+  // arithmetic included); the state a caller sets, and that must come back unchanged, is the control bits.
+  constexpr unsigned kControl = 0xFFC0u;  // DAZ, exception masks, rounding, FTZ
+  const unsigned saved = _mm_getcsr() & kControl;
   const unsigned ftz_daz = saved | 0x8040u;  // FTZ (bit 15) | DAZ (bit 6)
   for (Method m : kAllMethods) {
     for (double n : {-1.0, 32.0, 2.5}) {
@@ -354,10 +357,10 @@ TEST_P(Extremes, FlushToZeroFlagsChangeNothing) {
         const Shader shader = must_prepare(setup);
         const std::string what = label_of(isa(), m, "exponent " + std::to_string(n) + ", span " + std::to_string(k));
         const Shaded plain = shade_checked(shader, c.span, 0, what);
-        EXPECT_EQ(_mm_getcsr(), saved) << what << ": MXCSR changed";
+        EXPECT_EQ(_mm_getcsr() & kControl, saved) << what << ": MXCSR changed";
         _mm_setcsr(ftz_daz);
         Shaded flushed = shade_checked(shader, c.span, 0, what);
-        const unsigned after = _mm_getcsr();
+        const unsigned after = _mm_getcsr() & kControl;
         _mm_setcsr(saved);
         EXPECT_EQ(after, ftz_daz) << what << ": MXCSR changed under FTZ/DAZ";
         for (int i = 0; i < c.span.count; ++i) {

@@ -24,7 +24,7 @@ using detail::Variant;
 
 // Method M, specialized for variant V, on one span whose setup is lane s.k of a batch.
 template <class Arch, Method M, Variant V>
-inline void shade_one(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+SPANSHADE_INLINE void shade_one(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   if constexpr (M == Method::exact) {
     shade_exact<Arch, V, false>(p, args, s);
   } else if constexpr (M == Method::exact_ieee) {
@@ -46,59 +46,83 @@ inline void shade_one(const Prepared& p, const SpanArgs& args, const SpanSetup& 
   }
 }
 
+// Shades the spans in slots [0, n) of a setup batch; job(k) gives slot k's count and outputs.
+template <class Arch, Method M, Variant V, class Job>
+SPANSHADE_INLINE void shade_batch(const Prepared& p, const SpanBatch& batch, int n, Job&& job) noexcept {
+  for (int k = 0; k < n; ++k) {
+    const SpanArgs args = job(k);
+    if (args.count <= 0) continue;
+    if (batch.state[k] == kSpanAmbient) {
+      shade_ambient<Arch>(p, args);
+      continue;
+    }
+    const SpanSetup s{batch, k, args.count, args.count - 1};
+    shade_one<Arch, M, V>(p, args, s);
+  }
+}
+
+// adaptive: when every span of the batch is tier 0 (their constants already folded into the dot products),
+// run the loop with r = 1 for all of them: one predictable branch per batch (smooth regions give whole
+// batches of tier 0) instead of an unpredictable one per span. Bit-identical to the mixed-batch loop.
+template <class Arch, Variant V, class Job>
+SPANSHADE_INLINE bool shade_batch_if_flat(const Prepared& p, const SpanBatch& batch, int n, Job&& job) noexcept {
+  for (int k = 0; k < n; ++k) {
+    if (batch.tier[k] != 0) return false;
+  }
+  for (int k = 0; k < n; ++k) {
+    const SpanArgs args = job(k);
+    if (args.count <= 0) continue;
+    const SpanSetup s{batch, k, args.count, args.count - 1};
+    dot_form_loop<Arch, V, RFrom::unit, false>(p, args, s);
+  }
+  return true;
+}
+
 // One entry of the kernel table: spans [0, n), kBatch at a time: the setup in SIMD lanes across spans,
 // then each span's pixels. Counts were validated by the caller (shade_span / shade_spans).
 template <class Arch, Method M, Variant V>
-void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
+void span_kernel(const Prepared& shared, const SpanJob* jobs, std::int32_t n) noexcept {
+  // A local copy: the compiler can then see that output stores never alias the shading constants, and keeps
+  // them in registers across spans instead of reloading and re-broadcasting them after every store.
+  const Prepared p = shared;
   SpanBatch batch;
   for (std::int32_t first = 0; first < n; first += kBatch) {
     const int in_batch = n - first < kBatch ? static_cast<int>(n - first) : kBatch;
+    const auto job = [&](int k) {
+      const SpanJob& j = jobs[first + k];
+      return SpanArgs{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba};
+    };
     if constexpr (M == Method::adaptive) {
       setup_batch<Arch>(p, jobs + first, in_batch, batch, [&](SpanBatch& b, int v) { classify_lanes<Arch, V>(p, b, v); });
+      if (shade_batch_if_flat<Arch, V>(p, batch, in_batch, job)) continue;
     } else {
       setup_batch<Arch>(p, jobs + first, in_batch, batch, [](SpanBatch&, int) {});
     }
-    for (int k = 0; k < in_batch; ++k) {
-      const SpanJob& job = jobs[first + k];
-      if (job.span.count <= 0) continue;
-      const SpanArgs args{job.span.count, job.span.n0, job.span.dn, job.intensity, job.rgba};
-      if (batch.state[k] == kSpanAmbient) {
-        shade_ambient<Arch>(p, args);
-        continue;
-      }
-      const SpanSetup s{batch, k, job.span.count, job.span.count - 1};
-      shade_one<Arch, M, V>(p, args, s);
-    }
+    shade_batch<Arch, M, V>(p, batch, in_batch, job);
   }
 }
 
 template <class Arch, Method M>
-constexpr detail::SpanFn kernel_for(Variant v) noexcept {
-  return v == Variant::diffuse        ? &span_kernel<Arch, M, Variant::diffuse>
-         : v == Variant::specular_int ? &span_kernel<Arch, M, Variant::specular_int>
-                                      : &span_kernel<Arch, M, Variant::specular_general>;
-}
-
-template <class Arch, Method M>
-constexpr void fill_row(detail::SpanFn (&row)[detail::kVariantCount]) noexcept {
-  row[0] = kernel_for<Arch, M>(Variant::diffuse);
-  row[1] = kernel_for<Arch, M>(Variant::specular_int);
-  row[2] = kernel_for<Arch, M>(Variant::specular_general);
+constexpr void fill_row(detail::KernelTable& t) noexcept {
+  const int m = static_cast<int>(M);
+  t.fns[m][0] = &span_kernel<Arch, M, Variant::diffuse>;
+  t.fns[m][1] = &span_kernel<Arch, M, Variant::specular_int>;
+  t.fns[m][2] = &span_kernel<Arch, M, Variant::specular_general>;
 }
 
 // The table for one ISA, in Method order.
 template <class Arch>
 constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
   detail::KernelTable t{isa, name, {}};
-  fill_row<Arch, Method::exact_naive>(t.fns[static_cast<int>(Method::exact_naive)]);
-  fill_row<Arch, Method::exact>(t.fns[static_cast<int>(Method::exact)]);
-  fill_row<Arch, Method::exact_ieee>(t.fns[static_cast<int>(Method::exact_ieee)]);
-  fill_row<Arch, Method::gouraud>(t.fns[static_cast<int>(Method::gouraud)]);
-  fill_row<Arch, Method::lyon>(t.fns[static_cast<int>(Method::lyon)]);
-  fill_row<Arch, Method::angular>(t.fns[static_cast<int>(Method::angular)]);
-  fill_row<Arch, Method::bisection>(t.fns[static_cast<int>(Method::bisection)]);
-  fill_row<Arch, Method::adaptive>(t.fns[static_cast<int>(Method::adaptive)]);
-  fill_row<Arch, Method::floor>(t.fns[static_cast<int>(Method::floor)]);
+  fill_row<Arch, Method::exact_naive>(t);
+  fill_row<Arch, Method::exact>(t);
+  fill_row<Arch, Method::exact_ieee>(t);
+  fill_row<Arch, Method::gouraud>(t);
+  fill_row<Arch, Method::lyon>(t);
+  fill_row<Arch, Method::angular>(t);
+  fill_row<Arch, Method::bisection>(t);
+  fill_row<Arch, Method::adaptive>(t);
+  fill_row<Arch, Method::floor>(t);
   return t;
 }
 

@@ -45,19 +45,21 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const F q0 = vload_lanes<Arch>(&s.q0[v]), q1 = vload_lanes<Arch>(&s.q1[v]), q2 = vload_lanes<Arch>(&s.q2[v]);
   const F qm = vload_lanes<Arch>(&s.qm[v]), mf = vload_lanes<Arch>(&s.mf[v]);
   // Range of |P|^2 over the span: the ends, or the vertex of the convex quadratic when it lies inside.
+  // Estimates with one Newton step (rcp, rsqrt: ~2e-7 relative) instead of IEEE sqrt and division: this runs
+  // for every span, and the bounds below keep a margin of 1e-6 for them.
   const F qmax = vmax(q0, qm);
   const auto inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
-  const F qvertex = q0 - q1 * q1 / vmax(broadcast<F>(4.0f) * q2, broadcast<F>(1e-30f));
+  const F qvertex = q0 - q1 * q1 * vrcp_nr(vmax(broadcast<F>(4.0f) * q2, broadcast<F>(1e-30f)));
   const F qmin = vmax(vselect(inside, qvertex, vmin(q0, qm)), broadcast<F>(1e-30f));
-  const F rmin = vsqrt(qmin), rmax = vsqrt(qmax);
-  const F inv_rmin = one / rmin;
-  // Tier 0: s = 2 / (rmin + rmax) makes s |P| - 1 lie within +-e0.
-  const F e0 = (rmax - rmin) / (rmax + rmin);
-  // Tier 1: x = s1^2 |P|^2 lies in [1 - w, 1 + w]; the relative error of s1 (3 - x) / 2 is
-  // g(x) = sqrt(x) (3 - x) / 2 - 1 <= 0, monotone on each side of x = 1, so it peaks at an end.
-  const F w = (qmax - qmin) / (qmax + qmin);
-  const auto g = [&](F x) { return one - vsqrt(x) * (broadcast<F>(3.0f) - x) * half; };
-  const F e1 = vmax(g(one - w), g(one + w));
+  const F inv_rmin = vrsqrt_nr(qmin) * broadcast<F>(1.000001f);
+  // With s = sqrt(2 / (qmin + qmax)), x = s^2 |P|^2 lies in [1 - w, 1 + w], w = (qmax - qmin) / (qmax + qmin).
+  //   tier 0, r = s:                 |sqrt(x) - 1| <= w / (2 - w) <= w (1 + w) / 2
+  //   tier 1, r = s (3 - x) / 2:     1 - sqrt(x) (3 - x) / 2 <= (3/8) w^2 (1 + w)   (checked for w <= 1/2)
+  const F inv_sum = vrcp_nr(qmin + qmax);
+  const F w = vmin((qmax - qmin) * inv_sum * broadcast<F>(1.000001f), half);
+  const F e0 = half * w * (one + w) + broadcast<F>(1e-6f);
+  const F e1 = broadcast<F>(0.375f) * w * w * (one + w) + broadcast<F>(1e-6f);
+  const auto wide = (qmax - qmin) * inv_sum >= broadcast<F>(0.49f);
   // Value-aware bounds: kd (N.L)+ <= max(0, a, a + m b) / rmin over the span (a + i b is linear), likewise H.
   F lit = zero, spec_weight[kMaxLights];
   for (int l = 0; l < p.light_count; ++l) {
@@ -84,18 +86,27 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     return total;
   };
   const F budget = broadcast<F>(p.budget);
-  const F tier = vselect(error(e0) <= budget, zero, vselect(error(e1) <= budget, one, broadcast<F>(2.0f)));
-  const F scale = broadcast<F>(2.0f) / (rmin + rmax);
-  // r(i) = s1 (3 - s1^2 q(i)) / 2 = c0 + c1 q(i), c0 = 1.5 s1, c1 = -0.5 s1^3: a quadratic in i.
-    const F s1 = vsqrt(broadcast<F>(2.0f) / (qmin + qmax));
+  const F tier = vselect(wide, broadcast<F>(2.0f),
+                         vselect(error(e0) <= budget, zero, vselect(error(e1) <= budget, one, broadcast<F>(2.0f))));
+  // r(i) = s (3 - s^2 q(i)) / 2 = c0 + c1 q(i), c0 = 1.5 s, c1 = -0.5 s^3: a quadratic in i.
+  const F s1 = vrsqrt_nr(half * (qmin + qmax));
+  const F scale = s1;
   const F c0 = broadcast<F>(1.5f) * s1, c1 = zero - half * s1 * s1 * s1;
-  // Tier 0 is the same quadratic with r1 = r2 = 0, so both tiers run one loop: a branch per span on the tier
-  // mispredicts often enough to cost more than the two FMAs it would save (measured: 1.60 vs 1.21 ns/px).
+  // Tier 0 folds its constant into the dot products and runs with r = 1 exactly: the same quadratic loop as
+  // tier 1 (r0 = 1, r1 = r2 = 0), so a batch mixing the tiers needs no branch per span (a branch on the tier
+  // mispredicts often enough to cost more than the FMAs it saves; measured 1.60 vs 1.21 ns/px), and a batch
+  // of tier 0 alone runs the unit loop (shade_batch_if_flat) with bit-identical results.
   const auto flat = tier == zero;
-  vstore(&s.scale[v], scale);
-  vstore(&s.r0[v], vselect(flat, scale, c0 + c1 * q0));
+  vstore(&s.r0[v], vselect(flat, one, c0 + c1 * q0));
   vstore(&s.r1[v], vselect(flat, zero, c1 * q1));
   vstore(&s.r2[v], vselect(flat, zero, c1 * q2));
+  for (int l = 0; l < p.light_count; ++l) {
+    float* const rows[4] = {s.a[l], s.b[l], s.e[l], s.f[l]};
+    for (float* row : rows) {
+      const F x = vload_lanes<Arch>(row + v);
+      vstore(row + v, vselect(flat, x * scale, x));
+    }
+  }
   alignas(64) float t[Lanes<Arch>::kWidth];
   vstore(t, tier);
   for (int k = 0; k < Lanes<Arch>::kWidth; ++k) {
@@ -105,7 +116,7 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
 }
 
 template <class Arch, Variant V>
-inline bool shade_adaptive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+SPANSHADE_INLINE bool shade_adaptive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   if (s.tier() <= 1) {

@@ -9,7 +9,12 @@
 //   Guard: a pixel whose |P|^2 falls below kTinyLengthSq gets r = 0 (ambient only); only spans that
 //   come near zero length pay for the test.
 // How a dot-form loop gets r = 1/|P(i)|.
-enum class RFrom { rsqrt_nr, ieee, quadratic };
+enum class RFrom {
+  rsqrt_nr,   // exact: hardware estimate + Newton step
+  ieee,       // exact-ieee: IEEE sqrt and division
+  quadratic,  // adaptive tier 1: r = r0 + i (r1 + i r2) (tier 0: r0 = 1, r1 = r2 = 0)
+  unit,       // adaptive tier 0 batches: r = 1 (the constant already folded into the dot products)
+};
 
 // Per-span coefficients, broadcast to every lane (one span per loop).
 template <class Arch>
@@ -30,7 +35,7 @@ struct Broadcast {
 
 // One vector of pixels of exact Phong in dot form (or adaptive tier 1 with Mode = quadratic).
 template <class Arch, Variant V, RFrom Mode, bool Guard, class Coef>
-inline typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
+SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr bool Ieee = Mode == RFrom::ieee;
   const auto madd = [](F x, F y, F z) { return Ieee ? x * y + z : vfma(x, y, z); };
@@ -38,6 +43,8 @@ inline typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, 
   if constexpr (Mode == RFrom::quadratic) {
     // adaptive tier 1: one Newton step from a constant, expanded into a quadratic in i (see classify_lanes).
     r = vfma(vfma(c.r2(), idx, c.r1()), idx, c.r0());
+  } else if constexpr (Mode == RFrom::unit) {
+    r = broadcast<F>(1.0f);  // x * 1 and fma(x, 1, y) round as the quadratic loop's do when it yields r = 1
   } else {
     const F q = madd(madd(c.q2(), idx, c.q1()), idx, c.q0());
     r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
@@ -58,7 +65,7 @@ inline typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, 
 
 // One vector of pixels with no normalization: the dot products of the unnormalized normal as they are.
 template <class Arch, Variant V, class Coef>
-inline typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
+SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
   return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
     d = vfma(c.b(l), idx, c.a(l));
@@ -67,14 +74,14 @@ inline typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Coef& c, typ
 }
 
 template <class Arch, Variant V, RFrom Mode, bool Guard>
-inline void dot_form_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+SPANSHADE_INLINE void dot_form_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const Broadcast<Arch> c{s};
   for_each_vector<Arch>(p, args, [&](F idx) { return dot_form_pixel<Arch, V, Mode, Guard>(p, c, idx); });
 }
 
 template <class Arch, Variant V, bool Ieee>
-inline void shade_exact(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+SPANSHADE_INLINE void shade_exact(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   constexpr RFrom mode = Ieee ? RFrom::ieee : RFrom::rsqrt_nr;
   if (s.near_zero()) {
     dot_form_loop<Arch, V, mode, true>(p, args, s);
@@ -85,7 +92,7 @@ inline void shade_exact(const Prepared& p, const SpanArgs& args, const SpanSetup
 
 // The paper's baseline: per pixel P = n0 + i dn, |P| by one sqrt, N = P/|P| by three divisions.
 template <class Arch, Variant V>
-inline void shade_exact_naive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   for_each_vector<Arch>(p, args, [&](F idx) {
     const F px = broadcast<F>(s.n0(0)) + idx * broadcast<F>(s.dn(0));
@@ -108,7 +115,7 @@ inline void shade_exact_naive(const Prepared& p, const SpanArgs& args, const Spa
 // No normalization at all: the dot products of the unnormalized, linearly interpolated normal.
 // Not a shading method (its error is unbounded); the speed floor every method is measured against.
 template <class Arch, Variant V>
-inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+SPANSHADE_INLINE void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const Broadcast<Arch> c{s};
   for_each_vector<Arch>(p, args, [&](F idx) { return floor_pixel<Arch, V>(p, c, idx); });
@@ -119,7 +126,7 @@ inline void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup
 // first scaled by c = (|P(0)| |P(m)|)^(-1/2), which changes no direction and makes the end lengths
 // reciprocal, so the series is expanded where it is most accurate. 15 - 10 s + 3 s^2 > 0 for every s.
 template <class Arch, Variant V>
-inline void shade_lyon(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+SPANSHADE_INLINE void shade_lyon(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const float c2 = 1.0f / (std::sqrt(s.q0()) * std::sqrt(s.qm()));  // c^2 = 1 / (|P(0)| |P(m)|)
   const float c = std::sqrt(c2);

@@ -16,6 +16,10 @@
 #include <xsimd/xsimd.hpp>
 #endif
 
+// Per-pixel helpers must inline into their loops: a call per vector passes batches through memory and
+// costs as much as the arithmetic (measured: adaptive's floor path lost 40% when gcc stopped inlining).
+#define SPANSHADE_INLINE inline __attribute__((always_inline))
+
 namespace spanshade::SPANSHADE_ISA_NS {
 
 struct ScalarArch {};  // tag: one lane, plain float
@@ -62,6 +66,8 @@ inline float vrsqrt_nr(float q) noexcept {
 #endif
 }
 
+inline float vrcp_nr(float x) noexcept { return 1.0f / x; }
+
 #if SPANSHADE_ISA_SIMD
 // ---- xsimd batches ----
 template <class A>
@@ -101,6 +107,20 @@ inline FB<A> rsqrt_estimate(FB<A> q) noexcept {
     return FB<A>(_mm_rsqrt_ps(q));
   }
 }
+// 1/x to ~2e-7 relative: hardware estimate + one Newton-Raphson step.
+template <class A>
+inline FB<A> vrcp_nr(FB<A> x) noexcept {
+  FB<A> r;
+  if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
+    r = FB<A>(_mm512_rcp14_ps(x));
+  } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+    r = FB<A>(_mm256_rcp_ps(x));
+  } else {
+    r = FB<A>(_mm_rcp_ps(x));
+  }
+  return r * xsimd::fnma(x, r, FB<A>(2.0f));  // r (2 - x r)
+}
+
 template <class A>
 inline FB<A> vrsqrt_nr(FB<A> q) noexcept {
   const FB<A> r = rsqrt_estimate(q);
@@ -141,7 +161,7 @@ namespace spanshade::SPANSHADE_ISA_NS {
 // Stores lanes [0, valid) of v to p[0, valid), touching nothing past them. AVX-512 and AVX2 have masked
 // stores that never fault on masked-off lanes; SSE4.1 and scalar go through a stack buffer.
 template <class Arch, class V, class T>
-inline void store_first(T* p, V v, int valid) noexcept {
+SPANSHADE_INLINE void store_first(T* p, V v, int valid) noexcept {
   constexpr int W = Lanes<Arch>::kWidth;
   if constexpr (W == 1) {
     (void)valid;

@@ -155,7 +155,8 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   const detail::Variant variant = !p.specular ? detail::Variant::diffuse
                                   : integral  ? detail::Variant::specular_int
                                               : detail::Variant::specular_general;
-  out->fn = detail::table_for(isa)->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
+  const detail::KernelTable* table = detail::table_for(isa);
+  out->fn = table->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
   out->magic = kShaderMagic;
   return Status::ok;
 }

@@ -4,7 +4,7 @@
 
 // x^n for x in [0, 1] and integer n >= 0, by repeated squaring (n = 32: five multiplies).
 template <class F>
-inline F pow_int(F x, std::int32_t n) noexcept {
+SPANSHADE_INLINE F pow_int(F x, std::int32_t n) noexcept {
   F result = broadcast<F>(1.0f);
   while (n > 0) {
     if (n & 1) result = result * x;
@@ -18,7 +18,7 @@ inline F pow_int(F x, std::int32_t n) noexcept {
 inline float pow_general(float x, float n) noexcept { return x > 0.0f ? std::exp(n * std::log(x)) : 0.0f; }
 #if SPANSHADE_ISA_SIMD
 template <class A>
-inline FB<A> pow_general(FB<A> x, float n) noexcept {
+SPANSHADE_INLINE FB<A> pow_general(FB<A> x, float n) noexcept {
   const FB<A> safe = xsimd::max(x, FB<A>(1e-30f));
   return xsimd::select(x > FB<A>(0.0f), xsimd::exp(FB<A>(n) * xsimd::log(safe)), FB<A>(0.0f));
 }
@@ -26,7 +26,7 @@ inline FB<A> pow_general(FB<A> x, float n) noexcept {
 
 // The specular term of one light: ks * clamp(s, 0, 1)^n.
 template <Variant V, class F>
-inline F specular_term(const Prepared& p, F s, float ks) noexcept {
+SPANSHADE_INLINE F specular_term(const Prepared& p, F s, float ks) noexcept {
   const F c = vmin(vmax(s, broadcast<F>(0.0f)), broadcast<F>(1.0f));  // value first: maxps scrubs NaN
   if constexpr (V == Variant::specular_int) {
     return broadcast<F>(ks) * pow_int(c, p.int_exponent);
@@ -38,7 +38,7 @@ inline F specular_term(const Prepared& p, F s, float ks) noexcept {
 // Packed 8-bit RGBA of an intensity vector: intensity and colour lie in [0, 1], so i*c*255 + 0.5
 // truncates to round-to-nearest in [0, 255].
 template <class Arch>
-inline auto rgba_of(const Prepared& p, typename Lanes<Arch>::F intensity) noexcept {
+SPANSHADE_INLINE auto rgba_of(const Prepared& p, typename Lanes<Arch>::F intensity) noexcept {
   using F = typename Lanes<Arch>::F;
   const auto r = vtrunc(intensity * broadcast<F>(p.colour[0] * 255.0f) + broadcast<F>(0.5f));
   const auto g = vtrunc(intensity * broadcast<F>(p.colour[1] * 255.0f) + broadcast<F>(0.5f));
@@ -51,7 +51,7 @@ inline auto rgba_of(const Prepared& p, typename Lanes<Arch>::F intensity) noexce
 // buffer (SSE4.1), so a pixel's value is the same arithmetic whether it sits in the body or the tail,
 // and nothing past `count` is touched.
 template <class Arch>
-inline void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std::int32_t valid,
+SPANSHADE_INLINE void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std::int32_t valid,
                  typename Lanes<Arch>::F intensity) noexcept {
   constexpr int W = Lanes<Arch>::kWidth;
   if (args.intensity) {
@@ -74,7 +74,7 @@ inline void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std
 // Intensity from unit-normal dot products (r = 1) given per light: d = kd L.N, s = H.N.
 // Used by the methods whose normals are already unit (or deliberately not normalized).
 template <class Arch, Variant V, class DotFn>
-inline typename Lanes<Arch>::F shade_unit(const Prepared& p, DotFn&& dots) noexcept {
+SPANSHADE_INLINE typename Lanes<Arch>::F shade_unit(const Prepared& p, DotFn&& dots) noexcept {
   using F = typename Lanes<Arch>::F;
   F sum = broadcast<F>(p.ambient);
   for (int l = 0; l < p.light_count; ++l) {
@@ -88,7 +88,7 @@ inline typename Lanes<Arch>::F shade_unit(const Prepared& p, DotFn&& dots) noexc
 
 // Shades every pixel of the span with ambient only (bad input, see Span in spanshade.h).
 template <class Arch>
-inline void shade_ambient(const Prepared& p, const SpanArgs& args) noexcept {
+SPANSHADE_INLINE void shade_ambient(const Prepared& p, const SpanArgs& args) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   const F value = vmin(broadcast<F>(p.ambient), broadcast<F>(1.0f));
@@ -99,7 +99,7 @@ inline void shade_ambient(const Prepared& p, const SpanArgs& args) noexcept {
 
 // Runs pixel(idx) over the span one vector at a time; idx holds the lanes' pixel indices as floats.
 template <class Arch, class PixelFn>
-inline void for_each_vector(const Prepared& p, const SpanArgs& args, PixelFn&& pixel) noexcept {
+SPANSHADE_INLINE void for_each_vector(const Prepared& p, const SpanArgs& args, PixelFn&& pixel) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   const F lanes = iota<Arch>();

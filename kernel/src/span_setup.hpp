@@ -124,14 +124,23 @@ template <class Arch, class Classify>
 inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, Classify&& classify) noexcept {
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;
-  for (int k = 0; k < lanes; ++k) {
-    const Span& sp = jobs[k < n ? k : 0].span;
-    const bool live = k < n;
-    for (int c = 0; c < 3; ++c) {
-      s.n0[c][k] = live ? sp.n0[c] : (c == 2 ? 1.0f : 0.0f);
-      s.dn[c][k] = live ? sp.dn[c] : 0.0f;
-    }
-    s.mf[k] = live ? static_cast<float>(sp.count - 1) : 0.0f;
+  // Array of structures to structure of arrays: straight copies, no per-field branch (this loop is a large
+  // part of the per-span cost on short spans).
+  for (int k = 0; k < n; ++k) {
+    const Span& sp = jobs[k].span;
+    s.n0[0][k] = sp.n0[0];
+    s.n0[1][k] = sp.n0[1];
+    s.n0[2][k] = sp.n0[2];
+    s.dn[0][k] = sp.dn[0];
+    s.dn[1][k] = sp.dn[1];
+    s.dn[2][k] = sp.dn[2];
+    s.mf[k] = static_cast<float>(sp.count - 1);
+  }
+  for (int k = n; k < lanes; ++k) {
+    s.n0[0][k] = s.n0[1][k] = 0.0f;
+    s.n0[2][k] = 1.0f;
+    s.dn[0][k] = s.dn[1][k] = s.dn[2][k] = 0.0f;
+    s.mf[k] = 0.0f;
   }
   bool rescale = false;
   for (int v = 0; v < lanes; v += W) rescale = any_lane(setup_lanes<Arch>(p, s, v)) || rescale;

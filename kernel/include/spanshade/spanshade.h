@@ -223,8 +223,10 @@ SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const flo
 // Writes exactly `count` entries of each non-null output and nothing else. count == 0 writes nothing.
 // Returns bad_count for count < 0 or > kMaxSpanPixels, bad_shader for an unprepared Shader (nothing written).
 // Numerical contract, per method, against float64 normalize(n0 + i*dn) (standard Phong):
-//   exact-naive, exact, exact-ieee: <= 2e-6 absolute on the intensity; exact-ieee bit-identical on all ISAs,
-//   others within 1e-5 float / 1 LSB between ISAs;
+//   exact-naive, exact, exact-ieee: float32 rounding, <= 2e-6 + 1e-7 n absolute on the intensity for specular
+//   exponent n (n = 0 diffuse only; measured 2.6e-6 at n = 32) on spans whose ends are less than ~150 deg apart;
+//   exact-ieee bit-identical on all ISAs for diffuse and integer exponents (non-integer exponents use each ISA's
+//   exp/log: 1 ulp apart); every method within 1 LSB in rgba between ISAs;
 //   adaptive: <= tolerance_lsb (and for tolerance 0, as exact);
 //   gouraud, lyon, angular, bisection: as MATH.md derives (see README), within 1 LSB between ISAs.
 SPANSHADE_API Status shade_span(const Shader& shader, const Span& span, float* intensity,
