@@ -37,6 +37,18 @@ inline float arc_gap_bound(const SpanSetup& s, float tan_half) noexcept {
 // Spans shorter than this never bisect: on SIMD, exact pixels beat segment setup (MATH.md 5, break-even).
 inline constexpr std::int32_t kBisectMinPixels = 128;
 
+// 1 for lanes whose setup state is not kSpanOk, else 0.
+template <class Arch>
+SPANSHADE_INLINE typename Lanes<Arch>::F state_of(const SpanBatch& s, int v) noexcept {
+#if SPANSHADE_ISA_SIMD
+  using F = typename Lanes<Arch>::F;
+  const auto codes = xsimd::to_float(Lanes<Arch>::I::load_unaligned(&s.state[v]));
+  return xsimd::select(codes == F(0.0f), F(0.0f), F(1.0f));
+#else
+  return s.state[v] == kSpanOk ? 0.0f : 1.0f;
+#endif
+}
+
 // The tier of lanes [v, v + W) of the batch and the constants the tier needs (see the top of this file).
 template <class Arch, Variant V>
 inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
@@ -107,12 +119,8 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
       vstore(row + v, vselect(flat, x * scale, x));
     }
   }
-  alignas(64) float t[Lanes<Arch>::kWidth];
-  vstore(t, tier);
-  for (int k = 0; k < Lanes<Arch>::kWidth; ++k) {
-    // Spans that come near zero length keep the guarded exact path.
-    s.tier[v + k] = s.state[v + k] == kSpanOk ? static_cast<std::int32_t>(t[k]) : 2;
-  }
+  // Spans that come near zero length (or are not shaded at all) keep the guarded exact path: tier 2.
+  store_codes<Arch>(&s.tier[v], vmax(tier, broadcast<F>(2.0f) * state_of<Arch>(s, v)));
 }
 
 template <class Arch, Variant V>
@@ -152,7 +160,7 @@ SPANSHADE_INLINE bool shade_adaptive(const Prepared& p, const SpanArgs& args, co
     }
     for (std::int32_t px = first; px <= last; px += W) {
       const F idx = lanes + broadcast<F>(static_cast<float>(px));
-      const F intensity = shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
+      const F intensity = shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
         d = vfma(broadcast<F>(grad[l]), idx, broadcast<F>(base_v[l]));
         sp = vfma(broadcast<F>(grad[kMaxLights + l]), idx, broadcast<F>(base_v[kMaxLights + l]));
       });

@@ -8,6 +8,16 @@
 //   Ieee = true:  IEEE sqrt and one division, no FMA: bit-identical across ISAs (`exact-ieee`).
 //   Guard: a pixel whose |P|^2 falls below kTinyLengthSq gets r = 0 (ambient only); only spans that
 //   come near zero length pay for the test.
+// Zen 4 measured: on AVX-512, IEEE sqrt + division is faster than rsqrt14 + a Newton step (its dependent
+// chain of three FMAs is longer), so the fastest `exact` uses it there (spot_1k frames: 0.98 vs 1.03 ns/px).
+#if SPANSHADE_ISA_SIMD
+template <class Arch>
+inline constexpr bool kSqrtBeatsRsqrt = std::is_base_of_v<xsimd::avx512f, Arch>;
+#else
+template <class Arch>
+inline constexpr bool kSqrtBeatsRsqrt = false;
+#endif
+
 // How a dot-form loop gets r = 1/|P(i)|.
 enum class RFrom {
   rsqrt_nr,   // exact: hardware estimate + Newton step
@@ -37,8 +47,8 @@ struct Broadcast {
 template <class Arch, Variant V, RFrom Mode, bool Guard, class Coef>
 SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
-  constexpr bool Ieee = Mode == RFrom::ieee;
-  const auto madd = [](F x, F y, F z) { return Ieee ? x * y + z : vfma(x, y, z); };
+  constexpr bool Ieee = Mode == RFrom::ieee || (Mode == RFrom::rsqrt_nr && kSqrtBeatsRsqrt<Arch>);
+  const auto madd = [](F x, F y, F z) SPANSHADE_LAMBDA_INLINE { return Ieee ? x * y + z : vfma(x, y, z); };
   F r;
   if constexpr (Mode == RFrom::quadratic) {
     // adaptive tier 1: one Newton step from a constant, expanded into a quadratic in i (see classify_lanes).
@@ -47,7 +57,7 @@ SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const
     r = broadcast<F>(1.0f);  // x * 1 and fma(x, 1, y) round as the quadratic loop's do when it yields r = 1
   } else {
     const F q = madd(madd(c.q2(), idx, c.q1()), idx, c.q0());
-    r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
+    r = Ieee || kSqrtBeatsRsqrt<Arch> ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
     if constexpr (Guard) r = vselect(q > broadcast<F>(detail::kTinyLengthSq), r, broadcast<F>(0.0f));
   }
   F diffuse = broadcast<F>(0.0f);
@@ -67,7 +77,7 @@ SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const
 template <class Arch, Variant V, class Coef>
 SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
-  return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
+  return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
     d = vfma(c.b(l), idx, c.a(l));
     sp = vfma(c.f(l), idx, c.e(l));
   });
@@ -77,7 +87,7 @@ template <class Arch, Variant V, RFrom Mode, bool Guard>
 SPANSHADE_INLINE void dot_form_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const Broadcast<Arch> c{s};
-  for_each_vector<Arch>(p, args, [&](F idx) { return dot_form_pixel<Arch, V, Mode, Guard>(p, c, idx); });
+  for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return dot_form_pixel<Arch, V, Mode, Guard>(p, c, idx); });
 }
 
 template <class Arch, Variant V, bool Ieee>
@@ -94,7 +104,7 @@ SPANSHADE_INLINE void shade_exact(const Prepared& p, const SpanArgs& args, const
 template <class Arch, Variant V>
 SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
-  for_each_vector<Arch>(p, args, [&](F idx) {
+  for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     const F px = broadcast<F>(s.n0(0)) + idx * broadcast<F>(s.dn(0));
     const F py = broadcast<F>(s.n0(1)) + idx * broadcast<F>(s.dn(1));
     const F pz = broadcast<F>(s.n0(2)) + idx * broadcast<F>(s.dn(2));
@@ -104,7 +114,7 @@ SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args,
     const F nx = vselect(live, px / safe, broadcast<F>(0.0f));
     const F ny = vselect(live, py / safe, broadcast<F>(0.0f));
     const F nz = vselect(live, pz / safe, broadcast<F>(0.0f));
-    return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
+    return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
       const detail::PreparedLight& L = p.lights[l];
       d = broadcast<F>(L.kd) * (nx * broadcast<F>(L.l[0]) + ny * broadcast<F>(L.l[1]) + nz * broadcast<F>(L.l[2]));
       sp = nx * broadcast<F>(L.h[0]) + ny * broadcast<F>(L.h[1]) + nz * broadcast<F>(L.h[2]);
@@ -118,7 +128,7 @@ template <class Arch, Variant V>
 SPANSHADE_INLINE void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const Broadcast<Arch> c{s};
-  for_each_vector<Arch>(p, args, [&](F idx) { return floor_pixel<Arch, V>(p, c, idx); });
+  for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return floor_pixel<Arch, V>(p, c, idx); });
 }
 
 // Lyon-style: 1/|P| by the 3-term Taylor series about |P| = 1, r ~ (15 - 10 s + 3 s^2)/8 with s = |P|^2
@@ -133,10 +143,10 @@ SPANSHADE_INLINE void shade_lyon(const Prepared& p, const SpanArgs& args, const 
   const F sq0 = broadcast<F>(c2 * s.q0()), sq1 = broadcast<F>(c2 * s.q1()), sq2 = broadcast<F>(c2 * s.q2());
   const F k2 = broadcast<F>(3.0f * c / 8.0f), k1 = broadcast<F>(-10.0f * c / 8.0f),
           k0 = broadcast<F>(15.0f * c / 8.0f);
-  for_each_vector<Arch>(p, args, [&](F idx) {
+  for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     const F sl = vfma(vfma(sq2, idx, sq1), idx, sq0);
     const F r = vfma(vfma(k2, sl, k1), sl, k0);  // c (15 - 10 s + 3 s^2) / 8, applied to the unscaled P
-    return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
+    return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
       d = vfma(broadcast<F>(s.b(l)), idx, broadcast<F>(s.a(l))) * r;
       sp = vfma(broadcast<F>(s.f(l)), idx, broadcast<F>(s.e(l))) * r;
     });

@@ -22,7 +22,7 @@ inline void shade_gouraud(const Prepared& p, const SpanArgs& args, const SpanSet
   const float ia = shade_point<V>(p, na);
   const float ib = shade_point<V>(p, nb);
   const float step = s.m > 0 ? (ib - ia) / static_cast<float>(s.m) : 0.0f;
-  for_each_vector<Arch>(p, args, [&](F idx) {
+  for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     // Convex combination of two values in [0, 1]; the clamp only absorbs rounding.
     return vmax(vmin(vfma(broadcast<F>(step), idx, broadcast<F>(ia)), broadcast<F>(1.0f)), broadcast<F>(0.0f));
   });

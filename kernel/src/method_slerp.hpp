@@ -64,7 +64,7 @@ struct StagedPixels {
       for (int l = 0; l < p.light_count; ++l) vals[l][k] = vals[kMaxLights + l][k] = 0.0f;
     }
     for (int k = 0; k < filled; k += W) {
-      const F intensity = shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) {
+      const F intensity = shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
         d = vload_lanes<Arch>(&vals[l][k]);
         sp = vload_lanes<Arch>(&vals[kMaxLights + l][k]);
       });

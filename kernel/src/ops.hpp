@@ -19,6 +19,7 @@
 // Per-pixel helpers must inline into their loops: a call per vector passes batches through memory and
 // costs as much as the arithmetic (measured: adaptive's floor path lost 40% when gcc stopped inlining).
 #define SPANSHADE_INLINE inline __attribute__((always_inline))
+#define SPANSHADE_LAMBDA_INLINE __attribute__((always_inline))  // after a lambda's parameter list
 
 namespace spanshade::SPANSHADE_ISA_NS {
 
@@ -187,6 +188,18 @@ SPANSHADE_INLINE void store_first(T* p, V v, int valid) noexcept {
     v.store_aligned(reinterpret_cast<std::conditional_t<std::is_same_v<T, float>, float, std::int32_t>*>(tmp));
     for (int k = 0; k < valid; ++k) p[k] = tmp[k];
   }
+#endif
+}
+}  // namespace spanshade::SPANSHADE_ISA_NS
+
+namespace spanshade::SPANSHADE_ISA_NS {
+// Stores a vector of small whole numbers held as floats into W int32 slots (state and tier codes).
+template <class Arch>
+SPANSHADE_INLINE void store_codes(std::int32_t* out, typename Lanes<Arch>::F codes) noexcept {
+#if SPANSHADE_ISA_SIMD
+  xsimd::to_int(codes).store_unaligned(out);
+#else
+  *out = static_cast<std::int32_t>(codes);
 #endif
 }
 }  // namespace spanshade::SPANSHADE_ISA_NS

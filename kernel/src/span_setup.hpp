@@ -106,9 +106,7 @@ inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const auto ambient = (!(probe == zero)) | (!(big > zero));
   const F state = vselect(ambient, broadcast<F>(float(kSpanAmbient)),
                           vselect(near_zero, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk))));
-  alignas(64) float st[Lanes<Arch>::kWidth];
-  vstore(st, state);
-  for (int k = 0; k < Lanes<Arch>::kWidth; ++k) s.state[v + k] = static_cast<std::int32_t>(st[k]);
+  store_codes<Arch>(&s.state[v], state);
   return (!ambient) & ((big < broadcast<F>(0x1p-40f)) | (big > broadcast<F>(0x1p40f)));
 }
 
