@@ -13,6 +13,9 @@ add_library(spanshade::spanshade ALIAS spanshade)
 set(_isa_flags_sse41 "-msse4.1")
 set(_isa_flags_avx2 "-mavx2;-mfma")
 set(_isa_flags_avx512 "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-mavx2;-mfma")
+# gcc 12 defines some AVX-512BW intrinsics as macros with C casts when __OPTIMIZE__ is unset (-O0); those casts
+# reject xsimd 8.1's batch<int> (xsimd::select, reached from xsimd::log). -Og keeps Debug builds debuggable.
+list(APPEND _isa_flags_avx512 "$<$<CONFIG:Debug>:-Og>")
 foreach(isa IN LISTS SPANSHADE_ISAS)
   if(NOT isa MATCHES "^(sse41|avx2|avx512)$")
     message(FATAL_ERROR "SPANSHADE_ISAS: unknown ISA '${isa}' (expected sse41, avx2, avx512)")
