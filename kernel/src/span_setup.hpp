@@ -107,7 +107,46 @@ inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const F state = vselect(ambient, broadcast<F>(float(kSpanAmbient)),
                           vselect(near_zero, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk))));
   store_codes<Arch>(&s.state[v], state);
-  return (!ambient) & ((big < broadcast<F>(0x1p-40f)) | (big > broadcast<F>(0x1p40f)));
+  // Finite lanes outside the safe range, including those that read as all-zero: under the caller's DAZ a
+  // denormal input reads as zero, so only a look at its bits (in setup_batch) can tell.
+  return (probe == zero) & ((big < broadcast<F>(0x1p-40f)) | (big > broadcast<F>(0x1p40f)));
+}
+
+// Power-of-two scaling on the bits of a float, independent of DAZ/FTZ (rare path only).
+inline constexpr int kNoExponent = -100000;
+inline std::uint32_t float_bits(float x) noexcept {
+  std::uint32_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+// floor(log2 |x|) for finite non-zero x, denormals included; kNoExponent for zero, NaN and Inf.
+inline int exponent_bits(float x) noexcept {
+  const std::uint32_t b = float_bits(x) & 0x7FFFFFFFu;
+  const int e = static_cast<int>(b >> 23);
+  if (e == 255 || b == 0) return kNoExponent;
+  if (e > 0) return e - 127;
+  return 31 - __builtin_clz(b) - 149;  // denormal: value = mantissa * 2^-149
+}
+// x * 2^shift, exactly where the result is a normal float; 0 where it would fall below the normal range
+// (such a component is at most 2^-126 of the span's largest, far below float resolution).
+inline float scale_bits(float x, int shift) noexcept {
+  const std::uint32_t b = float_bits(x);
+  const std::uint32_t sign = b & 0x80000000u, mag = b & 0x7FFFFFFFu;
+  const int e = exponent_bits(x);
+  if (e == kNoExponent) return x;  // zero stays zero (NaN/Inf never get here)
+  const int target = e + shift;
+  if (target < -126) return sign ? -0.0f : 0.0f;
+  // Normalize the significand to 1.f with 23 fraction bits (denormals have no implicit bit).
+  const std::uint32_t frac = (mag >> 23) ? (mag & 0x7FFFFFu) : ((mag << (23 - (e + 149))) & 0x7FFFFFu);
+  const std::uint32_t out = sign | (static_cast<std::uint32_t>(target + 127) << 23) | frac;
+  float r;
+  std::memcpy(&r, &out, sizeof r);
+  return r;
+}
+inline int ceil_log2_bits(std::int32_t count) noexcept {
+  int j = 0;
+  while ((std::int64_t{1} << j) < count) ++j;
+  return j;
 }
 
 inline bool any_lane(bool m) noexcept { return m; }
@@ -147,17 +186,20 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
     return;
   }
   // Rare: a span whose normals are huge or tiny. Scale its inputs by a power of two so squares can neither
-  // overflow nor go denormal (exact: no direction and no ratio changes), then redo the batch.
+  // overflow nor go denormal (exact: no direction and no ratio changes), then redo the batch. Done on the
+  // bits, so that denormal inputs are scaled up the same whether or not the caller runs with DAZ/FTZ.
   for (int k = 0; k < n; ++k) {
-    float big = 0.0f;
-    for (int c = 0; c < 3; ++c) big = max2(big, max2(std::fabs(s.n0[c][k]), std::fabs(s.nm[c][k])));
-    if (!(big >= 0x1p-40f && big <= 0x1p40f) && big > 0.0f && std::isfinite(big)) {
-      int exp2 = 0;
-      std::frexp(big, &exp2);
-      for (int c = 0; c < 3; ++c) {
-        s.n0[c][k] = std::ldexp(s.n0[c][k], -exp2);
-        s.dn[c][k] = std::ldexp(s.dn[c][k], -exp2);
-      }
+    const Span& sp = jobs[k].span;
+    const int reach = ceil_log2_bits(sp.count);  // |m dn| < 2^reach |dn|
+    int top = kNoExponent;
+    for (int c = 0; c < 3; ++c) {
+      top = exponent_bits(sp.n0[c]) > top ? exponent_bits(sp.n0[c]) : top;
+      top = exponent_bits(sp.dn[c]) + reach > top ? exponent_bits(sp.dn[c]) + reach : top;
+    }
+    if (top == kNoExponent || (top >= -40 && top <= 40)) continue;
+    for (int c = 0; c < 3; ++c) {
+      s.n0[c][k] = scale_bits(sp.n0[c], -top);
+      s.dn[c][k] = scale_bits(sp.dn[c], -top);
     }
   }
   for (int v = 0; v < lanes; v += W) setup_lanes<Arch>(p, s, v);
