@@ -21,8 +21,10 @@
 // which is chosen once (CPU features + SPANSHADE_ISA) under a thread-safe static. A Shader is immutable;
 // share it freely between threads. shade_span() never allocates and never writes outside [0, count).
 //
-// Floating-point state: the kernels neither read nor change MXCSR; the caller's rounding mode must be
-// round-to-nearest (the default). Denormal inputs are rescaled per span (see Span) so FTZ/DAZ do not matter.
+// Floating-point state: the kernels neither read nor change MXCSR's control bits; the caller's rounding mode
+// must be round-to-nearest (the default). Spans of tiny, denormal or huge normals are rescaled per span on
+// their bits (see Span), so results are the same with or without the caller's FTZ/DAZ. (MXCSR's sticky
+// exception flags are set by the arithmetic, as by any float code.)
 #ifndef SPANSHADE_SPANSHADE_H
 #define SPANSHADE_SPANSHADE_H
 
@@ -41,8 +43,10 @@ namespace spanshade {
 // Error figures are against float64 standard Phong, normalize(n0 + i*dn), in 8-bit LSB (1/255).
 enum class Method : std::uint8_t {
   exact_naive,  // "exact-naive": per pixel P = n0 + i dn, one sqrt, three divisions (the paper's baseline). <= 1e-6 relative.
-  exact,        // "exact": N.L, N.H linear in i, |P|^2 quadratic, one rsqrt + Newton step per pixel. <= 1e-6 relative.
-                //   The fastest exact kernel: every speedup is quoted against it. ISAs differ by <= 1 LSB.
+  exact,        // "exact": N.L, N.H linear in i, |P|^2 quadratic, one inverse square root per pixel (rsqrt +
+                //   Newton step on SSE4.1/AVX2; IEEE sqrt + division on AVX-512, measured faster there on Zen 4),
+                //   per-span setup vectorized across spans. The fastest exact kernel: every speedup is quoted
+                //   against it. ISAs differ by <= 1 LSB.
   exact_ieee,   // "exact-ieee": the same arithmetic with IEEE sqrt and division only, no FMA:
                 //   bit-identical output on every ISA and every x86 vendor.
   gouraud,      // "gouraud": shade both span ends exactly, interpolate the intensity. Error sin(psi/2)/2 diffuse.
