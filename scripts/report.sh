@@ -8,7 +8,7 @@
 #                                 (never overwrites BENCHMARKS.md)
 #   --bin DIR                     use the executables in DIR (e.g. build-foo/bin) instead of building
 #                                 build/; output then goes to DIR/../report/
-# Raw JSON goes to build/report/ (bench.json, micro.json).
+# Raw JSON goes to build/report/ (bench.json, micro.json, stability.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -55,6 +55,14 @@ echo "report: spanshade bench ${bench_args[*]} (progress on stderr)" >&2
 echo "report: spanshade_bench_micro ${micro_args[*]}" >&2
 "$bin/spanshade_bench_micro" "${micro_args[@]}" > "$out/micro.json"
 
+echo "report: spanshade stability ${bench_args[*]}" >&2
+rm -f "$out/stability.json"
+"$bin/spanshade" stability "${bench_args[@]}" --json "$out/stability.json" > "$out/stability_summary.txt" ||
+  echo "report: spanshade stability reported problems (see $out/stability_summary.txt)" >&2
+stability_args=()
+[ -f "$out/stability.json" ] && stability_args=(--stability "$out/stability.json"
+  --command "$bin/spanshade stability ${bench_args[*]} --json $out/stability.json")
+
 # Incomplete output (a missing method, a benchmark that failed its accuracy check) is reported, and the
 # report is still written: it shows the failures too.
 "$py" tools/report/check_bench_json.py --bench "$out/bench.json" --micro "$out/micro.json" ||
@@ -64,5 +72,5 @@ echo "report: spanshade_bench_micro ${micro_args[*]}" >&2
   --command "./scripts/report.sh ${args[*]}" \
   --command "$bin/spanshade bench ${bench_args[*]} --json $out/bench.json" \
   --command "$bin/spanshade_bench_micro ${micro_args[*]}" \
-  -o "$md"
+  "${stability_args[@]}" -o "$md"
 echo "report: wrote $md" >&2

@@ -11,6 +11,7 @@ packages=(
   libassimp-dev libpng-dev                     # mesh loading, PNG output
   qemu-user                                    # tests under lesser CPU models
   python3 python3-matplotlib                   # report plots
+  python3-pil                                  # PNG decoding in tests/render_isa_check.py
 )
 
 missing=()

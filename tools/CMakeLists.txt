@@ -11,6 +11,10 @@ file(GLOB SPANSHADE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 target_sources(spanshade_cli PRIVATE ${SPANSHADE_BENCH_SOURCES})
 target_include_directories(spanshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
 target_link_libraries(spanshade_cli PRIVATE $<TARGET_NAME_IF_EXISTS:spanshade_raster>)
+# `spanshade stability` (cli/cmd_stability.cpp) runs on tools/stability/: input families, float32 drift.
+file(GLOB SPANSHADE_STABILITY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/*.cpp)
+target_sources(spanshade_cli PRIVATE ${SPANSHADE_STABILITY_SOURCES})
+target_include_directories(spanshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/stability)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/build_info.cmake)
 spanshade_bench_build_info(spanshade_cli)
 add_subdirectory(example)  # tools/example: the minimal embedding example (spanshade_example)

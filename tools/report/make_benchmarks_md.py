@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Writes BENCHMARKS.md from `spanshade bench --json` output and spanshade_bench_micro JSON output.
 
-  make_benchmarks_md.py --bench BENCH.json [--micro MICRO.json] [--images docs/images]
-                        [--command "CMD"]... [-o BENCHMARKS.md]
+  make_benchmarks_md.py --bench BENCH.json [--micro MICRO.json] [--stability STABILITY.json]
+                        [--images docs/images] [--command "CMD"]... [-o BENCHMARKS.md]
 
 Every number in the document is computed here from the two JSON files (or copied from their metadata);
 the only constants are the paper's claim (20-30 %, 300-1500 triangles) and the thresholds used to
@@ -17,6 +17,7 @@ from collections import defaultdict
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_data as bd  # noqa: E402
 import micro_table  # noqa: E402
+import stability_section  # noqa: E402
 
 # The paper (seed/paper.txt, conclusions): "for objects of medium detail, 300-1500 triangles, performance
 # rises by 20-30 % on average". Read as a speedup factor of at least 1.20 against per-pixel normalisation.
@@ -267,6 +268,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bench", required=True)
     ap.add_argument("--micro")
+    ap.add_argument("--stability", help="`spanshade stability --json` output: adds the Stability section")
     ap.add_argument("--images", default="docs/images")
     ap.add_argument("--command", action="append", default=[])
     ap.add_argument("-o", "--output", default="BENCHMARKS.md")
@@ -287,6 +289,8 @@ def main():
     lines += section_all_methods(records)
     lines += section_plots(os.path.abspath(a.images), out_dir)
     lines += section_micro(a.micro)
+    if a.stability:
+        lines += stability_section.section(a.stability)
     lines += section_method(meta, records)
     with open(a.output, "w") as f:
         f.write("\n".join(lines).rstrip() + "\n")

@@ -1,0 +1,327 @@
+// spanshade stability: the stiff and extreme input families (tools/stability/families.*) shaded by every
+// method, max error against float64 standard Phong and a NaN / [0, 1] check (table 1); and the float32
+// drift of the sphere-angle recurrence and of the linear normal against span length (table 2,
+// tools/stability/drift.*), beside the figures MATH.md gives where the sweeps overlap.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "drift.hpp"
+#include "families.hpp"
+#include "json_writer.hpp"
+#include "reference.hpp"
+
+namespace spanshade::cli {
+namespace {
+
+constexpr const char* kName = "stability";
+
+// MATH.md's own measurements, printed in columns labelled "MATH.md" beside ours (never as ours).
+struct MathRecurrence {
+  int l;
+  double psi_deg, naive_rad, stable_rad;  // section 6 "Float32 drift", columns naive / stable, all terms
+};
+constexpr MathRecurrence kMathRecurrence[] = {
+    {512, 10, 2.5e-3, 4.5e-7}, {4096, 60, 0.81, 9.3e-7}, {8192, 60, 0.24, 9.2e-7}, {8192, 1, 4.6e-5, 5.0e-5}};
+struct MathLinear {
+  int s;  // px per segment; MATH.md 4.3 states no psi
+  double direct, repeated;
+};
+constexpr MathLinear kMathLinear[] = {{64, 3.1e-8, 1.3e-6}, {1024, 3.4e-8, 3.1e-5}, {8192, 3.4e-8, 1.6e-4}};
+
+const MathRecurrence* math_recurrence(int l, double psi) {
+  for (const auto& m : kMathRecurrence) {
+    if (m.l == l && m.psi_deg == psi) return &m;
+  }
+  return nullptr;
+}
+const MathLinear* math_linear(int l) {
+  for (const auto& m : kMathLinear) {
+    if (m.s == l) return &m;
+  }
+  return nullptr;
+}
+
+struct Cell {
+  double max_lsb = 0.0;
+  long long pixels = 0;
+  long long bad = 0;  // NaN or outside [0, 1]
+};
+
+struct FamilyResult {
+  const stability::Family* family;
+  std::vector<Cell> cells;  // one per shading method
+};
+
+FamilyResult measure(const stability::Family& fam, Isa isa) {
+  FamilyResult r{&fam, std::vector<Cell>(kShadingMethodCount)};
+  std::vector<float> out;
+  std::vector<double> ref;
+  for (const stability::Case& c : fam.cases) {
+    const reference::Lighting lit = reference::lighting_from(c.setup);
+    const auto n = static_cast<std::size_t>(c.span.count);
+    ref.assign(n, 0.0);
+    if (fam.ambient_reference) {
+      std::fill(ref.begin(), ref.end(), reference::shade_unit(lit, glm::dvec3(0.0)));
+    } else {
+      reference::phong_span(lit, c.span, ref.data());
+    }
+    for (int mi = 0; mi < kShadingMethodCount; ++mi) {
+      ShadingSetup s = c.setup;
+      s.method = static_cast<Method>(mi);
+      s.isa = isa;
+      Shader shader;
+      Cell& cell = r.cells[static_cast<std::size_t>(mi)];
+      // A setup the library refuses, or a span it refuses, counts as a violation: every case here is valid.
+      // NaN-filled, so that a pixel the kernel leaves unwritten counts as a violation too.
+      out.assign(n, std::numeric_limits<float>::quiet_NaN());
+      if (prepare(s, &shader) != Status::ok || shade_span(shader, c.span, out.data(), nullptr) != Status::ok) {
+        cell.bad += std::max<long long>(1, c.span.count);
+        continue;
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const float v = out[i];
+        if (!(v >= 0.0f && v <= 1.0f)) {
+          ++cell.bad;
+          continue;
+        }
+        cell.max_lsb = std::max(cell.max_lsb, 255.0 * std::abs(double(v) - ref[i]));
+      }
+      cell.pixels += c.span.count;
+    }
+  }
+  return r;
+}
+
+struct DriftRow {
+  int l;
+  double psi_deg;
+  stability::RecurrenceDrift rec;
+  stability::LinearDrift lin;
+};
+
+void print_table1(const std::vector<FamilyResult>& results, Isa isa) {
+  std::printf("Table 1: max error (LSB = 1/255) against float64 standard Phong, isa %s, adaptive at 0.5 LSB unless the "
+              "family sets it\n\n", isa_name(isa));
+  std::printf("%-48s %7s", "family", "pixels");
+  for (int mi = 0; mi < kShadingMethodCount; ++mi) std::printf(" %11s", method_name(static_cast<Method>(mi)));
+  std::printf(" %5s\n", "bad");
+  long long total_bad = 0;
+  for (const FamilyResult& r : results) {
+    long long bad = 0;
+    std::printf("%-48s %7lld", (r.family->name + (r.family->ambient_reference ? " *" : "")).c_str(), r.cells[0].pixels);
+    for (const Cell& c : r.cells) {
+      std::printf(" %11.4g", c.max_lsb);
+      bad += c.bad;
+    }
+    std::printf(" %5lld\n", bad);
+    total_bad += bad;
+  }
+  std::printf("\n* reference: ambient only (the documented result for non-finite inputs)\n");
+  std::printf("bad: pixels that were NaN or outside [0, 1] (or a refused setup/span), over all methods: %lld%s\n",
+              total_bad, total_bad ? "  <-- VIOLATION" : "");
+  std::printf("\nDocumented behaviour per family:\n");
+  for (const FamilyResult& r : results) std::printf("  %-48s %s\n", r.family->name.c_str(), r.family->behaviour.c_str());
+}
+
+void print_table2(const std::vector<DriftRow>& rows, int trials) {
+  std::printf("\nTable 2a: sphere-angle recurrence (kernel/src/chebyshev.inl, compiled with the CLI's flags), pixels "
+              "p = 0..l, phi = psi / l,\nmax angle (rad) and max ||N| - 1| against float64 slerp, %d random arc "
+              "planes;\nMATH.md columns: MATH.md section 6 \"Float32 drift\" (its own run, written for the recurrence on the 3D "
+              "normal; chebyshev.inl runs it on the coefficient pair (c, s))\n\n", trials);
+  std::printf("%6s %5s %11s %11s %11s %11s %11s %11s\n", "l", "psi", "naive", "MATH.md", "stable", "MATH.md",
+              "naive |N|-1", "stable |N|-1");
+  for (const DriftRow& r : rows) {
+    const MathRecurrence* m = math_recurrence(r.l, r.psi_deg);
+    char naive_ref[32] = "", stable_ref[32] = "";
+    if (m) {
+      std::snprintf(naive_ref, sizeof naive_ref, "%.2g", m->naive_rad);
+      std::snprintf(stable_ref, sizeof stable_ref, "%.2g", m->stable_rad);
+    }
+    std::printf("%6d %5g %11.3g %11s %11.3g %11s %11.3g %11.3g\n", r.l, r.psi_deg, r.rec.naive_angle_rad, naive_ref,
+                r.rec.stable_angle_rad, stable_ref, r.rec.naive_length_err, r.rec.stable_length_err);
+  }
+  std::printf("\nTable 2b: linear normal, dN = (Nb - Na) / l in float32, pixels i = 0..l, max component error against "
+              "the float64 lerp of the same float32 inputs;\nMATH.md columns: MATH.md 4.3 at S = l px per segment "
+              "(its own run; it states no psi)\n\n");
+  std::printf("%6s %5s %11s %11s %11s %11s\n", "l", "psi", "N += dN", "MATH.md", "N0 + i dN", "MATH.md");
+  for (const DriftRow& r : rows) {
+    const MathLinear* m = math_linear(r.l);
+    char acc_ref[32] = "", dir_ref[32] = "";
+    if (m) {
+      std::snprintf(acc_ref, sizeof acc_ref, "%.2g", m->repeated);
+      std::snprintf(dir_ref, sizeof dir_ref, "%.2g", m->direct);
+    }
+    std::printf("%6d %5g %11.3g %11s %11.3g %11s\n", r.l, r.psi_deg, r.lin.accumulate_err, acc_ref, r.lin.direct_err,
+                dir_ref);
+  }
+}
+
+// Both tables as records; the MATH.md figures as separate, labelled fields (null where they do not overlap).
+void write_json(std::FILE* f, Isa isa, bool quick, int trials, const std::vector<FamilyResult>& results,
+                const std::vector<DriftRow>& rows) {
+  bench::JsonWriter w(f);
+  auto num_or_null = [&w](const double* v) { v ? w.value(*v) : w.null(); };
+  w.begin_object();
+  w.key("tool");
+  w.value("spanshade stability");
+  w.key("isa");
+  w.value(isa_name(isa));
+  w.key("quick");
+  w.value(quick);
+  w.key("methods");
+  w.begin_array();
+  for (int mi = 0; mi < kShadingMethodCount; ++mi) w.value(method_name(static_cast<Method>(mi)));
+  w.end_array();
+  w.key("families");
+  w.begin_array();
+  for (const FamilyResult& r : results) {
+    w.begin_object();
+    w.key("name");
+    w.value(r.family->name);
+    w.key("behaviour");
+    w.value(r.family->behaviour);
+    w.key("reference");
+    w.value(r.family->ambient_reference ? "ambient" : "phong");
+    w.key("cases");
+    w.value(static_cast<long long>(r.family->cases.size()));
+    w.end_object();
+  }
+  w.end_array();
+  w.key("max_error");
+  w.begin_array();
+  for (const FamilyResult& r : results) {
+    for (int mi = 0; mi < kShadingMethodCount; ++mi) {
+      const Cell& c = r.cells[static_cast<std::size_t>(mi)];
+      w.begin_object();
+      w.key("family");
+      w.value(r.family->name);
+      w.key("method");
+      w.value(method_name(static_cast<Method>(mi)));
+      w.key("max_err_lsb");
+      w.value(c.max_lsb);
+      w.key("pixels");
+      w.value(c.pixels);
+      w.key("nan_or_out_of_range");
+      w.value(c.bad);
+      w.end_object();
+    }
+  }
+  w.end_array();
+  w.key("drift_trials");
+  w.value(trials);
+  w.key("recurrence_drift");
+  w.begin_array();
+  for (const DriftRow& r : rows) {
+    const MathRecurrence* m = math_recurrence(r.l, r.psi_deg);
+    for (const bool naive : {true, false}) {
+      w.begin_object();
+      w.key("length");
+      w.value(r.l);
+      w.key("psi_deg");
+      w.value(r.psi_deg);
+      w.key("form");
+      w.value(naive ? "naive" : "stable");
+      w.key("max_angle_rad");
+      w.value(naive ? r.rec.naive_angle_rad : r.rec.stable_angle_rad);
+      w.key("max_length_err");
+      w.value(naive ? r.rec.naive_length_err : r.rec.stable_length_err);
+      w.key("math_md_angle_rad");
+      num_or_null(m ? (naive ? &m->naive_rad : &m->stable_rad) : nullptr);
+      w.end_object();
+    }
+  }
+  w.end_array();
+  w.key("linear_drift");
+  w.begin_array();
+  for (const DriftRow& r : rows) {
+    const MathLinear* m = math_linear(r.l);
+    for (const bool acc : {true, false}) {
+      w.begin_object();
+      w.key("length");
+      w.value(r.l);
+      w.key("psi_deg");
+      w.value(r.psi_deg);
+      w.key("form");
+      w.value(acc ? "accumulate" : "direct");
+      w.key("max_component_err");
+      w.value(acc ? r.lin.accumulate_err : r.lin.direct_err);
+      w.key("math_md");
+      num_or_null(m ? (acc ? &m->repeated : &m->direct) : nullptr);
+      w.end_object();
+    }
+  }
+  w.end_array();
+  w.end_object();
+}
+
+int run(const Args& args) {
+  const Options opt(args);
+  if (opt.has("--help")) {
+    std::printf(
+        "usage: spanshade stability [--isa I] [--quick] [--json FILE]\n"
+        "  table 1: every method's max error (LSB) against float64 standard Phong on the stiff and extreme input\n"
+        "           families, and a count of NaN / out-of-[0, 1] outputs (there should be none);\n"
+        "  table 2: float32 drift against span length of the sphere-angle recurrence (naive and stable form,\n"
+        "           against float64 slerp) and of the linear normal (N += dN and N0 + i dN, against float64 lerp).\n"
+        "  --isa I      scalar sse41 avx2 avx512 best (table 1; default best)\n"
+        "  --quick      a smaller sweep (CI)\n"
+        "  --json FILE  both tables as records\n");
+    return 0;
+  }
+  if (const std::string bad = opt.unknown({"--isa", "--quick", "--json", "--help"}); !bad.empty()) {
+    return fail(kName, "unknown option '" + bad + "' (see spanshade stability --help)");
+  }
+  for (const char* flag : {"--isa", "--json"}) {
+    if (opt.has(flag) && !opt.value(flag)) return fail(kName, std::string(flag) + " needs a value");
+  }
+  Isa isa = Isa::best;
+  std::string error;
+  if (opt.value("--isa") ? !parse_isa(*opt.value("--isa"), &isa, &error) : !check_isa(isa, &error)) {
+    return fail(kName, error);
+  }
+  if (isa == Isa::best) isa = default_isa();
+  const bool quick = opt.has("--quick");
+
+  std::FILE* json = nullptr;
+  if (opt.value("--json")) {
+    json = std::fopen(opt.value("--json")->c_str(), "w");
+    if (!json) return fail(kName, "cannot write '" + *opt.value("--json") + "'");
+  }
+
+  const std::vector<stability::Family> families = stability::build_families(quick);
+  std::vector<FamilyResult> results;
+  long long violations = 0;
+  for (const auto& fam : families) {
+    results.push_back(measure(fam, isa));
+    for (const Cell& c : results.back().cells) violations += c.bad;
+  }
+  print_table1(results, isa);
+
+  const int trials = quick ? 2 : 8;
+  std::vector<int> lengths = {16, 64, 256, 1024, 4096, 8192, 65535};
+  if (!quick) lengths.insert(lengths.begin() + 3, 512);  // MATH.md 6's l = 512 row
+  std::vector<DriftRow> rows;
+  for (int l : lengths) {
+    for (double psi : {1.0, 10.0, 60.0}) {
+      rows.push_back({l, psi, stability::recurrence_drift(l, psi, trials), stability::linear_drift(l, psi, trials)});
+    }
+  }
+  print_table2(rows, trials);
+
+  if (json) {
+    write_json(json, isa, quick, trials, results, rows);
+    const bool ok = std::fclose(json) == 0;
+    if (!ok) return fail(kName, "error writing '" + *opt.value("--json") + "'");
+  }
+  return violations == 0 ? 0 : 1;
+}
+
+const Register reg{{kName, "max error on stiff/extreme inputs; float32 drift of recurrences against span length", &run}};
+
+}  // namespace
+}  // namespace spanshade::cli

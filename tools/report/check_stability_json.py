@@ -1,0 +1,101 @@
+#!/usr/bin/python3
+"""Checks `spanshade stability --json` output for properties (for CI; no timing is involved).
+
+  check_stability_json.py STABILITY.json
+
+- every family the "Robustness and embedding" issue lists and every shading method has a max-error record,
+  with a finite error and pixels shaded (the "length 0, 1, 2, 3" family too: counts 1-3 shade pixels);
+- no NaN or out-of-[0, 1] output anywhere (nan_or_out_of_range == 0);
+- the drift sweep covers l in {16, 64, 256, 1024, 4096, 8192, 65535} x psi in {1, 10, 60} deg for both
+  recurrence forms and both linear forms;
+- the stable recurrence stays below 1e-5 rad and direct evaluation N0 + i dN below 1e-6 everywhere.
+Exits 1 with one line per problem.
+"""
+import json
+import math
+import sys
+
+METHODS = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection", "adaptive"]
+# The families of the issue, by the names `spanshade stability` gives them (tools/stability/families.cpp).
+FAMILIES = [
+    "psi 0 (identical ends)", "psi 179-179.99 (nearly antipodal)", "antipodal (Na + Nb = 0)",
+    "psi 95-178 (> 90 deg)", "zero-length normals", "denormal normals (2^-140, 1e-41)",
+    "huge normals (2^100, 1e30)", "NaN components", "Inf components (and overflowing end)",
+    "non-unit ends (ratio 1000, 4, edge-interpolated)", "length 0, 1, 2, 3", "length 2^k - 1, 2^k, 2^k + 1",
+    "length 8192, 65535", "tolerance 0", "tolerance 1e-6", "tolerance 1e6", "exponent 0", "exponent 1",
+    "exponent 1000", "exponent 2.5 (non-integer)", "light parallel to the surface",
+]
+LENGTHS = [16, 64, 256, 1024, 4096, 8192, 65535]
+PSIS = [1.0, 10.0, 60.0]
+STABLE_MAX_RAD = 1e-5
+DIRECT_MAX_ERR = 1e-6
+
+
+def finite(x):
+    return isinstance(x, (int, float)) and math.isfinite(x)
+
+
+def check(doc):
+    problems = []
+    if doc.get("methods") != METHODS:
+        problems.append(f"methods {doc.get('methods')} != {METHODS}")
+    names = [f.get("name") for f in doc.get("families", [])]
+    problems += [f"family '{f}' missing" for f in FAMILIES if f not in names]
+    cells = {}
+    for r in doc.get("max_error", []):
+        key = (r.get("family"), r.get("method"))
+        if key in cells:
+            problems.append(f"duplicate max_error record {key}")
+        cells[key] = r
+    for fam in FAMILIES:
+        for m in METHODS:
+            r = cells.get((fam, m))
+            if r is None:
+                problems.append(f"no max_error record for {fam} / {m}")
+                continue
+            if not finite(r.get("max_err_lsb")):
+                problems.append(f"{fam} / {m}: max_err_lsb {r.get('max_err_lsb')} is not a finite number")
+            if not (isinstance(r.get("pixels"), int) and r["pixels"] > 0):
+                problems.append(f"{fam} / {m}: no pixels shaded")
+            if r.get("nan_or_out_of_range") != 0:
+                problems.append(f"{fam} / {m}: {r.get('nan_or_out_of_range')} NaN or out-of-[0, 1] outputs")
+
+    for table, forms, field, limit_form, limit in (
+            ("recurrence_drift", ("naive", "stable"), "max_angle_rad", "stable", STABLE_MAX_RAD),
+            ("linear_drift", ("accumulate", "direct"), "max_component_err", "direct", DIRECT_MAX_ERR)):
+        recs = {(r.get("length"), float(r.get("psi_deg", -1)), r.get("form")): r for r in doc.get(table, [])}
+        for length in LENGTHS:
+            for psi in PSIS:
+                for form in forms:
+                    r = recs.get((length, psi, form))
+                    if r is None:
+                        problems.append(f"{table}: no record for l = {length}, psi = {psi:g}, {form}")
+                        continue
+                    v = r.get(field)
+                    if not finite(v):
+                        problems.append(f"{table} l = {length}, psi = {psi:g}, {form}: {field} {v} not finite")
+                    elif form == limit_form and not v < limit:
+                        problems.append(f"{table} l = {length}, psi = {psi:g}, {form}: {field} {v:.3g} >= {limit:g}")
+        for (length, psi, form), r in recs.items():
+            if form == limit_form and finite(r.get(field)) and not r[field] < limit:
+                if length not in LENGTHS or psi not in PSIS:
+                    problems.append(f"{table} l = {length}, psi = {psi:g}, {form}: {field} {r[field]:.3g} >= {limit:g}")
+    return problems
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    with open(sys.argv[1]) as f:
+        doc = json.load(f)
+    problems = check(doc)
+    for p in problems:
+        print(f"check_stability_json.py: {sys.argv[1]}: {p}")
+    if problems:
+        sys.exit(1)
+    print(f"check_stability_json.py: {sys.argv[1]}: {len(FAMILIES)} families x {len(METHODS)} methods, "
+          f"drift {len(LENGTHS)} lengths x {len(PSIS)} angles: ok")
+
+
+if __name__ == "__main__":
+    main()

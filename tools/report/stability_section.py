@@ -1,0 +1,89 @@
+"""The "Stability" section of BENCHMARKS.md, from `spanshade stability --json` output.
+
+Every figure comes from that file: our measurements, and the MATH.md figures that `spanshade stability`
+records beside them (fields math_md*, labelled as MATH.md's in the tables).
+"""
+import json
+import math
+
+
+def _g(x, digits=3):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return ""
+    return f"{x:.{digits}g}"
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def _error_table(doc):
+    methods = doc["methods"]
+    cells = {(r["family"], r["method"]): r for r in doc["max_error"]}
+    lines = ["| family | reference | pixels | " + " | ".join(f"`{m}`" for m in methods) + " | NaN / out of [0, 1] |",
+             "|---|---|---|" + "---|" * (len(methods) + 1)]
+    total_bad = 0
+    for fam in doc["families"]:
+        recs = [cells.get((fam["name"], m)) for m in methods]
+        bad = sum(r["nan_or_out_of_range"] for r in recs if r)
+        total_bad += bad
+        pixels = recs[0]["pixels"] if recs[0] else 0
+        row = [fam["name"], "ambient only" if fam["reference"] == "ambient" else "Phong", str(pixels)]
+        row += [_g(r["max_err_lsb"]) if r else "missing" for r in recs]
+        row.append(str(bad))
+        lines.append("| " + " | ".join(row) + " |")
+    return lines, total_bad
+
+
+def _drift_tables(doc):
+    rec = {(r["length"], r["psi_deg"], r["form"]): r for r in doc["recurrence_drift"]}
+    lin = {(r["length"], r["psi_deg"], r["form"]): r for r in doc["linear_drift"]}
+    keys = sorted({(r["length"], r["psi_deg"]) for r in doc["recurrence_drift"]})
+    a = ["| l | psi (deg) | naive (rad) | MATH.md naive | stable (rad) | MATH.md stable | naive max abs(len-1) |",
+         "|---|---|---|---|---|---|---|"]
+    for l, psi in keys:
+        n, s = rec.get((l, psi, "naive")), rec.get((l, psi, "stable"))
+        if not (n and s):
+            continue
+        a.append(f"| {l} | {psi:g} | {_g(n['max_angle_rad'])} | {_g(n['math_md_angle_rad'], 2)} | "
+                 f"{_g(s['max_angle_rad'])} | {_g(s['math_md_angle_rad'], 2)} | {_g(n['max_length_err'])} |")
+    b = ["| l | psi (deg) | repeated N += dN | MATH.md 4.3 repeated | direct N0 + i dN | MATH.md 4.3 direct |",
+         "|---|---|---|---|---|---|"]
+    for l, psi in keys:
+        acc, d = lin.get((l, psi, "accumulate")), lin.get((l, psi, "direct"))
+        if not (acc and d):
+            continue
+        b.append(f"| {l} | {psi:g} | {_g(acc['max_component_err'])} | {_g(acc['math_md'], 2)} | "
+                 f"{_g(d['max_component_err'])} | {_g(d['math_md'], 2)} |")
+    return a, b
+
+
+def section(path):
+    doc = load(path)
+    table1, total_bad = _error_table(doc)
+    table2a, table2b = _drift_tables(doc)
+    stable = [r["max_angle_rad"] for r in doc["recurrence_drift"] if r["form"] == "stable"]
+    naive = [r["max_angle_rad"] for r in doc["recurrence_drift"] if r["form"] == "naive"]
+    direct = [r["max_component_err"] for r in doc["linear_drift"] if r["form"] == "direct"]
+    acc = [r["max_component_err"] for r in doc["linear_drift"] if r["form"] == "accumulate"]
+    lines = ["## Stability: stiff and extreme inputs, float32 drift", "",
+             f"From `spanshade stability{' --quick' if doc.get('quick') else ''} --json` (ISA {doc['isa']}).", "",
+             "**Max error (LSB = 1/255) of every method against float64 standard Phong**, per input family. "
+             "For NaN/Inf inputs the documented result is ambient only, and the error is against that. "
+             f"Outputs that were NaN or outside [0, 1], over all families and methods: **{total_bad}**.", ""]
+    lines += table1
+    lines += ["", "Documented behaviour of each family (fallbacks named):", ""]
+    lines += [f"- {f['name']}: {f['behaviour']}" for f in doc["families"]]
+    lines += ["", "**Sphere-angle recurrence against float64 slerp** (`kernel/src/chebyshev.inl`, which runs it on the "
+              "coefficient pair (cos p phi, sin p phi); pixels p = 0..l, phi = psi / l; max over "
+              f"{doc.get('drift_trials', '?')} random arc planes). The MATH.md columns are MATH.md section 6's own "
+              "figures (written for the recurrence on the 3D normal), where the sweeps overlap. "
+              f"Largest drift: naive {_g(max(naive))} rad, stable {_g(max(stable))} rad.", ""]
+    lines += table2a
+    lines += ["", "**Linear normal against the float64 lerp of the same float32 inputs** (dN = (Nb - Na) / l, max "
+              "component error over pixels 0..l; MATH.md 4.3's figures are per segment of S = l px and state no psi). "
+              f"Largest: repeated addition {_g(max(acc))}, direct evaluation {_g(max(direct))}.", ""]
+    lines += table2b
+    lines.append("")
+    return lines
