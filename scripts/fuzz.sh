@@ -5,7 +5,8 @@
 #   scripts/fuzz.sh [seconds-per-fuzzer (default 45)] [fuzzer names... (default: all built)]
 # Exit status is non-zero if any fuzzer found a failing input; replay one with
 #   build-fuzz/bin/<name> build-fuzz/crashes/<name>/crash-...
-# and turn it into a regression test in tests/ (see tests/test_fuzz_regressions.cpp).
+# and turn it into a regression test in tests/ (see tests/test_fuzz_regressions.cpp; unfixed ones wait in
+# fuzz/regressions/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -17,15 +18,18 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Re
   -DSPANSHADE_BUILD_TESTS=OFF -DSPANSHADE_BUILD_BENCH=OFF -DSPANSHADE_INSTALL=OFF >/dev/null
 fuzzers=("$@")
 if [ ${#fuzzers[@]} -eq 0 ]; then
+  targets=$(ninja -C "$build" -t targets all)  # not piped into grep -q: SIGPIPE + pipefail would hide a match
   for f in fuzz/fuzz_*.cpp; do
     name=$(basename "$f" .cpp)
     # fuzz_mesh exists only when the rasterizer library is in the build.
-    if ninja -C "$build" -t targets all | grep -q "^$name: phony"; then fuzzers+=("$name"); fi
+    if grep -q "^$name: phony" <<<"$targets"; then fuzzers+=("$name"); fi
   done
 fi
+[ ${#fuzzers[@]} -gt 0 ] || { echo "fuzz.sh: no fuzz targets in $build" >&2; exit 1; }
 cmake --build "$build" -j2 --target "${fuzzers[@]}"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 status=0
 for name in "${fuzzers[@]}"; do
