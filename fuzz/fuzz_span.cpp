@@ -6,7 +6,7 @@
 //   - give intensities in [0, 1], never NaN, and rgba = round(255 * clamp(I * colour)) +-1 with alpha 255,
 //   - give the same bits through shade_spans() as through shade_span(),
 //   - for exact-ieee, give the same bits on every supported ISA,
-//   - on well-conditioned spans with exponent <= 64: stay within the method's bound of float64 Phong
+//   - on well-conditioned spans with exponent 0 or in [1, 64]: stay within the method's bound of float64 Phong
 //     (exact family 1e-5; adaptive tolerance + 1e-5).
 // Any violation aborts with a message naming the check. Build: scripts/fuzz.sh (clang, -DSPANSHADE_FUZZ=ON).
 #include <fuzzer/FuzzedDataProvider.h>
@@ -212,6 +212,9 @@ void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& s
                     const float* intensity) {
   const bool exact_family = s.method == Method::exact || s.method == Method::exact_ieee || s.method == Method::exact_naive;
   if (!(exact_family || s.method == Method::adaptive) || s.material.exponent > 64.0f) return;
+  // 0 < n < 1: cos^n has infinite slope at N.H = 0 (a step as n -> 0), so a float32 N.H that rounds to 0
+  // moves the result by up to ks. No absolute bound can hold there (found: n = 1e-30, ks = 7e19).
+  if (s.material.specular > 0.0f && s.material.exponent > 0.0f && s.material.exponent < 1.0f) return;
   if (!well_conditioned(span)) return;
   const double bound = 1e-5 + (s.method == Method::adaptive ? s.tolerance_lsb / 255.0 : 0.0);
   // The kernels are judged with prepare()'s unit vectors: when L is nearly -V the half vector is ill-conditioned
