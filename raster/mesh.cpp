@@ -92,9 +92,10 @@ RawMesh import_with_assimp(const std::string& path, const std::string& ext, cons
   } kill_logger;
 
   Assimp::Importer importer;
-  // Triangulate polygons (fan); validate indices. No normal generation: build_mesh() welds first.
-  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(),
-                                                     aiProcess_Triangulate | aiProcess_ValidateDataStructure,
+  // Validate indices; no normal generation (build_mesh() welds first). Polygons are fanned below rather than
+  // by aiProcess_Triangulate: Debian's assimp 5.2.5 asserts (abort()) in that step on some malformed PLY files
+  // (a NaN coordinate, a garbage face line: fuzz/regressions/fuzz_mesh/), which would kill the process.
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), aiProcess_ValidateDataStructure,
                                                      ext.c_str());
   if (!range_error.empty()) fail(path, "malformed mesh: " + range_error);
   if (scene == nullptr) {
@@ -110,11 +111,14 @@ RawMesh import_with_assimp(const std::string& path, const std::string& ext, cons
   // STL normals are per facet (flat): smooth ones are computed instead. OBJ and PLY normals are kept.
   bool has_normals = ext != "stl";
   std::size_t triangles = 0;
+  constexpr unsigned kSurfaces = aiPrimitiveType_TRIANGLE | aiPrimitiveType_POLYGON;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
-    if (mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) {
+    if (mesh->mPrimitiveTypes & kSurfaces) {
       has_normals = has_normals && mesh->HasNormals();
-      triangles += mesh->mNumFaces;
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        if (mesh->mFaces[f].mNumIndices >= 3) triangles += mesh->mFaces[f].mNumIndices - 2;
+      }
     }
   }
   if (triangles > kMaxTriangles) {
@@ -123,7 +127,7 @@ RawMesh import_with_assimp(const std::string& path, const std::string& ext, cons
   // Node transforms are not applied: OBJ, PLY, OFF and STL carry none (assimp's nodes are identities).
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
-    if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;  // points and lines draw nothing
+    if (!(mesh->mPrimitiveTypes & kSurfaces)) continue;  // points and lines draw nothing
     const auto base = static_cast<std::uint32_t>(raw.positions.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
@@ -131,9 +135,11 @@ RawMesh import_with_assimp(const std::string& path, const std::string& ext, cons
       if (has_normals) raw.normals.emplace_back(mesh->mNormals[v].x, mesh->mNormals[v].y, mesh->mNormals[v].z);
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      // A polygon with k corners is the fan of k - 2 triangles (points and lines draw nothing).
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      raw.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
+      for (unsigned c = 2; c < face.mNumIndices; ++c) {
+        raw.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[c - 1], base + face.mIndices[c]);
+      }
     }
   }
   return raw;

@@ -12,6 +12,9 @@ if(SPANSHADE_QEMU_X86_64)
     string(REPLACE ":" ";" _pair ${model_isa})
     list(GET _pair 0 _model)
     list(GET _pair 1 _isa)
+    if(NOT _isa IN_LIST SPANSHADE_ISAS)
+      continue()  # e.g. a scalar-only build: dispatch cannot pick what was not compiled
+    endif()
     add_test(NAME qemu_${_model}
              COMMAND ${SPANSHADE_QEMU_X86_64} -cpu ${_model} $<TARGET_FILE:spanshade_tests>
                      --gtest_filter=${_qemu_filter})

@@ -105,6 +105,23 @@ TEST_P(Buffers, ValuesDoNotDependOnOutputOffset) {
 // For exact, exact-ieee, exact-naive and floor a pixel's value is a function of n0, dn and its index only, so a
 // prefix of a span (same n0 and dn, smaller count) shades its pixels bit-identically. (lyon is not in the list:
 // it scales the span by (|P(0)| |P(m)|)^-1/2, which depends on the last pixel; see method_direct.hpp.)
+// Exception by design: exact and exact-ieee take the vector form on spans whose |P|^2 dips below 1/16 of its
+// larger end (ends > ~150 deg apart; see shade_exact), so a prefix on the other side of that line may differ
+// in the last bit. Such pairs are left out here.
+namespace {
+bool careful_path(const Span& s) {
+  const auto q = [&](double i) {
+    double sum = 0.0;
+    for (int c = 0; c < 3; ++c) sum += (s.n0[c] + i * s.dn[c]) * (s.n0[c] + i * s.dn[c]);
+    return sum;
+  };
+  const int m = s.count > 0 ? s.count - 1 : 0;
+  double lo = std::min(q(0), q(m)), hi = std::max(q(0), q(m));
+  for (int i = 0; i <= m; ++i) lo = std::min(lo, q(i));
+  return lo < hi / 12.0;  // a margin around the kernel's 1/16 for float rounding
+}
+}  // namespace
+
 TEST_P(Buffers, PrefixOfASpanShadesIdentically) {
   std::mt19937 rng(2004);
   for (Method m : {Method::exact, Method::exact_ieee, Method::exact_naive, Method::floor}) {
@@ -117,6 +134,7 @@ TEST_P(Buffers, PrefixOfASpanShadesIdentically) {
         for (int trial = 0; trial < 6; ++trial) {
           Span prefix = c.span;
           prefix.count = trial == 0 ? std::min(1, c.span.count) : len(rng);
+          if ((m == Method::exact || m == Method::exact_ieee) && (careful_path(c.span) || careful_path(prefix))) continue;
           const Shaded part = shade_checked(shader, prefix, trial, label_of(isa(), m));
           for (int i = 0; i < prefix.count; ++i) {
             ASSERT_EQ(std::memcmp(&part.intensity[std::size_t(i)], &full.intensity[std::size_t(i)], sizeof(float)), 0)

@@ -26,6 +26,5 @@ extern const KernelTable kAvx512Table;
 
 // Bounds the kernels rely on.
 inline constexpr int kMaxLevel = 13;          // bisection depth cap: 8192 segments (MATH.md 4.2, 8.4)
-inline constexpr float kTinyLengthSq = 1e-30f; // |P|^2 below this shades the pixel with ambient only
 
 }  // namespace spanshade::detail

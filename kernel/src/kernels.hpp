@@ -73,7 +73,7 @@ SPANSHADE_INLINE bool shade_batch_if_flat(const Prepared& p, const SpanBatch& ba
     const SpanArgs args = job(k);
     if (args.count <= 0) continue;
     const SpanSetup s{batch, k, args.count, args.count - 1};
-    dot_form_loop<Arch, V, RFrom::unit, false>(p, args, s);
+    dot_form_loop<Arch, V, RFrom::unit>(p, args, s);
   }
   return true;
 }
@@ -81,10 +81,7 @@ SPANSHADE_INLINE bool shade_batch_if_flat(const Prepared& p, const SpanBatch& ba
 // One entry of the kernel table: spans [0, n), kBatch at a time: the setup in SIMD lanes across spans,
 // then each span's pixels. Counts were validated by the caller (shade_span / shade_spans).
 template <class Arch, Method M, Variant V>
-void span_kernel(const Prepared& shared, const SpanJob* jobs, std::int32_t n) noexcept {
-  // A local copy: the compiler can then see that output stores never alias the shading constants, and keeps
-  // them in registers across spans instead of reloading and re-broadcasting them after every store.
-  const Prepared p = shared;
+void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
   SpanBatch batch;
   for (std::int32_t first = 0; first < n; first += kBatch) {
     const int in_batch = n - first < kBatch ? static_cast<int>(n - first) : kBatch;
@@ -95,6 +92,10 @@ void span_kernel(const Prepared& shared, const SpanJob* jobs, std::int32_t n) no
     if constexpr (M == Method::adaptive) {
       setup_batch<Arch>(p, jobs + first, in_batch, batch, [&](SpanBatch& b, int v) { classify_lanes<Arch, V>(p, b, v); });
       if (shade_batch_if_flat<Arch, V>(p, batch, in_batch, job)) continue;
+    } else if (in_batch == 1) {
+      // A single span (shade_span): the setup in one scalar lane, the same IEEE operations as a vector lane,
+      // instead of a whole vector of lanes for one span (measured 3x the instructions of the span's setup).
+      setup_batch<ScalarArch>(p, jobs + first, 1, batch, [](SpanBatch&, int) {});
     } else {
       setup_batch<Arch>(p, jobs + first, in_batch, batch, [](SpanBatch&, int) {});
     }

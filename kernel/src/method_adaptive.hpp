@@ -128,7 +128,7 @@ SPANSHADE_INLINE bool shade_adaptive(const Prepared& p, const SpanArgs& args, co
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   if (s.tier() <= 1) {
-    dot_form_loop<Arch, V, RFrom::quadratic, false>(p, args, s);
+    dot_form_loop<Arch, V, RFrom::quadratic>(p, args, s);
     return true;
   }
   if (s.count < kBisectMinPixels || s.m == 0 || !(p.gap_max > 0.0f)) return false;

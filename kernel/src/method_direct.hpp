@@ -6,8 +6,7 @@
 // r = 1/sqrt(q0 + i (q1 + i q2)) (MATH.md 5, Duff / Bishop-Weimer).
 //   Ieee = false: rsqrt estimate + one Newton step, FMA where the ISA has it (`exact`, the baseline).
 //   Ieee = true:  IEEE sqrt and one division, no FMA: bit-identical across ISAs (`exact-ieee`).
-//   Guard: a pixel whose |P|^2 falls below kTinyLengthSq gets r = 0 (ambient only); only spans that
-//   come near zero length pay for the test.
+//   Spans whose |P|^2 comes near zero, or whose ends are far apart, take the vector form (see shade_exact).
 // Zen 4 measured: on AVX-512, IEEE sqrt + division is faster than rsqrt14 + a Newton step (its dependent
 // chain of three FMAs is longer), so the fastest `exact` uses it there (spot_1k frames: 0.98 vs 1.03 ns/px).
 #if SPANSHADE_ISA_SIMD
@@ -44,7 +43,7 @@ struct Broadcast {
 };
 
 // One vector of pixels of exact Phong in dot form (or adaptive tier 1 with Mode = quadratic).
-template <class Arch, Variant V, RFrom Mode, bool Guard, class Coef>
+template <class Arch, Variant V, RFrom Mode, class Coef>
 SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr bool Ieee = Mode == RFrom::ieee || (Mode == RFrom::rsqrt_nr && kSqrtBeatsRsqrt<Arch>);
@@ -58,7 +57,6 @@ SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const
   } else {
     const F q = madd(madd(c.q2(), idx, c.q1()), idx, c.q0());
     r = Ieee || kSqrtBeatsRsqrt<Arch> ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
-    if constexpr (Guard) r = vselect(q > broadcast<F>(detail::kTinyLengthSq), r, broadcast<F>(0.0f));
   }
   F diffuse = broadcast<F>(0.0f);
   F spec = broadcast<F>(0.0f);
@@ -83,20 +81,27 @@ SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Co
   });
 }
 
-template <class Arch, Variant V, RFrom Mode, bool Guard>
+template <class Arch, Variant V, RFrom Mode>
 SPANSHADE_INLINE void dot_form_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const Broadcast<Arch> c{s};
-  for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return dot_form_pixel<Arch, V, Mode, Guard>(p, c, idx); });
+  for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return dot_form_pixel<Arch, V, Mode>(p, c, idx); });
 }
+
+// Forward declaration: the careful path below is the naive vector form.
+template <class Arch, Variant V>
+SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept;
 
 template <class Arch, Variant V, bool Ieee>
 SPANSHADE_INLINE void shade_exact(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   constexpr RFrom mode = Ieee ? RFrom::ieee : RFrom::rsqrt_nr;
   if (s.near_zero()) {
-    dot_form_loop<Arch, V, mode, true>(p, args, s);
+    // Ends far apart or a normal passing near zero: the dot form's |P|^2 = q0 + i (q1 + i q2) cancels there
+    // (0.9 LSB at 179.5 deg, hundreds near 180), so take |P|^2 from P's components instead. Rare on meshes;
+    // IEEE sqrt and division only, so exact-ieee stays bit-identical across ISAs.
+    shade_exact_naive<Arch, V>(p, args, s);
   } else {
-    dot_form_loop<Arch, V, mode, false>(p, args, s);
+    dot_form_loop<Arch, V, mode>(p, args, s);
   }
 }
 

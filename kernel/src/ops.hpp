@@ -196,10 +196,12 @@ namespace spanshade::SPANSHADE_ISA_NS {
 // Stores a vector of small whole numbers held as floats into W int32 slots (state and tier codes).
 template <class Arch>
 SPANSHADE_INLINE void store_codes(std::int32_t* out, typename Lanes<Arch>::F codes) noexcept {
+  if constexpr (Lanes<Arch>::kWidth == 1) {
+    *out = static_cast<std::int32_t>(codes);
+  } else {
 #if SPANSHADE_ISA_SIMD
-  xsimd::to_int(codes).store_unaligned(out);
-#else
-  *out = static_cast<std::int32_t>(codes);
+    xsimd::to_int(codes).store_unaligned(out);
 #endif
+  }
 }
 }  // namespace spanshade::SPANSHADE_ISA_NS

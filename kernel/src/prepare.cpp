@@ -96,7 +96,11 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   if (const Status s = resolve_isa(setup.isa, &isa); s != Status::ok) return s;
   const Material& mat = setup.material;
   if (!std::isfinite(setup.tolerance_lsb) || setup.tolerance_lsb < 0.0f) return Status::bad_tolerance;
-  if (!std::isfinite(mat.exponent) || mat.exponent < 0.0f || mat.exponent > kMaxExponent) return Status::bad_exponent;
+  // 0 < n < 1: cos^n has an infinite slope at N.H = 0, so no float32 kernel can bound its error there.
+  const bool fractional_below_one = mat.exponent > 0.0f && mat.exponent < 1.0f;
+  if (!std::isfinite(mat.exponent) || mat.exponent < 0.0f || mat.exponent > kMaxExponent || fractional_below_one) {
+    return Status::bad_exponent;
+  }
   if (!finite_nonneg(mat.ambient) || !finite_nonneg(mat.diffuse) || !finite_nonneg(mat.specular)) {
     return Status::bad_coefficient;
   }
@@ -126,10 +130,11 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
     if (setup.viewer.kind == ViewerKind::half_vector) {
       if (!unit3(setup.half_vectors[l], H)) return Status::bad_light_direction;
     } else {
-      const float sum[3] = {static_cast<float>(L[0] + view[0]), static_cast<float>(L[1] + view[1]),
-                            static_cast<float>(L[2] + view[2])};
+      // H = normalize(L + V) in double: rounding the sum to float first loses H when L is nearly -V.
       // L = -V: no half vector exists and the highlight can never face the viewer; leave H = 0.
-      if (!unit3(sum, H)) H[0] = H[1] = H[2] = 0.0;
+      const double sum[3] = {L[0] + view[0], L[1] + view[1], L[2] + view[2]};
+      const double len = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+      for (int k = 0; k < 3; ++k) H[k] = len > 1e-300 ? sum[k] / len : 0.0;
     }
     detail::PreparedLight& pl = p.lights[l];
     for (int k = 0; k < 3; ++k) {

@@ -96,9 +96,10 @@ inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     vstore(&s.f[l][v], dot(hd, dn));
   }
   // |P|^2 is convex in i; its minimum over [0, m] is at an end unless the vertex -q1 / (2 q2) lies inside,
-  // where it is q0 - q1^2 / (4 q2). Below 1e-4 of the larger end, cancellation in q0 + i (q1 + i q2) could
-  // matter, so such spans take the guarded path. Tested without division: q2 > 0 scales both sides.
-  const F floor_q = broadcast<F>(1e-4f) * vmax(q0, qm);
+  // where it is q0 - q1^2 / (4 q2). Below 1/16 of the larger end (ends more than ~150 deg apart, or a normal
+  // passing near zero), q0 + i (q1 + i q2) cancels by more than 64x, so such spans take the careful path
+  // (|P|^2 from the components of P; see shade_exact). Tested without division: q2 > 0 scales both sides.
+  const F floor_q = broadcast<F>(0.0625f) * vmax(q0, qm);
   const F four_q2 = broadcast<F>(4.0f) * q2;
   const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
   const auto dips = vertex_inside & !(four_q2 * q0 - q1 * q1 > four_q2 * floor_q);
@@ -161,6 +162,16 @@ template <class Arch, class Classify>
 inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, Classify&& classify) noexcept {
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;
+  // Unused lanes get a harmless unit normal and m = 0: whole-vector stores (a loop over them becomes
+  // memset calls, which for a single span cost more than its setup).
+  using F = typename Lanes<Arch>::F;
+  for (int v = 0; v < lanes; v += W) {
+    for (int c = 0; c < 3; ++c) {
+      vstore(&s.n0[c][v], broadcast<F>(c == 2 ? 1.0f : 0.0f));
+      vstore(&s.dn[c][v], broadcast<F>(0.0f));
+    }
+    vstore(&s.mf[v], broadcast<F>(0.0f));
+  }
   // Array of structures to structure of arrays: straight copies, no per-field branch (this loop is a large
   // part of the per-span cost on short spans).
   for (int k = 0; k < n; ++k) {
@@ -172,12 +183,6 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
     s.dn[1][k] = sp.dn[1];
     s.dn[2][k] = sp.dn[2];
     s.mf[k] = static_cast<float>(sp.count - 1);
-  }
-  for (int k = n; k < lanes; ++k) {
-    s.n0[0][k] = s.n0[1][k] = 0.0f;
-    s.n0[2][k] = 1.0f;
-    s.dn[0][k] = s.dn[1][k] = s.dn[2][k] = 0.0f;
-    s.mf[k] = 0.0f;
   }
   bool rescale = false;
   for (int v = 0; v < lanes; v += W) rescale = any_lane(setup_lanes<Arch>(p, s, v)) || rescale;

@@ -100,7 +100,7 @@ enum class Status : std::uint8_t {
   bad_env_isa,          // SPANSHADE_ISA names no ISA
   env_isa_not_supported,// SPANSHADE_ISA names an ISA this CPU or OS lacks
   bad_tolerance,        // tolerance_lsb NaN, negative or infinite
-  bad_exponent,         // exponent NaN, negative, infinite or > kMaxExponent
+  bad_exponent,         // exponent NaN, negative, in (0, 1), infinite or > kMaxExponent
   bad_coefficient,      // ambient/diffuse/specular/colour/light intensity NaN, infinite or negative
   bad_light_count,      // light_count < 1 or > kMaxLights
   bad_light_direction,  // a light or view direction is zero, NaN or infinite
@@ -143,7 +143,8 @@ struct Material {
   float ambient = 0.1f;
   float diffuse = 0.9f;
   float specular = 0.0f;   // 0 selects the diffuse-only kernels (the specular term is left out entirely)
-  float exponent = 32.0f;  // Blinn-Phong exponent n in [0, kMaxExponent]; integers use repeated squaring
+  float exponent = 32.0f;  // Blinn-Phong exponent n: 0 or [1, kMaxExponent]; integers use repeated squaring.
+                           //   (0 < n < 1 is refused: cos^n has an infinite slope at N.H = 0, no error bound.)
   float colour[3] = {1.0f, 1.0f, 1.0f};
 };
 
