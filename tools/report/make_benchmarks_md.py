@@ -189,6 +189,53 @@ def section_verdict(records):
     return lines
 
 
+# The project's goal for `adaptive` (issue "Make the paper's idea pay on SIMD"), checked from the same records.
+GOAL_VS_EXACT, GOAL_VS_NAIVE, GOAL_FLOOR_RATIO = 1.3, 2.0, 1.3
+
+
+def section_goal(records):
+    lo, hi = CLAIM_TRIANGLES
+    meshes = {m for m, _ in claim_meshes(records)}
+    isas = isas_in(records)
+    lines = [f"## The SIMD goal: `adaptive` >= {GOAL_VS_EXACT}x `exact`, >= {GOAL_VS_NAIVE}x `exact-naive`, "
+             f"within {GOAL_FLOOR_RATIO}x of `floor`, error <= tolerance", "",
+             f"Shading only, {lo}-{hi}-triangle meshes, `adaptive` at {PRIMARY_TOLERANCE:g} LSB, geometric mean over "
+             "every frame. `floor` is the same kernel with no normalization at all: its speedup over `exact` is the "
+             "room any normalizing method has. Computed from the bench JSON. The directions tried for `adaptive`, "
+             "with their measured effects, are in [docs/EXPERIMENTS.md](docs/EXPERIMENTS.md).", ""]
+    shade = [r for r in bd.shade_records(records) if r["mesh"] in meshes]
+    if not shade:
+        return lines + ["No mesh in that range was benchmarked.", ""]
+    lines.append("| material | isa | adaptive vs exact | adaptive vs exact-naive | floor vs exact (the room) | "
+                 "adaptive time / floor time | adaptive max err LSB | goal |")
+    lines.append("|---|---|---|---|---|---|---|---|")
+    for mat in bd.MATERIALS:
+        for isa in isas:
+            sub = [r for r in shade if r["material"] == mat and r["isa"] == isa]
+            ad = [r for r in sub if r["method"] == "adaptive" and r["tolerance_lsb"] == PRIMARY_TOLERANCE]
+            fl = [r for r in sub if r["method"] == "floor"]
+            if not ad or not fl:
+                continue
+            ve, _, _, _ = ratio_stats(ad, "speedup_vs_exact")
+            vn, _, _, _ = ratio_stats(ad, "speedup_vs_exact_naive")
+            fe, _, _, _ = ratio_stats(fl, "speedup_vs_exact")
+            err = max(r["max_err_lsb"] for r in ad)
+            to_floor = fe / ve if ve and fe else None
+            ok = (ve is not None and ve >= GOAL_VS_EXACT and vn is not None and vn >= GOAL_VS_NAIVE and
+                  to_floor is not None and to_floor <= GOAL_FLOOR_RATIO and err <= PRIMARY_TOLERANCE)
+            lines.append(f"| {mat} | {isa} | {fx(ve)} | {fx(vn)} | {fx(fe)} | {fx(to_floor)} | {fmt(err)} | "
+                         f"{'**met**' if ok else 'not met'} |")
+    lines.append("")
+    floors = [r["speedup_vs_exact"] for r in shade if r["method"] == "floor" and r.get("speedup_vs_exact")]
+    if floors:
+        lines.append(f"Over these frames `floor` is {min(floors):.2f}-{max(floors):.2f}x faster than `exact` "
+                     f"(geometric mean {bd.geomean(floors):.2f}x): where that is below {GOAL_VS_EXACT}x, no method "
+                     "that still normalizes anything can reach the goal against the strongest exact kernel, because "
+                     "the per-span work and the output packing they share cost more than the normalization itself.")
+        lines.append("")
+    return lines
+
+
 def section_all_methods(records):
     isas = isas_in(records)
     lines = ["## All methods, all frames", "",
@@ -286,6 +333,7 @@ def main():
     lines += section_machine(meta, micro_ctx, a.command)
     lines += section_verdict(records)
     lines += section_claim_meshes(records)
+    lines += section_goal(records)
     lines += section_all_methods(records)
     lines += section_plots(os.path.abspath(a.images), out_dir)
     lines += section_micro(a.micro)
