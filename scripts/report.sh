@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds spanshade, runs `spanshade bench` on the default mesh set and the micro-benchmarks, and writes
-# BENCHMARKS.md with its plots in docs/images/. Takes about 15-20 minutes; run it on an otherwise idle
+# BENCHMARKS.md with its plots in docs/images/. Takes about 12 minutes (build included); run it on an otherwise idle
 # machine (timings are recorded, never judged, but noise shows in every number).
 #
 #   ./scripts/report.sh           the full report: BENCHMARKS.md, docs/images/*.png
