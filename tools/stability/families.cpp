@@ -185,7 +185,11 @@ std::vector<Family> build_families(bool quick) {
       for (int where = 0; where < 6; ++where) {
         add_cases(f, 1, rng, [bad, where](std::mt19937& r) {
           Span s = make_span(r, 37, 30.0, 1.0, 1.0);
-          (where < 3 ? s.n0 : s.dn)[where % 3] = bad;
+          if (where < 3) {
+            s.n0[where] = bad;
+          } else {
+            s.dn[where - 3] = bad;
+          }
           return s;
         });
       }
