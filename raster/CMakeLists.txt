@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)
 
 add_library(spanshade_raster STATIC
   mesh.cpp
+  import_isolated.cpp
   mesh_build.cpp
   mesh_precheck.cpp
   procedural.cpp

@@ -1,6 +1,7 @@
-// Mesh files fuzz_mesh found that made Debian's assimp 5.2.5 abort() the whole process in its triangulation
-// step (a PLY with a NaN coordinate; an ASCII PLY with a garbage face line). The loader now fans polygons
-// itself, so they must come back as a clear raster::Error naming the file, never a crash.
+// Mesh files fuzz_mesh found that made Debian's assimp 5.2.5 kill the whole process: abort() in its
+// triangulation step (a PLY with a NaN coordinate; an ASCII PLY with a garbage face line; the loader now fans
+// polygons itself), or an out-of-bounds read (the import now runs in a child process). Each must come back as
+// a clear raster::Error naming the file, never a crash.
 #include <gtest/gtest.h>
 #include <spanshade_raster/error.hpp>
 #include <spanshade_raster/mesh.hpp>
@@ -21,5 +22,8 @@ void expect_clean_error(const std::string& name) {
 
 TEST(MeshFuzzRegressions, PlyWithGarbageFaceLine) { expect_clean_error("ply_triangulate_assert.ply"); }
 TEST(MeshFuzzRegressions, BinaryPlyWithNanCoordinate) { expect_clean_error("ply_binary_nan_triangulate_assert.ply"); }
+// assimp reads out of bounds (SEGV under ASan) on this binary PLY header: the import runs in a child process
+// (raster/import_isolated.hpp), so the crash is reported as an error.
+TEST(MeshFuzzRegressions, BinaryPlyThatCrashesTheImporter) { expect_clean_error("ply_binary_header_out_of_bounds.ply"); }
 
 }  // namespace

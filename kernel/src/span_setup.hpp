@@ -26,6 +26,7 @@ struct SpanBatch {
   alignas(64) float a[kMaxLights][kBatch], b[kMaxLights][kBatch];
   alignas(64) float e[kMaxLights][kBatch], f[kMaxLights][kBatch];
   alignas(64) std::int32_t state[kBatch];
+  alignas(64) std::int32_t rescale[kBatch];  // lanes whose normals setup_lanes found outside the safe range
   // adaptive only (classify_lanes in method_adaptive.hpp): which normalization each span needs.
   alignas(64) std::int32_t tier[kBatch];
   alignas(64) float scale[kBatch];                   // tier 0: constant 1/|P| stand-in
@@ -185,7 +186,13 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
     s.mf[k] = static_cast<float>(sp.count - 1);
   }
   bool rescale = false;
-  for (int v = 0; v < lanes; v += W) rescale = any_lane(setup_lanes<Arch>(p, s, v)) || rescale;
+  for (int v = 0; v < lanes; v += W) {
+    const auto needs = setup_lanes<Arch>(p, s, v);
+    // Remember which lanes asked: only those are rescaled below, so a span's result never depends on
+    // whether another span of its batch needed the rare path (shade_spans == shade_span, bit for bit).
+    store_codes<Arch>(&s.rescale[v], vselect(needs, broadcast<F>(1.0f), broadcast<F>(0.0f)));
+    rescale = any_lane(needs) || rescale;
+  }
   if (__builtin_expect(!rescale, 1)) {
     for (int v = 0; v < lanes; v += W) classify(s, v);
     return;
@@ -194,6 +201,7 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
   // overflow nor go denormal (exact: no direction and no ratio changes), then redo the batch. Done on the
   // bits, so that denormal inputs are scaled up the same whether or not the caller runs with DAZ/FTZ.
   for (int k = 0; k < n; ++k) {
+    if (!s.rescale[k]) continue;
     const Span& sp = jobs[k].span;
     const int reach = ceil_log2_bits(sp.count);  // |m dn| < 2^reach |dn|
     int top = kNoExponent;
