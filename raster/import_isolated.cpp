@@ -17,6 +17,9 @@ namespace {
 
 // The child's answer on the pipe: a tag byte, then either the error text or the three arrays with sizes.
 constexpr char kOk = 'M', kError = 'E';
+// Time the importer gets: 5 s, plus 1 s per 4 MiB of file (a 256 MiB file, the loader's limit, gets 69 s).
+constexpr unsigned kImportSecondsBase = 5;
+constexpr std::size_t kImportBytesPerSecond = std::size_t{4} << 20;
 
 bool write_all(int fd, const void* data, std::size_t size) {
   const char* p = static_cast<const char*>(data);
@@ -33,7 +36,7 @@ bool write_all(int fd, const void* data, std::size_t size) {
 template <class T>
 bool write_array(int fd, const std::vector<T>& v) {
   const std::uint64_t n = v.size();
-  return write_all(fd, &n, sizeof n) && write_all(fd, v.data(), n * sizeof(T));
+  return write_all(fd, &n, sizeof n) && (n == 0 || write_all(fd, v.data(), n * sizeof(T)));
 }
 
 template <class T>
@@ -44,11 +47,14 @@ void read_array(const std::string& msg, std::size_t& at, std::vector<T>& out, co
   at += sizeof n;
   if (n > (msg.size() - at) / sizeof(T)) fail(path, "malformed mesh: the importer's answer was cut short");
   out.resize(n);
-  std::memcpy(out.data(), msg.data() + at, n * sizeof(T));
+  if (n > 0) std::memcpy(out.data(), msg.data() + at, n * sizeof(T));  // memcpy(null, ..., 0) is UB
   at += n * sizeof(T);
 }
 
-[[noreturn]] void child(int fd, const std::function<RawMesh()>& import) {
+[[noreturn]] void child(int fd, const std::function<RawMesh()>& import, unsigned seconds) {
+  // assimp can also loop forever on a malformed file: bounded time, then SIGALRM's default action ends it.
+  std::signal(SIGALRM, SIG_DFL);
+  ::alarm(seconds);
   bool ok = false;
   try {
     const RawMesh raw = import();
@@ -65,7 +71,7 @@ void read_array(const std::string& msg, std::size_t& at, std::vector<T>& out, co
 
 }  // namespace
 
-RawMesh import_isolated(const std::string& path, const std::function<RawMesh()>& import) {
+RawMesh import_isolated(const std::string& path, const std::function<RawMesh()>& import, std::size_t bytes) {
   int fds[2];
   if (::pipe(fds) != 0) fail(path, std::string("cannot start the mesh importer: ") + std::strerror(errno));
   const pid_t pid = ::fork();
@@ -76,7 +82,7 @@ RawMesh import_isolated(const std::string& path, const std::function<RawMesh()>&
   }
   if (pid == 0) {
     ::close(fds[0]);
-    child(fds[1], import);
+    child(fds[1], import, static_cast<unsigned>(kImportSecondsBase + bytes / kImportBytesPerSecond));
   }
   ::close(fds[1]);
   std::string msg;
@@ -90,6 +96,9 @@ RawMesh import_isolated(const std::string& path, const std::function<RawMesh()>&
   ::close(fds[0]);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM) {
+    fail(path, "malformed mesh: the importer did not finish in time on it");
   }
   if (WIFSIGNALED(status)) {
     fail(path, std::string("malformed mesh: the importer crashed on it (") + ::strsignal(WTERMSIG(status)) + ")");

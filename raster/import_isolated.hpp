@@ -12,7 +12,8 @@ namespace spanshade::raster {
 
 // Calls import() in a forked child and returns its RawMesh. A raster::Error thrown by import() is thrown
 // again here with its message; a child that dies (signal, abort, any exit but a clean one) gives
-// "`path`: malformed mesh: the importer crashed on it (<signal>)".
-RawMesh import_isolated(const std::string& path, const std::function<RawMesh()>& import);
+// "`path`: malformed mesh: the importer crashed on it (<signal>)", and one that runs past its time limit
+// (5 s plus 1 s per 4 MiB of the `bytes` it parses) "... did not finish in time on it".
+RawMesh import_isolated(const std::string& path, const std::function<RawMesh()>& import, std::size_t bytes);
 
 }  // namespace spanshade::raster

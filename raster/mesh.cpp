@@ -158,7 +158,7 @@ Mesh load_mesh(const std::string& path) {
   const std::string bytes = read_whole_file(path);
   precheck_mesh_header(path, ext, bytes);
   // In a child process: assimp 5.2.5 crashes on some malformed files, which must be an error, not a crash.
-  const RawMesh raw = import_isolated(path, [&] { return import_with_assimp(path, ext, bytes); });
+  const RawMesh raw = import_isolated(path, [&] { return import_with_assimp(path, ext, bytes); }, bytes.size());
   Mesh mesh = build_mesh(path, raw);
   mesh.name = base_name(path);
   return mesh;
