@@ -29,7 +29,6 @@ struct SpanBatch {
   alignas(64) std::int32_t rescale[kBatch];  // lanes whose normals setup_lanes found outside the safe range
   // adaptive only (classify_lanes in method_adaptive.hpp): which normalization each span needs.
   alignas(64) std::int32_t tier[kBatch];
-  alignas(64) float scale[kBatch];                   // tier 0: constant 1/|P| stand-in
   alignas(64) float r0[kBatch], r1[kBatch], r2[kBatch];  // tier 1: 1/|P(i)| ~ r0 + i (r1 + i r2)
 };
 
