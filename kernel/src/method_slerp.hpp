@@ -147,12 +147,6 @@ inline void leaf_pixels(std::int32_t i, int levels, std::int32_t m, std::int32_t
   last = i + 1 == segments ? m : static_cast<std::int32_t>(((i + 1) * std::int64_t{m} + segments - 1) >> levels) - 1;
 }
 
-inline int ceil_log2(std::int32_t m) noexcept {
-  int j = 0;
-  while ((std::int64_t{1} << j) < m) ++j;
-  return j;
-}
-
 // Bisection down to pixel level (J = ceil(log2 m), capped at kMaxLevel), one-FMA interpolation between nodes.
 template <class Arch, Variant V>
 inline bool shade_bisection(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {

@@ -30,7 +30,6 @@ struct Lanes {
 #if SPANSHADE_ISA_SIMD
   using F = xsimd::batch<float, Arch>;
   using I = xsimd::batch<std::int32_t, Arch>;
-  using U = xsimd::batch<std::uint32_t, Arch>;
   static constexpr int kWidth = static_cast<int>(F::size);
 #endif
 };
@@ -38,7 +37,6 @@ template <>
 struct Lanes<ScalarArch> {
   using F = float;
   using I = std::int32_t;
-  using U = std::uint32_t;
   static constexpr int kWidth = 1;
 };
 
@@ -49,7 +47,6 @@ inline float vsqrt(float a) noexcept { return std::sqrt(a); }
 // a*b + c; contracted to one rounding only where the ISA has FMA (never used by exact-ieee).
 inline float vfma(float a, float b, float c) noexcept { return a * b + c; }
 inline float vselect(bool m, float a, float b) noexcept { return m ? a : b; }
-inline float vload(const float* p) noexcept { return *p; }
 inline void vstore(float* p, float v) noexcept { *p = v; }
 inline std::int32_t vtrunc(float v) noexcept { return static_cast<std::int32_t>(v); }  // cvttss2si, like cvttps2dq
 inline void vstore_u32(std::uint32_t* p, std::uint32_t v) noexcept { *p = v; }

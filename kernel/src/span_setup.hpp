@@ -55,8 +55,6 @@ struct SpanSetup {
 };
 
 inline float dot3(const float* x, const float* y) noexcept { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
-inline float max2(float x, float y) noexcept { return x > y ? x : y; }  // maxss; no libm call
-inline float min2(float x, float y) noexcept { return x < y ? x : y; }
 
 template <class F>
 inline F vabs(F x) noexcept { return vmax(x, broadcast<F>(0.0f) - x); }
@@ -144,7 +142,7 @@ inline float scale_bits(float x, int shift) noexcept {
   std::memcpy(&r, &out, sizeof r);
   return r;
 }
-inline int ceil_log2_bits(std::int32_t count) noexcept {
+inline int ceil_log2(std::int32_t count) noexcept {
   int j = 0;
   while ((std::int64_t{1} << j) < count) ++j;
   return j;
@@ -202,7 +200,7 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
   for (int k = 0; k < n; ++k) {
     if (!s.rescale[k]) continue;
     const Span& sp = jobs[k].span;
-    const int reach = ceil_log2_bits(sp.count);  // |m dn| < 2^reach |dn|
+    const int reach = ceil_log2(sp.count);  // |m dn| < 2^reach |dn|
     int top = kNoExponent;
     for (int c = 0; c < 3; ++c) {
       top = exponent_bits(sp.n0[c]) > top ? exponent_bits(sp.n0[c]) : top;
