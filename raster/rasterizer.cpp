@@ -122,7 +122,7 @@ class Rasterizer {
   }
 
   // Sets up triangle t; false if it covers nothing (outside the frustum, or zero screen area).
-  bool setup(std::uint32_t t, TriangleSetup* s, TriangleNormals* shading_normals) const {
+  bool setup(std::uint32_t t, TriangleSetup* s, TriangleNormals* shading_normals, spanshade::Triangle* plane_triangle) const {
     const glm::uvec3 tri = mesh_.triangles[t];
     std::array<Corner, kMaxCorners> poly{};
     for (int k = 0; k < 3; ++k) {
@@ -168,6 +168,12 @@ class Rasterizer {
     }
     const double d = twice_area(p0, p1, p2);
     if (d == 0.0 || !std::isfinite(d)) return false;
+    const Corner* corners[3] = {&p0, &p1, &p2};
+    for (int k = 0; k < 3; ++k) {
+      plane_triangle->x[k] = static_cast<float>(corners[k]->sx);
+      plane_triangle->y[k] = static_cast<float>(corners[k]->sy);
+      for (int c = 0; c < 3; ++c) plane_triangle->normal[k][c] = static_cast<float>(corners[k]->normal[c]);
+    }
     s->xb = p0.sx;
     s->yb = p0.sy;
     for (int c = 0; c < 3; ++c) s->n[c] = plane_through(p0, p1, p2, p0.normal[c], p1.normal[c], p2.normal[c], d);
@@ -286,11 +292,12 @@ Frame rasterize(const Mesh& mesh, const Camera& camera, int width, int height, i
   frame.height = height;
   frame.triangle_count = static_cast<std::uint32_t>(mesh.triangles.size());
   frame.triangle_normals.resize(mesh.triangles.size());
+  frame.plane_triangles.resize(mesh.triangles.size());
   std::vector<TriangleSetup> setups;
   setups.reserve(mesh.triangles.size());
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     TriangleSetup s;
-    if (r.setup(t, &s, &frame.triangle_normals[t])) setups.push_back(s);
+    if (r.setup(t, &s, &frame.triangle_normals[t], &frame.plane_triangles[t])) setups.push_back(s);
   }
 
   const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);

@@ -16,6 +16,7 @@ struct KernelTable {
   Isa isa;
   const char* name;
   SpanFn fns[kMethodCount][kVariantCount];
+  TriangleFn triangle_fns[kMethodCount][kVariantCount];
 };
 
 // Defined in isa_<name>.cpp; only the ones in SPANSHADE_ISAS are built (SPANSHADE_HAVE_<NAME> says which).

@@ -11,6 +11,7 @@
 
 #include "kernel_table.hpp"
 #include "ops.hpp"
+#include "triangle_state.hpp"
 
 namespace spanshade::SPANSHADE_ISA_NS {
 using detail::Variant;
@@ -103,18 +104,23 @@ void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcep
   }
 }
 
+#include "triangle_kernel.hpp"
+
 template <class Arch, Method M>
 constexpr void fill_row(detail::KernelTable& t) noexcept {
   const int m = static_cast<int>(M);
   t.fns[m][0] = &span_kernel<Arch, M, Variant::diffuse>;
   t.fns[m][1] = &span_kernel<Arch, M, Variant::specular_int>;
   t.fns[m][2] = &span_kernel<Arch, M, Variant::specular_general>;
+  t.triangle_fns[m][0] = &triangle_kernel<Arch, M, Variant::diffuse>;
+  t.triangle_fns[m][1] = &triangle_kernel<Arch, M, Variant::specular_int>;
+  t.triangle_fns[m][2] = &triangle_kernel<Arch, M, Variant::specular_general>;
 }
 
 // The table for one ISA, in Method order.
 template <class Arch>
 constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
-  detail::KernelTable t{isa, name, {}};
+  detail::KernelTable t{isa, name, {}, {}};
   fill_row<Arch, Method::exact_naive>(t);
   fill_row<Arch, Method::exact>(t);
   fill_row<Arch, Method::exact_ieee>(t);

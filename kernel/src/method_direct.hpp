@@ -26,10 +26,10 @@ enum class RFrom {
 };
 
 // Per-span coefficients, broadcast to every lane (one span per loop).
-template <class Arch>
+template <class Arch, class S>
 struct Broadcast {
   using F = typename Lanes<Arch>::F;
-  const SpanSetup& s;
+  const S& s;
   F q0() const noexcept { return broadcast<F>(s.q0()); }
   F q1() const noexcept { return broadcast<F>(s.q1()); }
   F q2() const noexcept { return broadcast<F>(s.q2()); }
@@ -37,9 +37,9 @@ struct Broadcast {
   F b(int l) const noexcept { return broadcast<F>(s.b(l)); }
   F e(int l) const noexcept { return broadcast<F>(s.e(l)); }
   F f(int l) const noexcept { return broadcast<F>(s.f(l)); }
-  F r0() const noexcept { return broadcast<F>(s.batch.r0[s.k]); }
-  F r1() const noexcept { return broadcast<F>(s.batch.r1[s.k]); }
-  F r2() const noexcept { return broadcast<F>(s.batch.r2[s.k]); }
+  F r0() const noexcept { return broadcast<F>(s.r0()); }
+  F r1() const noexcept { return broadcast<F>(s.r1()); }
+  F r2() const noexcept { return broadcast<F>(s.r2()); }
 };
 
 // One vector of pixels of exact Phong in dot form (or adaptive tier 1 with Mode = quadratic).
@@ -81,19 +81,19 @@ SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Co
   });
 }
 
-template <class Arch, Variant V, RFrom Mode>
-SPANSHADE_INLINE void dot_form_loop(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+template <class Arch, Variant V, RFrom Mode, class S>
+SPANSHADE_INLINE void dot_form_loop(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
-  const Broadcast<Arch> c{s};
+  const Broadcast<Arch, S> c{s};
   for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return dot_form_pixel<Arch, V, Mode>(p, c, idx); });
 }
 
 // Forward declaration: the careful path below is the naive vector form.
-template <class Arch, Variant V>
-SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept;
+template <class Arch, Variant V, class S>
+SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args, const S& s) noexcept;
 
-template <class Arch, Variant V, bool Ieee>
-SPANSHADE_INLINE void shade_exact(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+template <class Arch, Variant V, bool Ieee, class S>
+SPANSHADE_INLINE void shade_exact(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
   constexpr RFrom mode = Ieee ? RFrom::ieee : RFrom::rsqrt_nr;
   if (s.near_zero()) {
     // Ends far apart or a normal passing near zero: the dot form's |P|^2 = q0 + i (q1 + i q2) cancels there
@@ -106,8 +106,8 @@ SPANSHADE_INLINE void shade_exact(const Prepared& p, const SpanArgs& args, const
 }
 
 // The paper's baseline: per pixel P = n0 + i dn, |P| by one sqrt, N = P/|P| by three divisions.
-template <class Arch, Variant V>
-SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+template <class Arch, Variant V, class S>
+SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
   for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     const F px = broadcast<F>(s.n0(0)) + idx * broadcast<F>(s.dn(0));
@@ -129,10 +129,10 @@ SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args,
 
 // No normalization at all: the dot products of the unnormalized, linearly interpolated normal.
 // Not a shading method (its error is unbounded); the speed floor every method is measured against.
-template <class Arch, Variant V>
-SPANSHADE_INLINE void shade_floor(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+template <class Arch, Variant V, class S>
+SPANSHADE_INLINE void shade_floor(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
-  const Broadcast<Arch> c{s};
+  const Broadcast<Arch, S> c{s};
   for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return floor_pixel<Arch, V>(p, c, idx); });
 }
 
@@ -140,8 +140,8 @@ SPANSHADE_INLINE void shade_floor(const Prepared& p, const SpanArgs& args, const
 // (MATH.md 6). The direction is exactly standard Phong's; only the length is approximate. The span is
 // first scaled by c = (|P(0)| |P(m)|)^(-1/2), which changes no direction and makes the end lengths
 // reciprocal, so the series is expanded where it is most accurate. 15 - 10 s + 3 s^2 > 0 for every s.
-template <class Arch, Variant V>
-SPANSHADE_INLINE void shade_lyon(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+template <class Arch, Variant V, class S>
+SPANSHADE_INLINE void shade_lyon(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const float c2 = 1.0f / (std::sqrt(s.q0()) * std::sqrt(s.qm()));  // c^2 = 1 / (|P(0)| |P(m)|)
   const float c = std::sqrt(c2);

@@ -162,6 +162,7 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
                                               : detail::Variant::specular_general;
   const detail::KernelTable* table = detail::table_for(isa);
   out->fn = table->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
+  out->triangle_fn = table->triangle_fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
   out->magic = kShaderMagic;
   return Status::ok;
 }
@@ -195,6 +196,18 @@ Status shade_spans(const Shader& shader, const SpanJob* jobs, std::int32_t n) no
   while (valid < n && jobs[valid].span.count >= 0 && jobs[valid].span.count <= kMaxSpanPixels) ++valid;
   shader.fn(shader.prepared, jobs, valid);
   return valid == n ? Status::ok : Status::bad_count;
+}
+
+Status shade_triangle(const Shader& shader, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept {
+  if (shader.magic != kShaderMagic || shader.triangle_fn == nullptr) return Status::bad_shader;
+  if (n <= 0) return Status::ok;
+  if (spans == nullptr) return Status::null_argument;
+  // Every count first: the triangle's setup is shared by its spans, so a bad one shades none of them.
+  for (std::int32_t k = 0; k < n; ++k) {
+    if (spans[k].count < 0 || spans[k].count > kMaxSpanPixels) return Status::bad_count;
+  }
+  shader.triangle_fn(shader.prepared, tri, spans, n);
+  return Status::ok;
 }
 
 }  // namespace spanshade

@@ -52,6 +52,9 @@ struct SpanSetup {
   void last_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.nm[c][k]; }
   bool near_zero() const noexcept { return batch.state[k] == kSpanNearZero; }
   int tier() const noexcept { return batch.tier[k]; }
+  float r0() const noexcept { return batch.r0[k]; }
+  float r1() const noexcept { return batch.r1[k]; }
+  float r2() const noexcept { return batch.r2[k]; }
 };
 
 inline float dot3(const float* x, const float* y) noexcept { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }

@@ -195,14 +195,18 @@ struct SpanArgs {
 };
 }  // namespace detail
 struct SpanJob;
+struct Triangle;
+struct TriangleSpan;
 namespace detail {
 using SpanFn = void (*)(const Prepared&, const SpanJob* jobs, std::int32_t n) noexcept;
+using TriangleFn = void (*)(const Prepared&, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept;
 }  // namespace detail
 
 // A prepared shading state. Fill it with prepare(); it is then immutable, copyable and thread-safe.
 struct Shader {
   detail::Prepared prepared{};
   detail::SpanFn fn = nullptr;
+  detail::TriangleFn triangle_fn = nullptr;
   std::uint32_t magic = 0;
 };
 
@@ -249,6 +253,39 @@ struct SpanJob {
 // is shared across the batch. Stops at the first span that fails (those before it are shaded) and
 // returns its status; n <= 0 does nothing.
 SPANSHADE_API Status shade_spans(const Shader& shader, const SpanJob* jobs, std::int32_t n) noexcept;
+
+// ---- triangles ---------------------------------------------------------------------------------------------
+// The fastest entry point when the rasterizer can hand over a triangle with its spans (forward rendering, or
+// a deferred pass that groups its visible runs by triangle). Per triangle, once: the normal field and every
+// dot product as plane equations in screen space, and (for `adaptive`) the normalization decided for the
+// whole triangle from its vertex normals. Per span: a few multiply-adds from the planes, no setup batch.
+//
+// A triangle in screen space: vertex positions in pixels (pixel centres at integer + 0.5, the convention of
+// TriangleSpan) and vertex normals of any length (typically unit). The normal at (x, y) is the affine
+// interpolation of the vertex normals (screen-space barycentrics, no perspective correction; MATH.md 8.1).
+struct Triangle {
+  float x[3] = {0.0f, 1.0f, 0.0f};
+  float y[3] = {0.0f, 0.0f, 1.0f};
+  float normal[3][3] = {{0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 1.0f}};
+};
+// Pixels x .. x + count - 1 of row y of a triangle; pixel i has its centre at (x + i + 0.5, y + 0.5).
+struct TriangleSpan {
+  std::int32_t x = 0;
+  std::int32_t y = 0;
+  std::int32_t count = 0;
+  float* intensity = nullptr;     // count floats, or null
+  std::uint32_t* rgba = nullptr;  // count packed pixels, or null
+};
+
+// Shades n spans of one triangle. Each span shades as the Span n0 = N(x + 0.5, y + 0.5), dn = dN/dx would,
+// with the same numerical contract per method against float64 standard Phong of the triangle's normal field
+// (outputs may differ from shade_span() on such a Span by the float rounding of the plane equations).
+// The per-triangle decisions hold for pixel centres inside the triangle (on its edges included); spans that
+// reach outside it, and triangles the fast path cannot take (zero screen area, non-finite data, normals that
+// come near zero, extreme magnitudes), are shaded span by span with the shade_span() kernels: the contract
+// holds for every span. Validates every count first (bad_count, nothing shaded); n <= 0 does nothing.
+SPANSHADE_API Status shade_triangle(const Shader& shader, const Triangle& tri, const TriangleSpan* spans,
+                                    std::int32_t n) noexcept;
 
 }  // namespace spanshade
 

@@ -1,0 +1,210 @@
+// Per-triangle setup of shade_triangle() (see triangle_state.hpp), in double.
+//
+// adaptive's per-triangle bound. Inside the triangle the interpolated normal is P = sum_v lambda_v n_v with
+// lambda_v >= 0, sum 1: a point of the flat triangle spanned by the vertex normals' tips. Its direction is
+// exactly standard Phong's; only its length varies, within [rmin, rmax]:
+//   rmax = max_v |n_v| (the norm is convex), rmin = the distance from the origin to that flat triangle
+//   (the foot of the perpendicular if it falls inside, else the nearest edge point).
+// Spans are accepted as inside when their barycentrics are >= -kInsideSlack (float rounding at the edges), so
+// both ends are widened by that slack. With the largest N.L and N.H the triangle reaches (linear in lambda:
+// at a vertex), divided by rmin, the value-aware error of a relative length error err is that of
+// classify_lanes (method_adaptive.hpp); tier 0 and tier 1 are taken when it fits the budget.
+#include "triangle_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace spanshade::detail {
+namespace {
+
+// A double 3-vector for this setup only (the library itself takes no dependency on GLM).
+struct dvec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+  dvec3() = default;
+  dvec3(double a, double b, double c) : x(a), y(b), z(c) {}
+  double operator[](int c) const noexcept { return c == 0 ? x : c == 1 ? y : z; }
+};
+dvec3 operator+(const dvec3& a, const dvec3& b) noexcept { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+dvec3 operator-(const dvec3& a, const dvec3& b) noexcept { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+dvec3 operator*(double s, const dvec3& a) noexcept { return {s * a.x, s * a.y, s * a.z}; }
+dvec3 operator*(const dvec3& a, double s) noexcept { return s * a; }
+dvec3 operator/(const dvec3& a, double s) noexcept { return {a.x / s, a.y / s, a.z / s}; }
+double dot(const dvec3& a, const dvec3& b) noexcept { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double length(const dvec3& a) noexcept { return std::sqrt(dot(a, a)); }
+dvec3 cross(const dvec3& a, const dvec3& b) noexcept {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+bool finite(const Triangle& t) noexcept {
+  double probe = 0.0;
+  for (int v = 0; v < 3; ++v) {
+    probe += double(t.x[v]) - double(t.x[v]) + double(t.y[v]) - double(t.y[v]);
+    for (int c = 0; c < 3; ++c) probe += double(t.normal[v][c]) - double(t.normal[v][c]);
+  }
+  return probe == 0.0;
+}
+
+// Smallest |a + s (b - a)| over s in [0, 1].
+double segment_distance(const dvec3& a, const dvec3& b) noexcept {
+  const dvec3 d = b - a;
+  const double dd = dot(d, d);
+  const double s = dd > 0.0 ? std::clamp(-dot(a, d) / dd, 0.0, 1.0) : 0.0;
+  return length(a + s * d);
+}
+
+// Smallest |P| over the flat triangle with corners n[0..2].
+double hull_min_length(const dvec3 n[3]) noexcept {
+  double best = std::min({segment_distance(n[0], n[1]), segment_distance(n[1], n[2]), segment_distance(n[2], n[0])});
+  const dvec3 w = cross(n[1] - n[0], n[2] - n[0]);
+  const double ww = dot(w, w);
+  if (ww > 0.0) {
+    const dvec3 foot = (dot(w, n[0]) / ww) * w;  // the origin projected onto the triangle's plane
+    // Inside iff the foot is on the inner side of every edge.
+    bool inside = true;
+    for (int v = 0; v < 3; ++v) {
+      const dvec3 edge = n[(v + 1) % 3] - n[v];
+      inside = inside && dot(cross(edge, foot - n[v]), w) >= 0.0;
+    }
+    if (inside) best = std::min(best, length(foot));
+  }
+  return best;
+}
+
+void plane_of(double at_base, double gx, double gy, float out[3]) noexcept {
+  out[0] = static_cast<float>(at_base);
+  out[1] = static_cast<float>(gx);
+  out[2] = static_cast<float>(gy);
+}
+
+void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3& gy, const dvec3& nb,
+              TriangleState* out) noexcept {
+  out->tier = 2;
+  if (p.method != Method::adaptive || !(p.budget > 0.0f)) return;
+  double rmax = 0.0;
+  for (int v = 0; v < 3; ++v) rmax = std::max(rmax, length(n[v]));
+  const double slack = 4.0 * kInsideSlack + 1e-6;  // inside slack and float planes, relative to rmax
+  const double rmin = hull_min_length(n) - slack * rmax;
+  const double rtop = rmax * (1.0 + slack);
+  if (!(rmin > 0.25 * rtop)) return;
+  double lit = 0.0, spec_weight[kMaxLights] = {};
+  for (int l = 0; l < p.light_count; ++l) {
+    const PreparedLight& L = p.lights[l];
+    const dvec3 ld(L.l[0], L.l[1], L.l[2]), hd(L.h[0], L.h[1], L.h[2]);
+    double top_d = 0.0, top_s = 0.0;
+    for (int v = 0; v < 3; ++v) {
+      top_d = std::max(top_d, dot(ld, n[v]) + slack * rmax);
+      top_s = std::max(top_s, dot(hd, n[v]) + slack * rmax);
+    }
+    lit += double(L.kd) * top_d / rmin;
+    if (p.specular) {
+      const double top = std::min(1.0, top_s / rmin);
+      spec_weight[l] = double(L.ks) * (p.exponent == 0.0f ? 1.0 : std::pow(top, double(p.exponent)));
+    }
+  }
+  const auto error = [&](double err) {
+    double total = lit * err;
+    if (p.specular) {
+      const double e = p.exponent;
+      const double nm1e = (e > 1.0 ? e - 1.0 : 0.0) * err;
+      const double growth = nm1e <= 0.5 ? e * err * (1.0 + 2.0 * nm1e) : 1e30;
+      for (int l = 0; l < p.light_count; ++l) total += spec_weight[l] * growth;
+    }
+    return total;
+  };
+  // Tier 0: r = s = 2 / (rmin + rmax), so s |P| - 1 lies within +-(rmax - rmin) / (rmax + rmin).
+  const double e0 = (rtop - rmin) / (rtop + rmin) + 1e-6;
+  // Tier 1: x = s^2 |P|^2 within [1 - w, 1 + w]; one Newton step leaves (3/8) w^2 (1 + w) (w <= 1/2).
+  const double qmin = rmin * rmin, qmax = rtop * rtop;
+  const double w = (qmax - qmin) / (qmax + qmin);
+  const double e1 = 0.375 * w * w * (1.0 + w) + 1e-6;
+  const double budget = p.budget;
+  if (error(e0) <= budget) {
+    out->tier = 0;
+    const double s = 2.0 / (rmin + rtop);
+    for (int l = 0; l < p.light_count; ++l) {
+      const PreparedLight& L = p.lights[l];
+      const dvec3 ld(L.l[0], L.l[1], L.l[2]), hd(L.h[0], L.h[1], L.h[2]);
+      const double kd = double(L.kd) * s;
+      plane_of(kd * dot(ld, nb), kd * dot(ld, gx), kd * dot(ld, gy), out->scaled_a[l]);
+      plane_of(s * dot(hd, nb), s * dot(hd, gx), s * dot(hd, gy), out->scaled_e[l]);
+    }
+  } else if (w <= 0.49 && error(e1) <= budget) {
+    out->tier = 1;
+    const double s1 = std::sqrt(2.0 / (qmin + qmax));
+    out->c0 = static_cast<float>(1.5 * s1);
+    out->c1 = static_cast<float>(-0.5 * s1 * s1 * s1);
+  }
+}
+
+}  // namespace
+
+void triangle_state(const Prepared& p, const Triangle& t, std::int32_t bx, std::int32_t by,
+                    TriangleState* out) noexcept {
+  *out = TriangleState{};
+  out->path = TrianglePath::per_span;
+  out->tier = 2;
+  out->bx = bx;
+  out->by = by;
+  if (!finite(t)) {
+    for (int c = 0; c < 3; ++c) out->n[c] = NAN;  // shades ambient only, like a non-finite Span
+    return;
+  }
+  dvec3 n[3];
+  double big = 0.0;
+  for (int v = 0; v < 3; ++v) {
+    n[v] = dvec3(t.normal[v][0], t.normal[v][1], t.normal[v][2]);
+    big = std::max({big, std::fabs(n[v].x), std::fabs(n[v].y), std::fabs(n[v].z)});
+  }
+  // A common power of two changes no direction; it keeps float squares in range on the fast path.
+  if (big > 0.0 && (big < 0x1p-20 || big > 0x1p20)) {
+    int e = 0;
+    std::frexp(big, &e);
+    for (int v = 0; v < 3; ++v) n[v] = std::ldexp(1.0, -e) * n[v];
+  }
+  const double x0 = t.x[0], y0 = t.y[0];
+  const double ex1 = double(t.x[1]) - x0, ey1 = double(t.y[1]) - y0;
+  const double ex2 = double(t.x[2]) - x0, ey2 = double(t.y[2]) - y0;
+  const double det = ex1 * ey2 - ex2 * ey1;
+  const double extent = std::max({std::fabs(ex1), std::fabs(ey1), std::fabs(ex2), std::fabs(ey2)});
+  if (!(std::fabs(det) > 1e-9 * extent * extent)) {
+    const dvec3 mean = (n[0] + n[1] + n[2]) / 3.0;  // no screen area: no gradient either
+    for (int c = 0; c < 3; ++c) out->n[c] = static_cast<float>(mean[c]);
+    return;
+  }
+  const dvec3 d1 = n[1] - n[0], d2 = n[2] - n[0];
+  const dvec3 gx = (d1 * ey2 - d2 * ey1) / det;
+  const dvec3 gy = (d2 * ex1 - d1 * ex2) / det;
+  const double bxc = double(bx) + 0.5 - x0, byc = double(by) + 0.5 - y0;  // base point relative to vertex 0
+  const dvec3 nb = n[0] + bxc * gx + byc * gy;
+  for (int c = 0; c < 3; ++c) {
+    out->n[c] = static_cast<float>(nb[c]);
+    out->gx[c] = static_cast<float>(gx[c]);
+    out->gy[c] = static_cast<float>(gy[c]);
+  }
+  // Barycentrics: lambda1 = (X ey2 - Y ex2) / det, lambda2 = (Y ex1 - X ey1) / det, X, Y from vertex 0.
+  const double l1[3] = {(bxc * ey2 - byc * ex2) / det, ey2 / det, -ex2 / det};
+  const double l2[3] = {(byc * ex1 - bxc * ey1) / det, -ey1 / det, ex1 / det};
+  for (int k = 0; k < 3; ++k) {
+    out->bary[1][k] = static_cast<float>(l1[k]);
+    out->bary[2][k] = static_cast<float>(l2[k]);
+    out->bary[0][k] = static_cast<float>((k == 0 ? 1.0 : 0.0) - l1[k] - l2[k]);
+  }
+  for (int l = 0; l < p.light_count; ++l) {
+    const PreparedLight& L = p.lights[l];
+    const dvec3 ld(L.l[0], L.l[1], L.l[2]), hd(L.h[0], L.h[1], L.h[2]);
+    const double kd = L.kd;
+    plane_of(kd * dot(ld, nb), kd * dot(ld, gx), kd * dot(ld, gy), out->a[l]);
+    plane_of(dot(hd, nb), dot(hd, gx), dot(hd, gy), out->e[l]);
+  }
+  out->q2 = static_cast<float>(dot(gx, gx));
+  // The dot form |N|^2 = q0 + i (q1 + i q2) is accurate while |N| stays well away from zero over the
+  // triangle (the span kernels' near-zero test, 1/16 of the largest |N|^2, taken over the whole triangle).
+  double rmax = 0.0;
+  for (int v = 0; v < 3; ++v) rmax = std::max(rmax, length(n[v]));
+  const double rmin = hull_min_length(n) - (4.0 * kInsideSlack + 1e-6) * rmax;
+  if (!(rmax > 0.0) || !(rmin * rmin > rmax * rmax / 16.0)) return;
+  out->path = TrianglePath::planes;
+  classify(p, n, gx, gy, nb, out);
+}
+
+}  // namespace spanshade::detail
