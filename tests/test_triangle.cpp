@@ -632,11 +632,9 @@ TEST_P(Triangles, ManySpansEqualSmallerCalls) {
   }
 }
 
-// The brief's stronger form of 7: bit-identical to a call of the span alone. It does not hold: shade_triangle()
-// anchors the planes at spans[0] (triangle_kernel.hpp: triangle_state(p, tri, spans[0].x, spans[0].y, &t)), so
-// a span's last bits depend on which span comes first (measured ~1 ulp, every method, every ISA).
+// The stronger form of 7: bit-identical to a call of the span alone (the planes are anchored at the triangle's
+// centroid pixel, whatever spans come with it; found when they were anchored at spans[0]: ~1 ulp apart).
 TEST_P(Triangles, ManySpansBitIdenticalToSingleCalls) {
-  GTEST_SKIP() << "known issue: shade_triangle() output depends on spans[0] (planes anchored at the first span)";
   std::mt19937 rng(7011);
   const TriangleCase tc = tall_triangle(rng, 40);
   const std::vector<PixelRun> runs = with_outside_spans(rng, tc);
@@ -653,12 +651,9 @@ TEST_P(Triangles, ManySpansBitIdenticalToSingleCalls) {
 }
 
 // A first span far from the triangle (count 0, so skipped, or one pixel outside it) must not cost the other
-// spans their accuracy: exact family within its contract on the rasterized spans. It does not hold: the planes
-// are anchored at spans[0] even when its count is 0 (triangle_kernel.hpp), and evaluated back from there in
-// float (n + dx gx + dy gy with |dx|, |dy| ~ 2^20: cancellation). Measured: |err| up to 0.0147 (3.7 LSB) for
-// exact at 2^20 px, 7e-6 (> 5.2e-6, the n = 32 contract) at 2^12 px, every ISA.
+// spans their accuracy: exact family within its contract on the rasterized spans. Regression: the planes were
+// anchored at spans[0] and evaluated back from there in float (|err| up to 3.7 LSB at 2^20 px).
 TEST_P(Triangles, FarAwayFirstSpanKeepsTheOthersAccurate) {
-  GTEST_SKIP() << "known bug: a far-away (even count-0) spans[0] anchors the planes and spoils the other spans";
   std::mt19937 rng(7012);
   Tally tally;
   for (int t = 0; t < scaled(12); ++t) {

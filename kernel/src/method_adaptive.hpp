@@ -4,8 +4,14 @@
 //           If |P| varies little enough over the span (value-aware: weighted by the largest N.L and
 //           (N.H)^n the span can reach), one constant s ~ 1/|P| folded into the dot products replaces the
 //           normalization: the pixels cost what the no-normalization floor costs.
-//   tier 1: otherwise, if one Newton step from that constant is enough (error (3/8) w^2 instead of w/2),
-//           r(i) = s (3 - s^2 |P(i)|^2) / 2 is a quadratic in i: two FMAs instead of rsqrt + Newton.
+//   tier 1: otherwise normalize at three nodes only, the span's ends and its midpoint (one level of the
+//           paper's bisection), and fill each normalized dot product kd L.N and H.N between them with the
+//           quadratic through the three: one more FMA per dot product and pixel than the floor, no per-pixel
+//           normalization. Along the span N = P/|P| runs along a great circle, N.L = R cos(phi - phi0)
+//           with tan phi = k (i - i*), k = |dn| / (distance from 0 to the line P(i)) = |dn|^2 / |n0 x dn|;
+//           |d^3/di^3| <= 4.95 R k^3 (from phi' = k cos^2 phi), so the quadratic through i = 0, m/2, m errs
+//           by at most m^3 4.95 R k^3 / (72 sqrt 3) = 0.0397 R (m k)^3, R = kd |L in the arc's plane| (N.L)
+//           or |H in the arc's plane| (N.H).
 //   tier 2: otherwise long spans take the paper's bisection, short ones exact per-pixel shading.
 // Both residual tests are bounds on the error against float64 standard Phong, so max error <= tolerance.
 //
@@ -65,13 +71,11 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const F qmin = vmax(vselect(inside, qvertex, vmin(q0, qm)), broadcast<F>(1e-30f));
   const F inv_rmin = vrsqrt_nr(qmin) * broadcast<F>(1.000001f);
   // With s = sqrt(2 / (qmin + qmax)), x = s^2 |P|^2 lies in [1 - w, 1 + w], w = (qmax - qmin) / (qmax + qmin).
-  //   tier 0, r = s:                 |sqrt(x) - 1| <= w / (2 - w) <= w (1 + w) / 2
-  //   tier 1, r = s (3 - x) / 2:     1 - sqrt(x) (3 - x) / 2 <= (3/8) w^2 (1 + w)   (checked for w <= 1/2)
+  //   tier 0, r = s:                 |sqrt(x) - 1| <= w / (2 - w) <= w (1 + w) / 2   (w <= 1/2; wider: e0 = 1)
   const F inv_sum = vrcp_nr(qmin + qmax);
-  const F w = vmin((qmax - qmin) * inv_sum * broadcast<F>(1.000001f), half);
-  const F e0 = half * w * (one + w) + broadcast<F>(1e-6f);
-  const F e1 = broadcast<F>(0.375f) * w * w * (one + w) + broadcast<F>(1e-6f);
-  const auto wide = (qmax - qmin) * inv_sum >= broadcast<F>(0.49f);
+  const F w_raw = (qmax - qmin) * inv_sum * broadcast<F>(1.000001f);
+  const F w = vmin(w_raw, half);
+  const F e0 = vselect(w_raw < half, half * w * (one + w) + broadcast<F>(1e-6f), one);
   // Value-aware bounds: kd (N.L)+ <= max(0, a, a + m b) / rmin over the span (a + i b is linear), likewise H.
   F lit = zero, spec_weight[kMaxLights];
   for (int l = 0; l < p.light_count; ++l) {
@@ -98,26 +102,61 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     return total;
   };
   const F budget = broadcast<F>(p.budget);
-  const F tier = vselect(wide, broadcast<F>(2.0f),
-                         vselect(error(e0) <= budget, zero, vselect(error(e1) <= budget, one, broadcast<F>(2.0f))));
-  // r(i) = s (3 - s^2 q(i)) / 2 = c0 + c1 q(i), c0 = 1.5 s, c1 = -0.5 s^3: a quadratic in i.
-  const F s1 = vrsqrt_nr(half * (qmin + qmax));
-  const F scale = s1;
-  const F c0 = broadcast<F>(1.5f) * s1, c1 = zero - half * s1 * s1 * s1;
-  // Tier 0 folds its constant into the dot products and runs with r = 1 exactly: the same quadratic loop as
-  // tier 1 (r0 = 1, r1 = r2 = 0), so a batch mixing the tiers needs no branch per span (a branch on the tier
-  // mispredicts often enough to cost more than the FMAs it saves; measured 1.60 vs 1.21 ns/px), and a batch
-  // of tier 0 alone runs the unit loop (shade_batch_if_flat) with bit-identical results.
-  const auto flat = tier == zero;
-  vstore(&s.r0[v], vselect(flat, one, c0 + c1 * q0));
-  vstore(&s.r1[v], vselect(flat, zero, c1 * q1));
-  vstore(&s.r2[v], vselect(flat, zero, c1 * q2));
+  // Tier 1's bound (see the top of this file): (m k)^2 = m^2 |dn|^4 / |n0 x dn|^2, from the components (the
+  // dot form 4 q0 q2 - q1^2 would cancel exactly where it matters).
+  F n0[3], dn[3];
+  for (int c = 0; c < 3; ++c) {
+    n0[c] = vload_lanes<Arch>(&s.n0[c][v]);
+    dn[c] = vload_lanes<Arch>(&s.dn[c][v]);
+  }
+  const F cx = n0[1] * dn[2] - n0[2] * dn[1], cy = n0[2] * dn[0] - n0[0] * dn[2], cz = n0[0] * dn[1] - n0[1] * dn[0];
+  const F cross2 = vmax(cx * cx + cy * cy + cz * cz, broadcast<F>(1e-30f));
+  const F mk2 = mf * mf * q2 * q2 * vrcp_nr(cross2) * broadcast<F>(1.000001f);
+  const F delta = broadcast<F>(0.042f) * mk2 * vsqrt(mk2) + broadcast<F>(1e-6f);  // per unit amplitude R
+  // R of a direction D is its amplitude in the plane of the span's great circle: sqrt(1 - (D.w)^2) for the
+  // plane's unit normal w = (n0 x dn) / |n0 x dn| (a light seen edge-on by the span's arc varies little).
+  const F inv_cross2 = vrcp_nr(cross2);
+  const auto amplitude = [&](const float* d) SPANSHADE_LAMBDA_INLINE {
+    const F dw = broadcast<F>(d[0]) * cx + broadcast<F>(d[1]) * cy + broadcast<F>(d[2]) * cz;
+    return vsqrt(vmax(one - dw * dw * inv_cross2, zero)) * broadcast<F>(1.000001f) + broadcast<F>(1e-6f);
+  };
+  F fit_error = zero;
   for (int l = 0; l < p.light_count; ++l) {
-    float* const rows[4] = {s.a[l], s.b[l], s.e[l], s.f[l]};
-    for (float* row : rows) {
-      const F x = vload_lanes<Arch>(row + v);
-      vstore(row + v, vselect(flat, x * scale, x));
+    fit_error = fit_error + broadcast<F>(p.lights[l].kd) * amplitude(p.lights[l].l) * delta;
+    if constexpr (V != Variant::diffuse) {
+      // ks |x^n - y^n| <= ks n max(x, y)^(n - 1) |x - y| for x, y in [0, 1], n >= 1.
+      const F e = vload_lanes<Arch>(&s.e[l][v]), f = vload_lanes<Arch>(&s.f[l][v]);
+      const F top = vmin(one, vmax(zero, vmax(e, e + mf * f)) * inv_rmin + delta);
+      const float n = p.exponent;
+      const F slope = n >= 1.0f ? broadcast<F>(n) * (V == Variant::specular_int ? pow_int(top, p.int_exponent - 1)
+                                                                               : pow_general(top, n - 1.0f))
+                                : zero;
+      fit_error = fit_error + broadcast<F>(p.lights[l].ks) * slope * amplitude(p.lights[l].h) * delta;
     }
+  }
+  const F tier = vselect(error(e0) <= budget, zero, vselect(fit_error <= budget, one, broadcast<F>(2.0f)));
+  const auto flat = tier == zero, fitted = tier == one;
+  // Tier 0 folds its constant into the dot products (a2 = e2 = 0): tiers 0 and 1 then run one loop,
+  // d(i) = a + i (b + i a2), so a batch mixing them needs no branch per span, and a batch of tier 0 alone
+  // runs the floor's loop (shade_batch_if_flat) with bit-identical results (0 i + b = b exactly).
+  const F scale = vrsqrt_nr(half * (qmin + qmax));
+  // Tier 1 nodes: 1/|P| at i = 0, m/2, m; the quadratic through v0, vh, vm is v0 + i (c1 + i c2) with
+  // c2 = 2 (v0 + vm - 2 vh) / m^2, c1 = (vm - v0) / m - c2 m.
+  const F hm = half * mf;
+  const F r0 = vrsqrt_nr(q0), rh = vrsqrt_nr(q0 + hm * (q1 + hm * q2)), rm = vrsqrt_nr(qm);
+  const F inv_m = vselect(mf > zero, vrcp_nr(vmax(mf, one)), zero);
+  const auto fit = [&](float* row0, float* row1, float* row2) SPANSHADE_LAMBDA_INLINE {
+    const F a = vload_lanes<Arch>(row0 + v), b = vload_lanes<Arch>(row1 + v);
+    const F v0 = a * r0, vh = (a + hm * b) * rh, vm = (a + mf * b) * rm;
+    const F c2 = broadcast<F>(2.0f) * (v0 + vm - broadcast<F>(2.0f) * vh) * inv_m * inv_m;
+    const F c1 = (vm - v0) * inv_m - c2 * mf;
+    vstore(row0 + v, vselect(flat, a * scale, vselect(fitted, v0, a)));
+    vstore(row1 + v, vselect(flat, b * scale, vselect(fitted, c1, b)));
+    vstore(row2 + v, vselect(fitted, c2, zero));
+  };
+  for (int l = 0; l < p.light_count; ++l) {
+    fit(s.a[l], s.b[l], s.a2[l]);
+    if constexpr (V != Variant::diffuse) fit(s.e[l], s.f[l], s.e2[l]);
   }
   // Spans that come near zero length (or are not shaded at all) keep the guarded exact path: tier 2.
   store_codes<Arch>(&s.tier[v], vmax(tier, broadcast<F>(2.0f) * state_of<Arch>(s, v)));
@@ -128,7 +167,7 @@ SPANSHADE_INLINE bool shade_adaptive(const Prepared& p, const SpanArgs& args, co
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   if (s.tier() <= 1) {
-    dot_form_loop<Arch, V, RFrom::quadratic>(p, args, s);
+    fitted_loop<Arch, V>(p, args, s);
     return true;
   }
   if (s.count < kBisectMinPixels || s.m == 0 || !(p.gap_max > 0.0f)) return false;

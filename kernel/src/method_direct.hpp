@@ -21,7 +21,6 @@ inline constexpr bool kSqrtBeatsRsqrt = false;
 enum class RFrom {
   rsqrt_nr,   // exact: hardware estimate + Newton step
   ieee,       // exact-ieee: IEEE sqrt and division
-  quadratic,  // adaptive tier 1: r = r0 + i (r1 + i r2) (tier 0: r0 = 1, r1 = r2 = 0)
   unit,       // adaptive tier 0 batches: r = 1 (the constant already folded into the dot products)
 };
 
@@ -37,23 +36,19 @@ struct Broadcast {
   F b(int l) const noexcept { return broadcast<F>(s.b(l)); }
   F e(int l) const noexcept { return broadcast<F>(s.e(l)); }
   F f(int l) const noexcept { return broadcast<F>(s.f(l)); }
-  F r0() const noexcept { return broadcast<F>(s.r0()); }
-  F r1() const noexcept { return broadcast<F>(s.r1()); }
-  F r2() const noexcept { return broadcast<F>(s.r2()); }
+  F a2(int l) const noexcept { return broadcast<F>(s.a2(l)); }
+  F e2(int l) const noexcept { return broadcast<F>(s.e2(l)); }
 };
 
-// One vector of pixels of exact Phong in dot form (or adaptive tier 1 with Mode = quadratic).
+// One vector of pixels of exact Phong in dot form (or adaptive tier-0 batches with Mode = unit).
 template <class Arch, Variant V, RFrom Mode, class Coef>
 SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr bool Ieee = Mode == RFrom::ieee || (Mode == RFrom::rsqrt_nr && kSqrtBeatsRsqrt<Arch>);
   const auto madd = [](F x, F y, F z) SPANSHADE_LAMBDA_INLINE { return Ieee ? x * y + z : vfma(x, y, z); };
   F r;
-  if constexpr (Mode == RFrom::quadratic) {
-    // adaptive tier 1: one Newton step from a constant, expanded into a quadratic in i (see classify_lanes).
-    r = vfma(vfma(c.r2(), idx, c.r1()), idx, c.r0());
-  } else if constexpr (Mode == RFrom::unit) {
-    r = broadcast<F>(1.0f);  // x * 1 and fma(x, 1, y) round as the quadratic loop's do when it yields r = 1
+  if constexpr (Mode == RFrom::unit) {
+    r = broadcast<F>(1.0f);  // x * 1 and fma(x, 1, y) round as adaptive's fitted loop does when a2 = e2 = 0
   } else {
     const F q = madd(madd(c.q2(), idx, c.q1()), idx, c.q0());
     r = Ieee || kSqrtBeatsRsqrt<Arch> ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
@@ -79,6 +74,24 @@ SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Co
     d = vfma(c.b(l), idx, c.a(l));
     sp = vfma(c.f(l), idx, c.e(l));
   });
+}
+
+// adaptive tier 1 (and tier 0 in mixed batches): the normalized dot products as quadratics in i, fitted
+// through three normalized nodes by classify_lanes; no per-pixel normalization.
+template <class Arch, Variant V, class Coef>
+SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
+  using F = typename Lanes<Arch>::F;
+  return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
+    d = vfma(vfma(c.a2(l), idx, c.b(l)), idx, c.a(l));
+    if constexpr (V != Variant::diffuse) sp = vfma(vfma(c.e2(l), idx, c.f(l)), idx, c.e(l));
+  });
+}
+
+template <class Arch, Variant V, class S>
+SPANSHADE_INLINE void fitted_loop(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  const Broadcast<Arch, S> c{s};
+  for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(p, c, idx); });
 }
 
 template <class Arch, Variant V, RFrom Mode, class S>

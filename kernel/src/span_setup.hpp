@@ -29,7 +29,7 @@ struct SpanBatch {
   alignas(64) std::int32_t rescale[kBatch];  // lanes whose normals setup_lanes found outside the safe range
   // adaptive only (classify_lanes in method_adaptive.hpp): which normalization each span needs.
   alignas(64) std::int32_t tier[kBatch];
-  alignas(64) float r0[kBatch], r1[kBatch], r2[kBatch];  // tier 1: 1/|P(i)| ~ r0 + i (r1 + i r2)
+  alignas(64) float a2[kMaxLights][kBatch], e2[kMaxLights][kBatch];  // tiers 0-1: kd L.N ~ a + i (b + i a2), likewise H.N
 };
 
 // One span of a batch, as the methods see it.
@@ -52,9 +52,8 @@ struct SpanSetup {
   void last_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.nm[c][k]; }
   bool near_zero() const noexcept { return batch.state[k] == kSpanNearZero; }
   int tier() const noexcept { return batch.tier[k]; }
-  float r0() const noexcept { return batch.r0[k]; }
-  float r1() const noexcept { return batch.r1[k]; }
-  float r2() const noexcept { return batch.r2[k]; }
+  float a2(int l) const noexcept { return batch.a2[l][k]; }
+  float e2(int l) const noexcept { return batch.e2[l][k]; }
 };
 
 inline float dot3(const float* x, const float* y) noexcept { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }

@@ -76,14 +76,13 @@ void plane_of(double at_base, double gx, double gy, float out[3]) noexcept {
   out[2] = static_cast<float>(gy);
 }
 
-void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3& gy, const dvec3& nb,
-              TriangleState* out) noexcept {
+// adaptive: tier 0 for the whole triangle, or 2 (decide per span). hull_min, rmax: the hull's |P| range.
+void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3& gy, const dvec3& nb, double hull_min,
+              double rmax, TriangleState* out) noexcept {
   out->tier = 2;
   if (p.method != Method::adaptive || !(p.budget > 0.0f)) return;
-  double rmax = 0.0;
-  for (int v = 0; v < 3; ++v) rmax = std::max(rmax, length(n[v]));
   const double slack = 4.0 * kInsideSlack + 1e-6;  // inside slack and float planes, relative to rmax
-  const double rmin = hull_min_length(n) - slack * rmax;
+  const double rmin = hull_min - slack * rmax;
   const double rtop = rmax * (1.0 + slack);
   if (!(rmin > 0.25 * rtop)) return;
   double lit = 0.0, spec_weight[kMaxLights] = {};
@@ -113,12 +112,7 @@ void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3&
   };
   // Tier 0: r = s = 2 / (rmin + rmax), so s |P| - 1 lies within +-(rmax - rmin) / (rmax + rmin).
   const double e0 = (rtop - rmin) / (rtop + rmin) + 1e-6;
-  // Tier 1: x = s^2 |P|^2 within [1 - w, 1 + w]; one Newton step leaves (3/8) w^2 (1 + w) (w <= 1/2).
-  const double qmin = rmin * rmin, qmax = rtop * rtop;
-  const double w = (qmax - qmin) / (qmax + qmin);
-  const double e1 = 0.375 * w * w * (1.0 + w) + 1e-6;
-  const double budget = p.budget;
-  if (error(e0) <= budget) {
+  if (error(e0) <= double(p.budget)) {
     out->tier = 0;
     const double s = 2.0 / (rmin + rtop);
     for (int l = 0; l < p.light_count; ++l) {
@@ -128,27 +122,28 @@ void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3&
       plane_of(kd * dot(ld, nb), kd * dot(ld, gx), kd * dot(ld, gy), out->scaled_a[l]);
       plane_of(s * dot(hd, nb), s * dot(hd, gx), s * dot(hd, gy), out->scaled_e[l]);
     }
-  } else if (w <= 0.49 && error(e1) <= budget) {
-    out->tier = 1;
-    const double s1 = std::sqrt(2.0 / (qmin + qmax));
-    out->c0 = static_cast<float>(1.5 * s1);
-    out->c1 = static_cast<float>(-0.5 * s1 * s1 * s1);
   }
 }
 
 }  // namespace
 
-void triangle_state(const Prepared& p, const Triangle& t, std::int32_t bx, std::int32_t by,
-                    TriangleState* out) noexcept {
+// The pixel of the centroid, clamped to a range where pixel offsets stay exact in float.
+std::int32_t anchor_pixel(const float v[3]) noexcept {
+  const double c = std::floor((double(v[0]) + double(v[1]) + double(v[2])) / 3.0);
+  return static_cast<std::int32_t>(std::clamp(c, -double(1 << 24), double(1 << 24)));
+}
+
+void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) noexcept {
   *out = TriangleState{};
   out->path = TrianglePath::per_span;
   out->tier = 2;
-  out->bx = bx;
-  out->by = by;
   if (!finite(t)) {
-    for (int c = 0; c < 3; ++c) out->n[c] = NAN;  // shades ambient only, like a non-finite Span
+    for (int c = 0; c < 3; ++c) out->n[c] = out->nd[c] = NAN;  // shades ambient only, like a non-finite Span
     return;
   }
+  const std::int32_t bx = anchor_pixel(t.x), by = anchor_pixel(t.y);
+  out->bx = bx;
+  out->by = by;
   dvec3 n[3];
   double big = 0.0;
   for (int v = 0; v < 3; ++v) {
@@ -168,7 +163,10 @@ void triangle_state(const Prepared& p, const Triangle& t, std::int32_t bx, std::
   const double extent = std::max({std::fabs(ex1), std::fabs(ey1), std::fabs(ex2), std::fabs(ey2)});
   if (!(std::fabs(det) > 1e-9 * extent * extent)) {
     const dvec3 mean = (n[0] + n[1] + n[2]) / 3.0;  // no screen area: no gradient either
-    for (int c = 0; c < 3; ++c) out->n[c] = static_cast<float>(mean[c]);
+    for (int c = 0; c < 3; ++c) {
+      out->nd[c] = mean[c];
+      out->n[c] = static_cast<float>(mean[c]);
+    }
     return;
   }
   const dvec3 d1 = n[1] - n[0], d2 = n[2] - n[0];
@@ -177,6 +175,9 @@ void triangle_state(const Prepared& p, const Triangle& t, std::int32_t bx, std::
   const double bxc = double(bx) + 0.5 - x0, byc = double(by) + 0.5 - y0;  // base point relative to vertex 0
   const dvec3 nb = n[0] + bxc * gx + byc * gy;
   for (int c = 0; c < 3; ++c) {
+    out->nd[c] = nb[c];
+    out->gxd[c] = gx[c];
+    out->gyd[c] = gy[c];
     out->n[c] = static_cast<float>(nb[c]);
     out->gx[c] = static_cast<float>(gx[c]);
     out->gy[c] = static_cast<float>(gy[c]);
@@ -201,10 +202,11 @@ void triangle_state(const Prepared& p, const Triangle& t, std::int32_t bx, std::
   // triangle (the span kernels' near-zero test, 1/16 of the largest |N|^2, taken over the whole triangle).
   double rmax = 0.0;
   for (int v = 0; v < 3; ++v) rmax = std::max(rmax, length(n[v]));
-  const double rmin = hull_min_length(n) - (4.0 * kInsideSlack + 1e-6) * rmax;
+  const double hull_min = hull_min_length(n);
+  const double rmin = hull_min - (4.0 * kInsideSlack + 1e-6) * rmax;
   if (!(rmax > 0.0) || !(rmin * rmin > rmax * rmax / 16.0)) return;
   out->path = TrianglePath::planes;
-  classify(p, n, gx, gy, nb, out);
+  classify(p, n, gx, gy, nb, hull_min, rmax, out);
 }
 
 }  // namespace spanshade::detail

@@ -21,24 +21,23 @@ inline constexpr float kInsideSlack = 1e-4f;  // barycentrics >= -kInsideSlack c
 
 struct TriangleState {
   TrianglePath path;
-  std::int32_t bx, by;               // planes are relative to the pixel centre (bx + 0.5, by + 0.5)
+  std::int32_t bx, by;               // planes are relative to the pixel centre (bx + 0.5, by + 0.5), the
+                                     //   pixel of the triangle's centroid: the same for any set of spans
   float n[3], gx[3], gy[3];          // N(dx, dy) = n + dx gx + dy gy, dx = x - bx, dy = y - by (pixels)
+  double nd[3], gxd[3], gyd[3];      // the same in double, for spans that leave the fast path (any distance)
   float bary[3][3];                  // barycentric v = bary[v][0] + dx bary[v][1] + dy bary[v][2]
   float a[kMaxLights][3];            // kd L.N as a plane: a[l][0] + dx a[l][1] + dy a[l][2]
   float e[kMaxLights][3];            // H.N as a plane
   float q2;                          // gx.gx: |N|^2 along a span is q0 + i (q1 + i q2)
-  // adaptive only (tier 2 for every other method):
+  // adaptive only (2 for every other method):
   //   0: |N| varies so little over the triangle that one constant stands in for 1/|N|: `scaled_a`, `scaled_e`
   //      are a and e times that constant, and the pixels cost what the no-normalization floor costs;
-  //   1: one Newton step from a constant, r = c0 + c1 |N|^2 (a quadratic along each span);
-  //   2: exact per pixel.
+  //   2: decided per span, as shade_spans() does (classify_lanes).
   std::int32_t tier;
-  float c0, c1;
   float scaled_a[kMaxLights][3], scaled_e[kMaxLights][3];
 };
 
-// The state of triangle t whose spans are measured from pixel (bx, by) (the caller passes its first span's).
-void triangle_state(const Prepared& p, const Triangle& t, std::int32_t bx, std::int32_t by,
-                    TriangleState* out) noexcept;
+// The state of triangle t.
+void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) noexcept;
 
 }  // namespace spanshade::detail
