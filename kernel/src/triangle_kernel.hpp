@@ -116,15 +116,19 @@ inline constexpr bool kRunsOnPlanes = M == Method::exact || M == Method::exact_i
 // of the span kernel at a time.
 template <class Arch, Method M, Variant V>
 struct SpanFallback {
+  explicit SpanFallback(const Prepared& prepared) noexcept : p(prepared) {}
   const Prepared& p;
-  SpanJob jobs[kBatch];
   int n = 0;
+  union Storage {  // [0, n) in use; not initialized, as this is set up once per triangle and rarely used
+    Storage() noexcept {}
+    SpanJob jobs[kBatch];
+  } store;
   void add(const SpanJob& j) noexcept {
-    jobs[n++] = j;
+    store.jobs[n++] = j;
     if (n == kBatch) flush();
   }
   void flush() noexcept {
-    if (n > 0) span_kernel<Arch, M, V>(p, jobs, n);
+    if (n > 0) span_kernel<Arch, M, V>(p, store.jobs, n);
     n = 0;
   }
 };
@@ -148,7 +152,7 @@ template <class Arch, Method M, Variant V>
 void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept {
   TriangleState t;
   detail::triangle_state(p, tri, &t);
-  SpanFallback<Arch, M, V> fallback{p, {}, 0};
+  SpanFallback<Arch, M, V> fallback{p};
   if (!kRunsOnPlanes<M> || t.path == TrianglePath::per_span) {
     for (std::int32_t k = 0; k < n; ++k) {
       if (spans[k].count > 0) fallback.add(span_job_of(t, spans[k]));

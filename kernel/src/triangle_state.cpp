@@ -3,12 +3,14 @@
 // adaptive's per-triangle bound. Inside the triangle the interpolated normal is P = sum_v lambda_v n_v with
 // lambda_v >= 0, sum 1: a point of the flat triangle spanned by the vertex normals' tips. Its direction is
 // exactly standard Phong's; only its length varies, within [rmin, rmax]:
-//   rmax = max_v |n_v| (the norm is convex), rmin = the distance from the origin to that flat triangle
-//   (the foot of the perpendicular if it falls inside, else the nearest edge point).
+//   rmax = max_v |n_v| (the norm is convex), rmin >= min_v n_v.u for the unit mean direction u (P.u is
+//   linear in the barycentrics; for unit normals this is the distance to the flat triangle when the
+//   triangle is equilateral on the sphere).
 // Spans are accepted as inside when their barycentrics are >= -kInsideSlack (float rounding at the edges), so
 // both ends are widened by that slack. With the largest N.L and N.H the triangle reaches (linear in lambda:
 // at a vertex), divided by rmin, the value-aware error of a relative length error err is that of
-// classify_lanes (method_adaptive.hpp); tier 0 and tier 1 are taken when it fits the budget.
+// classify_lanes (method_adaptive.hpp); tier 0 is taken for the whole triangle when it fits the budget,
+// else each span is classified on its own (as shade_spans() does).
 #include "triangle_state.hpp"
 
 #include <algorithm>
@@ -31,9 +33,6 @@ dvec3 operator*(const dvec3& a, double s) noexcept { return s * a; }
 dvec3 operator/(const dvec3& a, double s) noexcept { return {a.x / s, a.y / s, a.z / s}; }
 double dot(const dvec3& a, const dvec3& b) noexcept { return a.x * b.x + a.y * b.y + a.z * b.z; }
 double length(const dvec3& a) noexcept { return std::sqrt(dot(a, a)); }
-dvec3 cross(const dvec3& a, const dvec3& b) noexcept {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
 
 bool finite(const Triangle& t) noexcept {
   double probe = 0.0;
@@ -44,30 +43,16 @@ bool finite(const Triangle& t) noexcept {
   return probe == 0.0;
 }
 
-// Smallest |a + s (b - a)| over s in [0, 1].
-double segment_distance(const dvec3& a, const dvec3& b) noexcept {
-  const dvec3 d = b - a;
-  const double dd = dot(d, d);
-  const double s = dd > 0.0 ? std::clamp(-dot(a, d) / dd, 0.0, 1.0) : 0.0;
-  return length(a + s * d);
-}
-
-// Smallest |P| over the flat triangle with corners n[0..2].
-double hull_min_length(const dvec3 n[3]) noexcept {
-  double best = std::min({segment_distance(n[0], n[1]), segment_distance(n[1], n[2]), segment_distance(n[2], n[0])});
-  const dvec3 w = cross(n[1] - n[0], n[2] - n[0]);
-  const double ww = dot(w, w);
-  if (ww > 0.0) {
-    const dvec3 foot = (dot(w, n[0]) / ww) * w;  // the origin projected onto the triangle's plane
-    // Inside iff the foot is on the inner side of every edge.
-    bool inside = true;
-    for (int v = 0; v < 3; ++v) {
-      const dvec3 edge = n[(v + 1) % 3] - n[v];
-      inside = inside && dot(cross(edge, foot - n[v]), w) >= 0.0;
-    }
-    if (inside) best = std::min(best, length(foot));
-  }
-  return best;
+// A lower bound on |P| over the flat triangle with corners n[0..2]: |P| >= P.u >= min_v n_v.u for the unit
+// mean direction u (P.u is linear in the barycentrics). For unit normals it is the exact minimum when the
+// triangle is equilateral on the sphere (the exact distance to the flat triangle needs three more square
+// roots per triangle).
+double hull_min_bound(const dvec3 n[3]) noexcept {
+  const dvec3 mean = n[0] + n[1] + n[2];
+  const double len = length(mean);
+  if (!(len > 0.0)) return 0.0;
+  const dvec3 u = mean / len;
+  return std::min({dot(n[0], u), dot(n[1], u), dot(n[2], u)});
 }
 
 void plane_of(double at_base, double gx, double gy, float out[3]) noexcept {
@@ -134,11 +119,12 @@ std::int32_t anchor_pixel(const float v[3]) noexcept {
 }
 
 void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) noexcept {
-  *out = TriangleState{};
+  // Only what the chosen path reads is filled (this runs once per triangle, often for few pixels).
   out->path = TrianglePath::per_span;
   out->tier = 2;
+  out->bx = out->by = 0;
   if (!finite(t)) {
-    for (int c = 0; c < 3; ++c) out->n[c] = out->nd[c] = NAN;  // shades ambient only, like a non-finite Span
+    for (int c = 0; c < 3; ++c) out->nd[c] = out->gxd[c] = out->gyd[c] = NAN;  // shades ambient only
     return;
   }
   const std::int32_t bx = anchor_pixel(t.x), by = anchor_pixel(t.y);
@@ -165,7 +151,7 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
     const dvec3 mean = (n[0] + n[1] + n[2]) / 3.0;  // no screen area: no gradient either
     for (int c = 0; c < 3; ++c) {
       out->nd[c] = mean[c];
-      out->n[c] = static_cast<float>(mean[c]);
+      out->gxd[c] = out->gyd[c] = 0.0;
     }
     return;
   }
@@ -202,7 +188,7 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
   // triangle (the span kernels' near-zero test, 1/16 of the largest |N|^2, taken over the whole triangle).
   double rmax = 0.0;
   for (int v = 0; v < 3; ++v) rmax = std::max(rmax, length(n[v]));
-  const double hull_min = hull_min_length(n);
+  const double hull_min = hull_min_bound(n);
   const double rmin = hull_min - (4.0 * kInsideSlack + 1e-6) * rmax;
   if (!(rmax > 0.0) || !(rmin * rmin > rmax * rmax / 16.0)) return;
   out->path = TrianglePath::planes;

@@ -16,13 +16,17 @@ bool make_configs(const ShadingSetup& material, const std::vector<Isa>& isas, co
         s.method = method;
         s.isa = isa;
         if (!std::isnan(tol)) s.tolerance_lsb = tol;
-        Config c{method, isa, tol, Shader{}};
+        Config c{method, isa, tol, Shader{}, Entry::spans};
         const Status st = prepare(s, &c.shader);
         if (st != Status::ok) {
           *error = "prepare(" + config_label(c) + "): " + status_message(st);
           return false;
         }
         out->push_back(c);
+        if (runs_on_triangle_planes(method)) {
+          c.entry = Entry::triangles;
+          out->push_back(c);
+        }
       }
     }
   }
@@ -36,7 +40,14 @@ std::string config_label(const Config& c) {
     std::snprintf(buf, sizeof buf, "@%g", static_cast<double>(c.tolerance_lsb));
     s += buf;
   }
-  return s + "/" + isa_name(c.isa);
+  return s + "/" + isa_name(c.isa) + "/" + entry_name(c.entry);
+}
+
+const char* entry_name(Entry e) { return e == Entry::spans ? "spans" : "triangles"; }
+
+bool runs_on_triangle_planes(Method m) {
+  return m == Method::exact_naive || m == Method::exact || m == Method::exact_ieee || m == Method::lyon ||
+         m == Method::adaptive || m == Method::floor;
 }
 
 double contract_lsb(Method m, float tolerance_lsb) {

@@ -1,5 +1,8 @@
 // The configurations `spanshade bench` times side by side: every method x ISA, and for the methods that
-// take a tolerance (method_uses_tolerance: only `adaptive`) every tolerance. `floor` is among them.
+// take a tolerance (method_uses_tolerance: only `adaptive`) every tolerance. `floor` is among them. Each
+// through both entry points: shade_spans() (the frame's runs, one batch per row) and shade_triangle() (the
+// runs grouped by triangle) for the methods that run on the triangle's planes; the others would run the very
+// same span kernels there.
 #pragma once
 
 #include <spanshade/spanshade.h>
@@ -10,18 +13,25 @@
 
 namespace spanshade::bench {
 
+enum class Entry { spans, triangles };
+const char* entry_name(Entry e);  // "spans", "triangles"
+
 struct Config {
   Method method;
   Isa isa;
   float tolerance_lsb;  // NaN for a method that takes none
   Shader shader;
+  Entry entry = Entry::spans;
 };
+
+// Methods whose shade_triangle() runs on the triangle's planes (kRunsOnPlanes in triangle_kernel.hpp).
+bool runs_on_triangle_planes(Method m);
 
 // Prepares every configuration from a material setup. False with *error on the first prepare() failure.
 bool make_configs(const ShadingSetup& material, const std::vector<Isa>& isas, const std::vector<float>& tolerances,
                   std::vector<Config>* out, std::string* error);
 
-// "adaptive@0.5/avx2", for progress and error messages.
+// "adaptive@0.5/avx2/spans", for progress and error messages.
 std::string config_label(const Config& c);
 
 // The header's error bound for the method, in LSB; negative if it states none (gouraud, lyon, ...).

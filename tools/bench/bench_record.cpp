@@ -26,6 +26,7 @@ void write_record(JsonWriter& w, const Record& r) {
   w.key("height"), w.value(r.height);
   w.key("method"), w.value(r.method);
   w.key("isa"), w.value(r.isa);
+  w.key("entry"), w.value(r.entry);
   w.key("tolerance_lsb"), w.value(r.tolerance_lsb);
   w.key("spans"), w.value(r.spans);
   w.key("pixels"), w.value(r.pixels);
@@ -95,9 +96,12 @@ void fill_speedups(std::vector<Record>& records) {
   auto key = [](const Record& r, const std::string& method) {
     return Key{r.kind, r.mesh, r.view, r.material, r.width, r.height, r.isa, method};
   };
+  // The baselines are the faster of their entry points: the strongest exact kernel the project has.
   std::map<Key, double> baseline;
   for (const Record& r : records) {
-    if (r.method == "exact" || r.method == "exact-naive") baseline[key(r, r.method)] = r.ns_per_pixel_median;
+    if (r.method != "exact" && r.method != "exact-naive") continue;
+    const auto it = baseline.find(key(r, r.method));
+    if (it == baseline.end() || r.ns_per_pixel_median < it->second) baseline[key(r, r.method)] = r.ns_per_pixel_median;
   }
   for (Record& r : records) {
     const auto e = baseline.find(key(r, "exact"));

@@ -18,6 +18,7 @@ struct Record {
   std::string material;  // "diffuse" or "specular"
   int width = 0, height = 0;
   std::string method, isa;
+  std::string entry = "spans";        // "spans" (shade_spans, a batch per row) or "triangles" (shade_triangle)
   double tolerance_lsb = NAN;         // NaN for methods that take none
   long long spans = 0;                // visible runs shaded (what shade_spans() received)
   long long pixels = 0;               // pixels shaded (each covered pixel once)
@@ -51,6 +52,7 @@ void write_bench_json(std::FILE* out, const RunInfo& info, const std::vector<Rec
 
 // Fills speedup_vs_exact and speedup_vs_exact_naive of every record from the records of the same case,
 // kind and ISA (records of other cases are ignored, so pass one case at a time or all: the key covers it).
+// The baseline is the faster entry point of exact (exact-naive): the strongest kernel, whatever the entry.
 void fill_speedups(std::vector<Record>& records);
 
 }  // namespace spanshade::bench

@@ -4,6 +4,10 @@
 #include <spanshade_raster/rasterizer.hpp>
 #include <spanshade_raster/shade_frame.hpp>
 
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include <algorithm>
 #include <stdexcept>
 
 #include "bench_support.hpp"
@@ -48,6 +52,70 @@ Batches make_batches(const raster::Frame& frame, std::uint32_t* rgba) {
   return b;
 }
 
+// The same runs grouped by triangle, for shade_triangle() (a forward rasterizer hands them over that way).
+struct TriangleBatches {
+  std::vector<TriangleSpan> spans;
+  std::vector<std::size_t> begin;       // triangle group g is spans[begin[g], begin[g+1])
+  std::vector<std::uint32_t> triangle;  // its triangle
+  std::vector<std::size_t> pixel_offset;  // first pixel of spans[k] in run-pixel order (Batches')
+};
+
+TriangleBatches make_triangle_batches(const raster::Frame& frame, const Batches& rows) {
+  std::vector<std::size_t> order(frame.visible.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return frame.visible[a].triangle < frame.visible[b].triangle; });
+  TriangleBatches t;
+  for (std::size_t k : order) {
+    const raster::SpanRecord& r = frame.visible[k];
+    if (t.triangle.empty() || t.triangle.back() != r.triangle) {
+      t.begin.push_back(t.spans.size());
+      t.triangle.push_back(r.triangle);
+    }
+    TriangleSpan s;
+    s.x = r.x0;
+    s.y = r.y;
+    s.count = r.count;
+    s.rgba = rows.jobs[k].rgba;
+    s.intensity = rows.jobs[k].intensity;
+    t.spans.push_back(s);
+    t.pixel_offset.push_back(rows.pixel_offset[k]);
+  }
+  t.begin.push_back(t.spans.size());
+  return t;
+}
+
+void shade_triangles(const Shader& shader, const raster::Frame& frame, const TriangleBatches& t) {
+  for (std::size_t g = 0; g + 1 < t.begin.size(); ++g) {
+    const Status st = shade_triangle(shader, frame.plane_triangles[t.triangle[g]], t.spans.data() + t.begin[g],
+                                     static_cast<std::int32_t>(t.begin[g + 1] - t.begin[g]));
+    if (st != Status::ok) throw std::runtime_error(std::string("shade_triangle: ") + status_message(st));
+  }
+}
+
+// float64 standard Phong of the pixels of the triangle entry: the normal field of the plane triangle (the
+// affine interpolation of its float vertex data, in double) at each pixel centre.
+void phong_triangle_runs(const reference::Lighting& lit, const raster::Frame& frame, const TriangleBatches& t,
+                         double* out) {
+  for (std::size_t g = 0; g + 1 < t.begin.size(); ++g) {
+    const Triangle& tri = frame.plane_triangles[t.triangle[g]];
+    glm::dvec3 n[3];
+    for (int v = 0; v < 3; ++v) n[v] = glm::dvec3(tri.normal[v][0], tri.normal[v][1], tri.normal[v][2]);
+    const double ex1 = double(tri.x[1]) - tri.x[0], ey1 = double(tri.y[1]) - tri.y[0];
+    const double ex2 = double(tri.x[2]) - tri.x[0], ey2 = double(tri.y[2]) - tri.y[0];
+    const double det = ex1 * ey2 - ex2 * ey1;
+    const glm::dvec3 gx = ((n[1] - n[0]) * ey2 - (n[2] - n[0]) * ey1) / det;
+    const glm::dvec3 gy = ((n[2] - n[0]) * ex1 - (n[1] - n[0]) * ex2) / det;
+    for (std::size_t k = t.begin[g]; k < t.begin[g + 1]; ++k) {
+      const TriangleSpan& s = t.spans[k];
+      for (int i = 0; i < s.count; ++i) {
+        const glm::dvec3 p = n[0] + (s.x + i + 0.5 - tri.x[0]) * gx + (s.y + 0.5 - tri.y[0]) * gy;
+        out[t.pixel_offset[k] + static_cast<std::size_t>(i)] = reference::shade_unit(lit, glm::normalize(p));
+      }
+    }
+  }
+}
+
 void shade_batches(const Shader& shader, const Batches& b) {
   for (std::size_t i = 0; i + 1 < b.row_begin.size(); ++i) {
     const std::size_t first = b.row_begin[i];
@@ -68,6 +136,7 @@ Record base_record(const CaseInfo& info, const raster::Frame& frame, const Confi
   r.height = info.height;
   r.method = method_name(c.method);
   r.isa = isa_name(c.isa);
+  r.entry = entry_name(c.entry);
   r.tolerance_lsb = c.tolerance_lsb;
   r.spans = static_cast<long long>(frame.visible.size());
   r.pixels = static_cast<long long>(frame.visible_pixels());
@@ -95,6 +164,14 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
                                   const ShadingSetup& material, const CaseOptions& options) {
   std::vector<std::uint32_t> framebuffer(static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height));
   Batches batches = make_batches(frame, framebuffer.data());
+  const TriangleBatches triangles = make_triangle_batches(frame, batches);
+  const auto shade = [&](const Config& c, const Batches& rows, const TriangleBatches& tris) {
+    if (c.entry == Entry::spans) {
+      shade_batches(c.shader, rows);
+    } else {
+      shade_triangles(c.shader, frame, tris);
+    }
+  };
 
   // float64 references per visible pixel, in run order.
   const reference::Lighting lit = reference::lighting_from(material);
@@ -104,24 +181,37 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
     reference::slerp_span(lit, batches.jobs[k].span, slerp.data() + batches.pixel_offset[k]);
   }
 
+  bool any_triangles = false;
+  for (const Config& c : configs) any_triangles = any_triangles || c.entry == Entry::triangles;
+  std::vector<double> phong_tri;
+  if (any_triangles) {
+    phong_tri.resize(batches.pixels);
+    phong_triangle_runs(lit, frame, triangles, phong_tri.data());
+  }
+
   // Check before timing: each configuration's float intensity against the references.
   std::vector<Record> records;
   std::vector<float> intensity(batches.pixels);
   Batches checked = batches;
   for (std::size_t k = 0; k < checked.jobs.size(); ++k) checked.jobs[k].intensity = intensity.data() + checked.pixel_offset[k];
+  const TriangleBatches checked_tris = make_triangle_batches(frame, checked);
   for (const Config& c : configs) {
-    shade_batches(c.shader, checked);
+    shade(c, checked, checked_tris);
+    // The triangle entry's pixels follow the plane triangle's field; its slerp reference is not computed.
+    const bool spans = c.entry == Entry::spans;
+    const std::vector<double>& reference = spans ? phong : phong_tri;
+    const bool vs_slerp_too = spans && slerp_based(c.method);
     ErrorStats vs_phong, vs_slerp;
     vs_phong.reserve(batches.pixels);
-    if (slerp_based(c.method)) vs_slerp.reserve(batches.pixels);
+    if (vs_slerp_too) vs_slerp.reserve(batches.pixels);
     for (std::size_t i = 0; i < batches.pixels; ++i) {
-      vs_phong.add(error_lsb(intensity[i], phong[i]));
-      if (slerp_based(c.method)) vs_slerp.add(error_lsb(intensity[i], slerp[i]));
+      vs_phong.add(error_lsb(intensity[i], reference[i]));
+      if (vs_slerp_too) vs_slerp.add(error_lsb(intensity[i], slerp[i]));
     }
     Record r = base_record(info, frame, c, "shade");
     r.max_err_lsb = vs_phong.max();
     r.p999_err_lsb = vs_phong.quantile(0.999);
-    if (slerp_based(c.method)) {
+    if (vs_slerp_too) {
       r.max_err_lsb_slerp = vs_slerp.max();
       r.p999_err_lsb_slerp = vs_slerp.quantile(0.999);
     }
@@ -132,7 +222,7 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
 
   const int n = static_cast<int>(configs.size());
   const auto seconds = time_interleaved(
-      n, options.rounds, [&](int c) { shade_batches(configs[static_cast<std::size_t>(c)].shader, batches); },
+      n, options.rounds, [&](int c) { shade(configs[static_cast<std::size_t>(c)], batches, triangles); },
       options.seed, [&](int round) {
         if (options.progress && (round + 1) % 5 == 0) {
           options.progress("shading round " + std::to_string(round + 1) + "/" + std::to_string(options.rounds));
@@ -160,7 +250,7 @@ std::vector<Record> bench_whole_frame(const CaseInfo& info, const raster::Mesh& 
     Record r = base_record(info, frame, *configs[c], "frame");
     set_times(r, seconds[c]);
     for (const Record& s : shade_records) {
-      if (s.method == r.method && s.isa == r.isa &&
+      if (s.method == r.method && s.isa == r.isa && s.entry == r.entry &&
           (s.tolerance_lsb == r.tolerance_lsb || (std::isnan(s.tolerance_lsb) && std::isnan(r.tolerance_lsb)))) {
         r.max_err_lsb = s.max_err_lsb;
         r.p999_err_lsb = s.p999_err_lsb;

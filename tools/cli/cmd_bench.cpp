@@ -165,6 +165,7 @@ void print_summary(const std::vector<bench::Record>& records) {
       std::snprintf(buf, sizeof buf, "@%g", r.tolerance_lsb);
       label += buf;
     }
+    if (r.entry != "spans") label += "/" + r.entry;
     const std::string key = r.material + " " + r.isa + " " + label;
     if (acc.find(key) == acc.end()) order.push_back(key);
     Acc& a = acc[key];
@@ -174,12 +175,12 @@ void print_summary(const std::vector<bench::Record>& records) {
     a.max_err = std::max(a.max_err, r.max_err_lsb);
     ++a.n;
   }
-  std::printf("%-9s %-7s %-16s %10s %12s %12s\n", "material", "isa", "method", "ns/pixel", "vs exact", "max err LSB");
+  std::printf("%-9s %-7s %-26s %10s %12s %12s\n", "material", "isa", "method", "ns/pixel", "vs exact", "max err LSB");
   for (const auto& key : order) {
     const Acc& a = acc[key];
-    char material[16], isa[16], label[32];
-    std::sscanf(key.c_str(), "%15s %15s %31s", material, isa, label);
-    std::printf("%-9s %-7s %-16s %10.3f %11.2fx %12.4g\n", material, isa, label, a.time_ns / a.pixels,
+    char material[16], isa[16], label[48];
+    std::sscanf(key.c_str(), "%15s %15s %47s", material, isa, label);
+    std::printf("%-9s %-7s %-26s %10.3f %11.2fx %12.4g\n", material, isa, label, a.time_ns / a.pixels,
                 std::exp(a.log_speedup / a.n), a.max_err);
   }
 }
@@ -255,6 +256,7 @@ int run(const Args& args) {
             }
             std::vector<const bench::Config*> frame_configs;
             for (const auto& c : configs) {
+              if (c.entry != bench::Entry::spans) continue;  // raster::shade_frame() shades through shade_spans()
               if (c.method == Method::exact_naive || c.method == Method::exact ||
                   (c.method == Method::adaptive && c.tolerance_lsb == kFrameTolerance)) {
                 frame_configs.push_back(&c);

@@ -55,10 +55,14 @@ enum class Method : std::uint8_t {
                 //   slerp, so it carries the slerp-vs-Phong gap of MATH.md Table A.
   bisection,    // "bisection": recursive bisection z <- sqrt(2+z) down to pixel level (ref. [5]): slerp.
   adaptive,     // "adaptive": normalize only where the tolerance says it matters, decided per span from its own
-                //   residual (value-aware bounds against float64 standard Phong, computed in SIMD across spans):
+                //   residual (value-aware bounds against float64 standard Phong, computed in SIMD across spans;
+                //   shade_triangle() first tries tier 0 for the whole triangle from its vertex normals):
                 //   tier 0: |P| varies so little over the span that one constant stands in for 1/|P| (direction
                 //           exactly Phong's; the pixels cost what the no-normalization floor costs);
-                //   tier 1: one Newton step from that constant, a quadratic in i (2 FMA per pixel);
+                //   tier 1: normalize at three nodes only (the ends and the midpoint: one level of the paper's
+                //           bisection) and fill each normalized dot product with the quadratic through them
+                //           (one FMA per pixel more than the floor), bounded by its third derivative along the
+                //           span's great circle;
                 //   tier 2: spans >= 128 px take the paper's bisection z <- sqrt(2+z) with MATH.md's corrections
                 //           (residual d <= d_max, linear dot products inside segments, slerp/Phong gap bounded),
                 //           everything else exact per pixel.
