@@ -34,13 +34,14 @@ constexpr const char* kName = "bench";
 void usage() {
   std::printf(
       "usage: spanshade bench [--mesh FILE|procedural:NAME]... [--json FILE] [--quick] [--isa ISA]\n"
-      "                       [--rounds N] [--frame-rounds N] [--cpu N]\n\n"
+      "                       [--size N]... [--rounds N] [--frame-rounds N] [--cpu N]\n\n"
       "Times every shading method x ISA x tolerance on captured frames of each mesh (default: the default\n"
       "mesh set), views 0-2, sizes 1024x1024 and 512x512, materials diffuse and specular (n = 32), and the\n"
       "whole frame (raster + shade) for exact-naive, exact and adaptive at 0.5 LSB. Prints a summary; --json FILE\n"
       "writes every record with the run's metadata.\n\n"
       "  --quick          CI mode: view 0, 512x512 only, 3 rounds (same code path; under a minute)\n"
       "  --isa ISA        only this ISA (scalar, sse41, avx2, avx512; one the CPU lacks is an error)\n"
+      "  --size N         frames of N x N pixels instead of the default sizes (repeatable; 16..8192)\n"
       "  --rounds N       interleaved shading rounds per frame (default 15, quick 3)\n"
       "  --frame-rounds N interleaved raster+shade rounds per frame (default 9, quick 2)\n"
       "  --cpu N          pin to CPU N (default: the CPU the command starts on)\n");
@@ -78,7 +79,7 @@ bool parse_count(const Options& opt, const char* flag, int* out, std::string* er
 bool make_plan(const Args& args, Plan* plan, std::string* error) {
   const Options opt(args);
   const std::string bad =
-      opt.unknown({"--mesh", "--json", "--quick", "--isa", "--rounds", "--frame-rounds", "--cpu", "--help"});
+      opt.unknown({"--mesh", "--json", "--quick", "--isa", "--size", "--rounds", "--frame-rounds", "--cpu", "--help"});
   if (!bad.empty()) {
     *error = "unknown option '" + bad + "' (see spanshade bench --help)";
     return false;
@@ -90,6 +91,22 @@ bool make_plan(const Args& args, Plan* plan, std::string* error) {
   plan->quick = opt.has("--quick");
   plan->views = plan->quick ? std::vector<int>{0} : std::vector<int>{0, 1, 2};
   plan->sizes = plan->quick ? std::vector<int>{512} : std::vector<int>{1024, 512};
+  if (opt.has("--size")) {
+    const auto sizes = opt.values("--size");
+    if (sizes.empty()) {
+      *error = "--size expects a frame side in pixels";
+      return false;
+    }
+    plan->sizes.clear();
+    for (const auto& text : sizes) {
+      long long n = 0;
+      if (!parse_int(text, 16, 8192, &n)) {
+        *error = "--size expects an integer in [16, 8192], got '" + text + "'";
+        return false;
+      }
+      plan->sizes.push_back(static_cast<int>(n));
+    }
+  }
   plan->options.rounds = plan->quick ? 3 : 15;
   plan->options.frame_rounds = plan->quick ? 2 : 9;
   if (!parse_count(opt, "--rounds", &plan->options.rounds, error)) return false;
