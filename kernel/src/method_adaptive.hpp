@@ -134,6 +134,7 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
       fit_error = fit_error + broadcast<F>(p.lights[l].ks) * slope * amplitude(p.lights[l].h) * delta;
     }
   }
+  vstore(&s.fit_error[v], fit_error);
   const F tier = vselect(error(e0) <= budget, zero, vselect(fit_error <= budget, one, broadcast<F>(2.0f)));
   const auto flat = tier == zero, fitted = tier == one;
   // Tier 0 folds its constant into the dot products (a2 = e2 = 0): tiers 0 and 1 then run one loop,
@@ -162,6 +163,65 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   store_codes<Arch>(&s.tier[v], vmax(tier, broadcast<F>(2.0f) * state_of<Arch>(s, v)));
 }
 
+// Tier 1 by segments, for long spans whose whole-span quadratic misses the budget: segments of L pixels (a
+// power-of-two number of vectors), each with its own three normalized nodes (its ends and midpoint, the
+// paper's bisection one level further per halving). The bound of a segment is the span's (the same line, so
+// the same k, and an |N| no smaller) times (L / m)^3, since it grows with the cube of the length.
+inline constexpr float kSegmentMargin = 1e-5f;  // rounding of the segment nodes, in intensity
+inline constexpr std::int32_t kMinSegment = 16;  // pixels: a multiple of every ISA's width
+
+template <class Arch>
+struct SegmentCoef {  // one segment's quadratics, broadcast (the accessors fitted_pixel reads)
+  using F = typename Lanes<Arch>::F;
+  float c0[kMaxLights], c1[kMaxLights], c2[kMaxLights], h0[kMaxLights], h1[kMaxLights], h2[kMaxLights];
+  F a(int l) const noexcept { return broadcast<F>(c0[l]); }
+  F b(int l) const noexcept { return broadcast<F>(c1[l]); }
+  F a2(int l) const noexcept { return broadcast<F>(c2[l]); }
+  F e(int l) const noexcept { return broadcast<F>(h0[l]); }
+  F f(int l) const noexcept { return broadcast<F>(h1[l]); }
+  F e2(int l) const noexcept { return broadcast<F>(h2[l]); }
+};
+
+template <class Arch, Variant V, class S>
+SPANSHADE_INLINE bool shade_segments(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  constexpr int W = Lanes<Arch>::kWidth;
+  const float room = p.budget - kSegmentMargin;
+  if (s.count < 4 * kMinSegment || !(room > 0.0f) || !(s.fit_error() > 0.0f) || !(s.fit_error() < 1e30f)) return false;
+  // Largest L = kMinSegment 2^j with (L / m)^3 fit_error <= room (the same segments on every ISA).
+  const float longest = static_cast<float>(s.m) * std::cbrt(room / s.fit_error());
+  std::int32_t seg = kMinSegment;
+  if (!(longest >= static_cast<float>(seg))) return false;
+  while (static_cast<float>(2 * seg) <= longest && 2 * seg < s.count) seg *= 2;
+  const auto inv_len = [&](float t) { return 1.0f / std::sqrt(s.q0() + t * (s.q1() + t * s.q2())); };
+  const F lanes = iota<Arch>();
+  float r_start = inv_len(0.0f);
+  for (std::int32_t first = 0; first < s.count; first += seg) {
+    const std::int32_t n = s.count - first < seg ? s.count - first : seg;
+    const float t0 = static_cast<float>(first), ms = static_cast<float>(n - 1);
+    const float th = t0 + 0.5f * ms, tm = t0 + ms;
+    const float rh = inv_len(th), rm = inv_len(tm);
+    const float inv_m = n > 1 ? 1.0f / ms : 0.0f;
+    SegmentCoef<Arch> c;
+    const auto fit = [&](float a, float b, float& k0, float& k1, float& k2) {
+      const float v0 = (a + t0 * b) * r_start, vh = (a + th * b) * rh, vm = (a + tm * b) * rm;
+      k2 = 2.0f * (v0 + vm - 2.0f * vh) * inv_m * inv_m;
+      k1 = (vm - v0) * inv_m - k2 * ms;
+      k0 = v0;
+    };
+    for (int l = 0; l < p.light_count; ++l) {
+      fit(s.a(l), s.b(l), c.c0[l], c.c1[l], c.c2[l]);
+      if constexpr (V != Variant::diffuse) fit(s.e(l), s.f(l), c.h0[l], c.h1[l], c.h2[l]);
+    }
+    for (std::int32_t base = 0; base < n; base += W) {
+      const F idx = lanes + broadcast<F>(static_cast<float>(base));
+      emit<Arch>(p, args, first + base, n - base < W ? n - base : W, fitted_pixel<Arch, V>(p, c, idx));
+    }
+    r_start = inv_len(static_cast<float>(first + seg));
+  }
+  return true;
+}
+
 template <class Arch, Variant V>
 SPANSHADE_INLINE bool shade_adaptive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
@@ -170,6 +230,7 @@ SPANSHADE_INLINE bool shade_adaptive(const Prepared& p, const SpanArgs& args, co
     fitted_loop<Arch, V>(p, args, s);
     return true;
   }
+  if (s.tier() == 2 && !s.near_zero() && shade_segments<Arch, V>(p, args, s)) return true;
   if (s.count < kBisectMinPixels || s.m == 0 || !(p.gap_max > 0.0f)) return false;
   UnitEnds u;
   if (!unit_ends(p, s, u)) return false;

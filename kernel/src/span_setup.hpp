@@ -29,6 +29,7 @@ struct SpanBatch {
   alignas(64) std::int32_t rescale[kBatch];  // lanes whose normals setup_lanes found outside the safe range
   // adaptive only (classify_lanes in method_adaptive.hpp): which normalization each span needs.
   alignas(64) std::int32_t tier[kBatch];
+  alignas(64) float fit_error[kBatch];  // tier 1's error bound for the whole span (it scales with length^3)
   alignas(64) float a2[kMaxLights][kBatch], e2[kMaxLights][kBatch];  // tiers 0-1: kd L.N ~ a + i (b + i a2), likewise H.N
 };
 
@@ -52,6 +53,7 @@ struct SpanSetup {
   void last_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.nm[c][k]; }
   bool near_zero() const noexcept { return batch.state[k] == kSpanNearZero; }
   int tier() const noexcept { return batch.tier[k]; }
+  float fit_error() const noexcept { return batch.fit_error[k]; }
   float a2(int l) const noexcept { return batch.a2[l][k]; }
   float e2(int l) const noexcept { return batch.e2[l][k]; }
 };
