@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# Builds spanshade, runs `spanshade bench` on the default mesh set and the micro-benchmarks, and writes
-# BENCHMARKS.md with its plots in docs/images/. Takes about 12 minutes (build included); run it on an otherwise idle
-# machine (timings are recorded, never judged, but noise shows in every number).
+# Builds spanshade, runs `spanshade bench` on the default mesh set, a high-resolution `spanshade bench` on a few
+# low-poly meshes (2048x2048, avx512 and avx2: about a minute), the micro-benchmarks and `spanshade stability`, and
+# writes BENCHMARKS.md with its plots in docs/images/. Takes about 13 minutes (build included); run it on an
+# otherwise idle machine (timings are recorded, never judged, but noise shows in every number).
 #
 #   ./scripts/report.sh           the full report: BENCHMARKS.md, docs/images/*.png
 #   ./scripts/report.sh --quick   the same pipeline in about a minute, written to build/report/quick/
 #                                 (never overwrites BENCHMARKS.md)
 #   --bin DIR                     use the executables in DIR (e.g. build-foo/bin) instead of building
 #                                 build/; output then goes to DIR/../report/
-# Raw JSON goes to build/report/ (bench.json, micro.json, stability.json).
+# Raw JSON goes to build/report/ (bench.json, bench_hires_<isa>.json, micro.json, stability.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -36,12 +37,14 @@ if [ "$quick" -eq 1 ]; then
   md=$out/BENCHMARKS.md
   images=$out/images
   bench_args=(--quick)
+  hires_args=(--quick --size 256)
   micro_args=(--quick --benchmark_repetitions=2)
 else
   out=$report_dir
   md=BENCHMARKS.md
   images=docs/images
   bench_args=()
+  hires_args=(--size 2048 --rounds 7 --frame-rounds 1)
   # A moderate subset: every method, ISA, material and length at psi 10 and 30 deg, 5 interleaved repetitions.
   micro_args=("--benchmark_filter=^span/.*/psi:(10|30)$" --benchmark_min_time=0.03 --benchmark_repetitions=5)
 fi
@@ -51,6 +54,28 @@ mkdir -p "$out" "$images"
 
 echo "report: spanshade bench ${bench_args[*]} (progress on stderr)" >&2
 "$bin/spanshade" bench "${bench_args[@]}" --json "$out/bench.json" > "$out/bench_summary.txt"
+
+# High resolution on low-poly meshes (80-992 triangles; procedural or carried by the repository, so a clean clone
+# has them all): long visible runs, where adaptive normalization has the most to save. One run per ISA (--isa takes
+# one); an ISA the CPU lacks is skipped, and a run that fails leaves no file, which the report then says.
+hires_meshes=(--mesh procedural:icosphere-80 --mesh procedural:torus-324 --mesh meshes/mushroom.off
+              --mesh meshes/teapot.obj)
+hires_files=()
+hires_commands=()
+for isa in avx512 avx2; do
+  hires_json=$out/bench_hires_$isa.json
+  rm -f "$hires_json"
+  hires_files+=(--hires "$hires_json")
+  if ! "$bin/spanshade" isas | grep -Eq "^$isa +compiled supported"; then
+    echo "report: $isa not supported here, no high-resolution run for it" >&2
+    continue
+  fi
+  hires_cmd=("$bin/spanshade" bench "${hires_meshes[@]}" "${hires_args[@]}" --isa "$isa" --json "$hires_json")
+  hires_commands+=(--command "${hires_cmd[*]}")
+  echo "report: spanshade bench (high resolution, $isa) ${hires_args[*]}" >&2
+  "${hires_cmd[@]}" > "$out/bench_hires_${isa}_summary.txt" ||
+    echo "report: the high-resolution run for $isa failed (see above)" >&2
+done
 
 echo "report: spanshade_bench_micro ${micro_args[*]}" >&2
 "$bin/spanshade_bench_micro" "${micro_args[@]}" > "$out/micro.json"
@@ -67,10 +92,15 @@ stability_args=()
 # report is still written: it shows the failures too.
 "$py" tools/report/check_bench_json.py --bench "$out/bench.json" --micro "$out/micro.json" ||
   echo "report: the JSON check found problems (listed above)" >&2
+for f in "$out"/bench_hires_*.json; do
+  [ -f "$f" ] || continue
+  "$py" tools/report/check_bench_json.py --bench "$f" || echo "report: the JSON check found problems in $f" >&2
+done
 "$py" tools/report/plot_error_vs_time.py "$out/bench.json" --outdir "$images"
 "$py" tools/report/make_benchmarks_md.py --bench "$out/bench.json" --micro "$out/micro.json" --images "$images" \
   --command "./scripts/report.sh ${args[*]}" \
   --command "$bin/spanshade bench ${bench_args[*]} --json $out/bench.json" \
+  "${hires_commands[@]}" \
   --command "$bin/spanshade_bench_micro ${micro_args[*]}" \
-  "${stability_args[@]}" -o "$md"
+  "${hires_files[@]}" "${stability_args[@]}" -o "$md"
 echo "report: wrote $md" >&2

@@ -9,7 +9,10 @@ from collections import defaultdict
 METHOD_ORDER = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection", "adaptive", "floor"]
 ISA_ORDER = ["scalar", "sse41", "avx2", "avx512"]
 MATERIALS = ["diffuse", "specular"]
-REQUIRED_FIELDS = ["mesh", "triangles", "view", "material", "width", "height", "method", "isa", "tolerance_lsb",
+# The library entry point a record was timed through: shade_spans() (one batch per row) or shade_triangle()
+# (the same runs grouped by triangle; only some methods, kind "shade" only).
+ENTRIES = ["spans", "triangles"]
+REQUIRED_FIELDS = ["mesh", "triangles", "view", "material", "width", "height", "method", "isa", "entry", "tolerance_lsb",
                    "spans", "pixels", "mean_span_px", "ns_per_pixel_median", "ns_per_pixel_min",
                    "ns_per_pixel_max", "speedup_vs_exact", "speedup_vs_exact_naive", "max_err_lsb", "p999_err_lsb"]
 
@@ -24,6 +27,39 @@ def method_label(r):
     """"adaptive@0.5" for methods that take a tolerance, else the method name."""
     t = r.get("tolerance_lsb")
     return r["method"] if t is None else f"{r['method']}@{t:g}"
+
+
+def entry_of(r):
+    """The record's entry point; records written before entries existed were all shade_spans()."""
+    return r.get("entry", "spans")
+
+
+def entry_label(label, entry):
+    """"adaptive@0.5" through shade_spans(), "adaptive@0.5 (triangles)" through shade_triangle()."""
+    return label if entry == "spans" else f"{label} ({entry})"
+
+
+def entries_in(records):
+    present = {entry_of(r) for r in records}
+    return [e for e in ENTRIES if e in present]
+
+
+def frame_key(r):
+    """One captured frame at one ISA and kind: the unit every per-frame ratio is taken over."""
+    return (r.get("kind", "shade"), r["mesh"], r["view"], r["material"], r["width"], r["height"], r["isa"])
+
+
+def faster_entry(records):
+    """Per frame_key, the record of the faster entry (highest speedup_vs_exact, i.e. lowest median time).
+    Give it records of one method and tolerance."""
+    best = {}
+    for r in records:
+        k = frame_key(r)
+        if r.get("speedup_vs_exact") is None:
+            continue
+        if k not in best or r["speedup_vs_exact"] > best[k]["speedup_vs_exact"]:
+            best[k] = r
+    return list(best.values())
 
 
 def sort_key_label(label):
@@ -55,13 +91,13 @@ def frame_records(records):
 
 
 def per_method_summary(records, material):
-    """{(label, isa): dict(ns=total time / total pixels, max_err, p999 (max over cases), n=cases)}."""
+    """{(label, entry, isa): dict(ns=total time / total pixels, max_err, p999 (max over cases), n=cases)}."""
     acc = defaultdict(lambda: {"time_ns": 0.0, "pixels": 0, "max_err": 0.0, "p999": 0.0, "n": 0,
                                "max_err_slerp": None})
     for r in shade_records(records):
         if r["material"] != material:
             continue
-        a = acc[(method_label(r), r["isa"])]
+        a = acc[(method_label(r), entry_of(r), r["isa"])]
         a["time_ns"] += r["ns_per_pixel_median"] * r["pixels"]
         a["pixels"] += r["pixels"]
         a["max_err"] = max(a["max_err"], r["max_err_lsb"] if r["max_err_lsb"] is not None else math.inf)
@@ -73,3 +109,16 @@ def per_method_summary(records, material):
     for k, a in acc.items():
         out[k] = dict(a, ns=a["time_ns"] / a["pixels"] if a["pixels"] else None)
     return out
+
+
+def isas_in(records):
+    present = {r["isa"] for r in records}
+    return [i for i in ISA_ORDER if i in present]
+
+
+def ratio_stats(recs, field):
+    """(geometric mean, min, max, count) of a per-frame ratio field over records."""
+    vals = [r[field] for r in recs if r.get(field) is not None]
+    if not vals:
+        return None, None, None, 0
+    return geomean(vals), min(vals), max(vals), len(vals)

@@ -3,10 +3,12 @@
 
   check_bench_json.py --bench BENCH.json [--micro MICRO.json]
 
-bench: metadata present; records present; every required field in every record; every method of the
-metadata's method list present for every ISA listed, as a "shade" record, and `adaptive` at every
-listed tolerance; "frame" records for exact-naive, exact and adaptive; errors finite for every method
-(a NaN or Inf error is a broken kernel, not noise).
+bench: metadata present; records present; every required field in every record; "entry" is "spans" or
+"triangles", and "triangles" only on "shade" records of the methods shade_triangle() serves; every method of
+the metadata's method list present for every ISA listed, as a "shade" record, and `adaptive` at every
+listed tolerance; "frame" records for exact-naive, exact and adaptive; when the run has triangle-entry
+records, every shaded frame and ISA has `exact` through both entries (the speedups are against the faster
+one); errors finite for every method (a NaN or Inf error is a broken kernel, not noise).
 micro: at least one span benchmark per method, none reported an error, counters present.
 Exits 1 with one line per problem.
 """
@@ -20,6 +22,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_data as bd  # noqa: E402
 import micro_table  # noqa: E402
 
+# The methods `spanshade bench` times through shade_triangle() as well (the methods on planes).
+TRIANGLE_METHODS = {"exact-naive", "exact", "exact-ieee", "lyon", "adaptive", "floor"}
 META_FIELDS = ["cpu_model", "compiler", "flags", "commit", "date", "command_line", "isas", "methods", "tolerances_lsb"]
 
 
@@ -40,6 +44,7 @@ def check_bench(path):
             problems.append(f"{path}: record {i} lacks {', '.join(missing)}")
     if problems:
         return problems
+    problems += check_entries(path, records)
     shade = [r for r in records if r.get("kind") == "shade"]
     for isa in meta["isas"]:
         for method in meta["methods"]:
@@ -57,6 +62,31 @@ def check_bench(path):
             v = r[k]
             if v is None or not math.isfinite(v):
                 problems.append(f"{path}: {r['method']}/{r['isa']} on {r['mesh']} view {r['view']}: {k} = {v}")
+    return problems
+
+
+def check_entries(path, records):
+    problems = []
+    for i, r in enumerate(records):
+        entry = r["entry"]
+        if entry not in bd.ENTRIES:
+            problems.append(f"{path}: record {i} ({r['method']}/{r['isa']}): entry = {entry!r}, "
+                            f"expected one of {', '.join(bd.ENTRIES)}")
+        elif entry == "triangles" and (r.get("kind") != "shade" or r["method"] not in TRIANGLE_METHODS):
+            problems.append(f"{path}: record {i}: a triangles-entry record of kind {r.get('kind')!r}, "
+                            f"method {r['method']} (expected kind shade and one of {', '.join(sorted(TRIANGLE_METHODS))})")
+    if not any(r["entry"] == "triangles" for r in records):
+        return problems  # a run through shade_spans() only: nothing to pair
+    exact = {}
+    for r in records:
+        if r.get("kind") == "shade" and r["method"] == "exact":
+            exact.setdefault(bd.frame_key(r), set()).add(r["entry"])
+    for k in sorted({bd.frame_key(r) for r in records if r.get("kind") == "shade"}, key=str):
+        missing = [e for e in bd.ENTRIES if e not in exact.get(k, set())]
+        if missing:
+            _, mesh, view, material, w, h, isa = k
+            problems.append(f"{path}: {mesh} view {view} {w}x{h} {material} {isa}: no exact record through "
+                            f"{', '.join(missing)}")
     return problems
 
 
