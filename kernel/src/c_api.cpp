@@ -83,6 +83,16 @@ static_assert(sizeof(spanshade_span_job) == sizeof(SpanJob));
 SPANSHADE_SAME_FIELD(spanshade_span_job, SpanJob, span);
 SPANSHADE_SAME_FIELD(spanshade_span_job, SpanJob, intensity);
 SPANSHADE_SAME_FIELD(spanshade_span_job, SpanJob, rgba);
+static_assert(sizeof(spanshade_triangle) == sizeof(Triangle));
+SPANSHADE_SAME_FIELD(spanshade_triangle, Triangle, x);
+SPANSHADE_SAME_FIELD(spanshade_triangle, Triangle, y);
+SPANSHADE_SAME_FIELD(spanshade_triangle, Triangle, normal);
+static_assert(sizeof(spanshade_triangle_span) == sizeof(TriangleSpan));
+SPANSHADE_SAME_FIELD(spanshade_triangle_span, TriangleSpan, x);
+SPANSHADE_SAME_FIELD(spanshade_triangle_span, TriangleSpan, y);
+SPANSHADE_SAME_FIELD(spanshade_triangle_span, TriangleSpan, count);
+SPANSHADE_SAME_FIELD(spanshade_triangle_span, TriangleSpan, intensity);
+SPANSHADE_SAME_FIELD(spanshade_triangle_span, TriangleSpan, rgba);
 #undef SPANSHADE_SAME_FIELD
 
 // The opaque handle must hold a Shader; memcpy'ing the handle must copy a valid Shader.
@@ -144,6 +154,26 @@ int spanshade_shade_spans(const spanshade_shader* shader, const spanshade_span_j
     const int32_t m = n - first < kChunk ? n - first : kChunk;
     std::memcpy(static_cast<void*>(chunk), jobs + first, sizeof(SpanJob) * static_cast<std::size_t>(m));
     const Status s = shade_spans(shader_of(*shader), chunk, m);
+    if (s != Status::ok) return int(s);
+  }
+  return int(Status::ok);
+}
+
+int spanshade_shade_triangle(const spanshade_shader* shader, const spanshade_triangle* triangle,
+                             const spanshade_triangle_span* spans, int32_t n) {
+  if (n <= 0) return int(Status::ok);
+  if (shader == nullptr || triangle == nullptr || spans == nullptr) return int(Status::null_argument);
+  // Counts first (the C++ call validates each chunk; the C contract is all or nothing for the whole call).
+  for (int32_t k = 0; k < n; ++k) {
+    if (spans[k].count < 0 || spans[k].count > kMaxSpanPixels) return int(Status::bad_count);
+  }
+  const Triangle tri = copy_as<Triangle>(*triangle);
+  constexpr int32_t kChunk = 64;
+  TriangleSpan chunk[kChunk];
+  for (int32_t first = 0; first < n; first += kChunk) {
+    const int32_t m = n - first < kChunk ? n - first : kChunk;
+    std::memcpy(static_cast<void*>(chunk), spans + first, sizeof(TriangleSpan) * static_cast<std::size_t>(m));
+    const Status s = shade_triangle(shader_of(*shader), tri, chunk, m);
     if (s != Status::ok) return int(s);
   }
   return int(Status::ok);

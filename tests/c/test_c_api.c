@@ -188,6 +188,48 @@ static void test_batch_and_copy(void) {
         jobs[2].span.n0[0] + 26.0f * jobs[2].span.dn[0]);
 }
 
+/* A triangle's spans through spanshade_shade_triangle equal the same spans as spanshade_span jobs (normal at
+ * the first pixel centre and its x step), within float rounding of the planes; bad input is refused. */
+static void test_triangle(void) {
+  spanshade_setup setup = case_setup(SPANSHADE_METHOD_EXACT, SPANSHADE_ISA_BEST, 1);
+  spanshade_shader shader;
+  spanshade_triangle tri;
+  spanshade_triangle_span spans[2];
+  float out[2][24], ref[24];
+  int k, i;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "prepare");
+  /* vertices (0.5, 0.5), (40.5, 0.5), (0.5, 40.5); the normals tilt along x and along y. */
+  tri.x[0] = 0.5f, tri.y[0] = 0.5f, tri.x[1] = 40.5f, tri.y[1] = 0.5f, tri.x[2] = 0.5f, tri.y[2] = 40.5f;
+  for (k = 0; k < 3; ++k) tri.normal[k][0] = tri.normal[k][1] = 0.0f, tri.normal[k][2] = 1.0f;
+  tri.normal[1][0] = 0.6f, tri.normal[1][2] = 0.8f;
+  tri.normal[2][1] = 0.6f, tri.normal[2][2] = 0.8f;
+  for (k = 0; k < 2; ++k) {
+    spans[k].x = 2, spans[k].y = 3 + 10 * k, spans[k].count = 24 - 10 * k;
+    spans[k].intensity = out[k], spans[k].rgba = NULL;
+  }
+  CHECK(spanshade_shade_triangle(&shader, &tri, spans, 2) == SPANSHADE_STATUS_OK, "shade_triangle");
+  for (k = 0; k < 2; ++k) {
+    /* N(x, y) = n0 + (x - 0.5) (n1 - n0) / 40 + (y - 0.5) (n2 - n0) / 40 at pixel centre (x + 0.5, y + 0.5) */
+    spanshade_span span;
+    const float fx = (float)spans[k].x, fy = (float)spans[k].y;
+    span.count = spans[k].count;
+    span.n0[0] = fx * 0.6f / 40.0f, span.n0[1] = fy * 0.6f / 40.0f, span.n0[2] = 1.0f - (fx + fy) * 0.2f / 40.0f;
+    span.dn[0] = 0.6f / 40.0f, span.dn[1] = 0.0f, span.dn[2] = -0.2f / 40.0f;
+    CHECK(spanshade_shade_span(&shader, &span, ref, NULL) == SPANSHADE_STATUS_OK, "reference span %d", k);
+    for (i = 0; i < span.count; ++i) {
+      const float diff = ref[i] - out[k][i];
+      CHECK(diff < 1e-5f && diff > -1e-5f, "triangle span %d pixel %d: %g vs %g", k, i, out[k][i], ref[i]);
+    }
+  }
+  spans[1].count = -1;
+  out[0][0] = -1.0f;
+  CHECK(spanshade_shade_triangle(&shader, &tri, spans, 2) == SPANSHADE_STATUS_BAD_COUNT, "bad count");
+  CHECK(out[0][0] == -1.0f, "a bad count shades nothing");
+  CHECK(spanshade_shade_triangle(&shader, NULL, spans, 2) == SPANSHADE_STATUS_NULL_ARGUMENT, "null triangle");
+  CHECK(spanshade_shade_triangle(&shader, &tri, NULL, 2) == SPANSHADE_STATUS_NULL_ARGUMENT, "null spans");
+  CHECK(spanshade_shade_triangle(&shader, &tri, NULL, 0) == SPANSHADE_STATUS_OK, "no spans");
+}
+
 static void test_errors(void) {
   spanshade_setup setup;
   spanshade_shader shader;
@@ -236,6 +278,7 @@ int main(void) {
   test_isa_queries();
   test_same_as_cxx();
   test_batch_and_copy();
+  test_triangle();
   test_errors();
   if (g_failures != 0) {
     fprintf(stderr, "test_c_api: %d check(s) failed\n", g_failures);

@@ -166,6 +166,22 @@ typedef struct spanshade_span_job {
  * and returns its status; n <= 0 does nothing. */
 SPANSHADE_API int spanshade_shade_spans(const spanshade_shader* shader, const spanshade_span_job* jobs, int32_t n);
 
+/* ---- triangles: mirrors spanshade::Triangle / TriangleSpan / shade_triangle (see spanshade.h) ---- */
+typedef struct spanshade_triangle {
+  float x[3], y[3];     /* screen positions in pixels, pixel centres at integer + 0.5 */
+  float normal[3][3];   /* vertex normals, any length, interpolated affinely in screen space */
+} spanshade_triangle;
+typedef struct spanshade_triangle_span {
+  int32_t x, y, count;  /* pixels x .. x + count - 1 of row y */
+  float* intensity;     /* count floats, or null */
+  uint32_t* rgba;       /* count pixels, or null */
+} spanshade_triangle_span;
+
+/* Shades n spans of one triangle. Every count is validated first: BAD_COUNT shades nothing. NULL_ARGUMENT
+ * if shader, triangle or (for n > 0) spans is null; n <= 0 does nothing. */
+SPANSHADE_API int spanshade_shade_triangle(const spanshade_shader* shader, const spanshade_triangle* triangle,
+                                           const spanshade_triangle_span* spans, int32_t n);
+
 /* ---- names and queries. Names are static strings; unknown values give "unknown". ---- */
 SPANSHADE_API const char* spanshade_method_name(int method);
 SPANSHADE_API int spanshade_method_from_name(const char* name, int* method); /* 1 if found, else 0 */
