@@ -191,6 +191,15 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
   const double hull_min = hull_min_bound(n);
   const double rmin = hull_min - (4.0 * kInsideSlack + 1e-6) * rmax;
   if (!(rmax > 0.0) || !(rmin * rmin > rmax * rmax / 16.0)) return;
+  // Slivers: the planes' terms dx gx and dy gy (largest at a vertex, from the anchor) grow far beyond the
+  // normals they sum to, and their float evaluation would lose to cancellation what the span kernels (N per
+  // span, in double) keep. Up to 4 |N| the rounding stays below ~5e-7 of the intensity.
+  double terms = 0.0;
+  for (int v = 0; v < 3; ++v) {
+    const double vx = std::fabs(double(t.x[v]) - (double(bx) + 0.5)), vy = std::fabs(double(t.y[v]) - (double(by) + 0.5));
+    terms = std::max(terms, (vx + 1.0) * length(gx) + (vy + 1.0) * length(gy));
+  }
+  if (!(terms <= 4.0 * rmax)) return;
   out->path = TrianglePath::planes;
   classify(p, n, gx, gy, nb, hull_min, rmax, out);
 }
