@@ -12,7 +12,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -34,6 +36,32 @@ class IsaTest : public ::testing::TestWithParam<Isa> {
     }
   }
   Isa isa() const { return GetParam(); }
+};
+
+// Worst error/bound ratio seen per label, printed at the end of a test (what the bounds leave to spare).
+class Tally {
+ public:
+  void add(const std::string& key, double err, double bound) {
+    Entry& e = worst_[key];
+    if (bound > 0.0 && err / bound > e.ratio) {
+      e.ratio = err / bound;
+      e.err = err;
+    }
+    ++e.spans;
+  }
+  void print(Isa isa) const {
+    for (const auto& [key, e] : worst_) {
+      std::printf("[ measured ] %-7s %-40s worst err/bound %.3f (|err| %.3g there) (%ld spans)\n", isa_name(isa),
+                  key.c_str(), e.ratio, e.err, e.spans);
+    }
+  }
+
+ private:
+  struct Entry {
+    double err = 0.0, ratio = 0.0;
+    long spans = 0;
+  };
+  std::map<std::string, Entry> worst_;
 };
 
 struct IsaParamName {

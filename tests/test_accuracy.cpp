@@ -16,31 +16,6 @@ constexpr float kTolerances[] = {0.0f, 0.25f, 0.5f, 1.0f, 2.0f};
 
 std::string material_name(double n) { return n < 0.0 ? "diffuse" : "n=" + std::to_string(int(n)); }
 
-// Worst error/bound ratio seen per label, printed at the end of a test.
-class Tally {
- public:
-  void add(const std::string& key, double err, double bound) {
-    Entry& e = worst_[key];
-    if (bound > 0.0 && err / bound > e.ratio) {
-      e.ratio = err / bound;
-      e.err = err;
-    }
-    ++e.spans;
-  }
-  void print(Isa isa) const {
-    for (const auto& [key, e] : worst_) {
-      std::printf("[ measured ] %-7s %-34s worst err/bound %.3f (|err| %.3g there) (%d spans)\n", isa_name(isa),
-                  key.c_str(), e.ratio, e.err, e.spans);
-    }
-  }
-
- private:
-  struct Entry {
-    double err = 0.0, ratio = 0.0;
-    int spans = 0;
-  };
-  std::map<std::string, Entry> worst_;
-};
 
 // Compares every pixel with the reference; on failure prints ISA, method, pixel and both values (first 3).
 template <class BoundFn>

@@ -21,10 +21,19 @@ std::string material_name(double n) { return n < 0.0 ? "diffuse" : "n=" + std::t
 // The exact family's contract in spanshade.h: <= 2e-6 + 1e-7 n absolute on the intensity (n = 0 diffuse).
 double exact_contract(double n) { return 2e-6 + 1e-7 * std::max(n, 0.0); }
 
-// The kernel evaluates N and the dot products from planes anchored at the first span's first pixel (float
-// multiply-adds, triangle_kernel.hpp): about 4 roundings of the terms |N_b| + |dx||gx| + |dy||gy| for the
-// span start, inherited by its pixels, and again in |N|^2: 8u of that sum over |N| on the dot products.
-double plane_error(const Field& f, const PixelRun& base, const PixelRun& r, int i) {
+// The kernel evaluates N and the dot products from planes anchored at the pixel of the triangle's centroid
+// (float multiply-adds, triangle_state.cpp / triangle_kernel.hpp): about 4 roundings of the terms
+// |N_b| + |dx||gx| + |dy||gy| for the span start, inherited by its pixels, and again in |N|^2: 8u of that sum
+// over |N| on the dot products.
+PixelRun anchor_of(const Triangle& t) {
+  const auto pixel = [](const float* v) {
+    return static_cast<std::int32_t>(std::floor((double(v[0]) + double(v[1]) + double(v[2])) / 3.0));
+  };
+  return PixelRun{pixel(t.x), pixel(t.y), 0};
+}
+
+double plane_error(const Field& f, const Triangle& t, const PixelRun& r, int i) {
+  const PixelRun base = anchor_of(t);
   const glm::dvec3 nb = f.normal(base.x + 0.5, base.y + 0.5), gx = f.gx(), gy = f.gy();
   const double dx = std::fabs(double(r.x) - base.x), dy = std::fabs(double(r.y) - base.y);
   const double sum = glm::length(nb) + (dx + i) * glm::length(gx) + dy * glm::length(gy);
@@ -32,31 +41,6 @@ double plane_error(const Field& f, const PixelRun& base, const PixelRun& r, int 
   return len > 0.0 ? 8.0 * kU * sum / len : INFINITY;
 }
 
-// Worst error/bound ratio per key, printed at the end of a test.
-class Tally {
- public:
-  void add(const std::string& key, double err, double bound) {
-    Entry& e = worst_[key];
-    if (bound > 0.0 && err / bound > e.ratio) {
-      e.ratio = err / bound;
-      e.err = err;
-    }
-    ++e.spans;
-  }
-  void print(Isa isa) const {
-    for (const auto& [key, e] : worst_) {
-      std::printf("[ measured ] %-7s %-40s worst err/bound %.3f (|err| %.3g there) (%ld spans)\n", isa_name(isa),
-                  key.c_str(), e.ratio, e.err, e.spans);
-    }
-  }
-
- private:
-  struct Entry {
-    double err = 0.0, ratio = 0.0;
-    long spans = 0;
-  };
-  std::map<std::string, Entry> worst_;
-};
 
 // A triangle with its spans, its lighting and the float64 reference of every pixel.
 struct Scene {
@@ -127,7 +111,7 @@ void check_scene(const std::string& label, const Scene& s, const std::vector<Sha
 // equivalent Span), plus the plane rounding.
 double span_method_bound(Method m, const Scene& s, const Field& f, std::size_t k, int i) {
   const Span span = equivalent_span(f, s.runs[k]);
-  const double planes = plane_error(f, s.runs.front(), s.runs[k], i);
+  const double planes = plane_error(f, s.tri, s.runs[k], i);
   if (m == Method::lyon) return lyon_bound(s.terms, span, i) + intensity_error(s.terms, planes);
   if (span.count < 2) return intensity_error(s.terms, direct_float_error(Method::exact_naive, s.terms, 1.0) + planes);
   const Arc arc = arc_of(span);
@@ -285,7 +269,7 @@ TEST_P(Triangles, SpansOutsideTheTriangleMeetTheirContract) {
       const auto exact_at = [&](Method m, std::size_t k, int i) {
         const Span span = equivalent_span(f, s.runs[k]);
         return intensity_error(s.terms, direct_float_error(m, s.terms, kappa(span, i)) +
-                                            plane_error(f, s.runs.front(), s.runs[k], i));
+                                            plane_error(f, s.tri, s.runs[k], i));
       };
       for (Method m : kExactFamily) {
         const std::string label = label_of(isa(), m, s.label + " (outside spans)");
@@ -439,7 +423,7 @@ TEST_P(Triangles, CancellingVertexNormals) {
                     [&](std::size_t k, int i) {
                       const Span span = equivalent_span(f, s.runs[k]);
                       return intensity_error(s.terms, direct_float_error(m, s.terms, kappa(span, i)) +
-                                                          plane_error(f, s.runs.front(), s.runs[k], i));
+                                                          plane_error(f, s.tri, s.runs[k], i));
                     },
                     tally, std::string(method_name(m)) + " cancelling " + material_name(n), &only);
       }

@@ -285,9 +285,10 @@ struct TriangleSpan {
 // with the same numerical contract per method against float64 standard Phong of the triangle's normal field
 // (outputs may differ from shade_span() on such a Span by the float rounding of the plane equations).
 // The per-triangle decisions hold for pixel centres inside the triangle (on its edges included); spans that
-// reach outside it, and triangles the fast path cannot take (zero screen area, non-finite data, normals that
-// come near zero, extreme magnitudes), are shaded span by span with the shade_span() kernels: the contract
-// holds for every span. Validates every count first (bad_count, nothing shaded); n <= 0 does nothing.
+// reach outside it, and triangles the fast path cannot take (zero screen area, slivers whose planes would
+// lose precision in float, non-finite data, normals that come near zero, extreme magnitudes), are shaded span
+// by span with the shade_span() kernels: the contract holds for every span. Each span's output depends only
+// on the triangle and that span, not on the other spans of the call. Validates every count first (bad_count, nothing shaded); n <= 0 does nothing.
 SPANSHADE_API Status shade_triangle(const Shader& shader, const Triangle& tri, const TriangleSpan* spans,
                                     std::int32_t n) noexcept;
 
