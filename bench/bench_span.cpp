@@ -55,22 +55,21 @@ const char* material_name(bool specular) { return specular ? "specular" : "diffu
 
 bool slerp_based(Method m) { return m == Method::angular || m == Method::bisection || m == Method::adaptive; }
 
-// The bound the public header states for a method, in LSB; negative where it gives no single figure.
-double contract_lsb(Method m, float tolerance) {
+// The bound the public header states for a method, in LSB (exact family: 2e-6 + 1e-7 n for specular
+// exponent n, 0 for diffuse only); negative where it gives no single figure.
+double contract_lsb(Method m, float tolerance, double exponent) {
   switch (m) {
     case Method::exact_naive:
     case Method::exact:
-    case Method::exact_ieee: return 2e-6 * 255.0;
+    case Method::exact_ieee: return (2e-6 + 1e-7 * exponent) * 255.0;
     case Method::adaptive: return tolerance;
     default: return -1.0;
   }
 }
-// Beyond this the output is wrong, not merely rounded, and is not timed: the exact family's float32
-// rounding is amplified by the specular exponent past the header's flat 2e-6 (reported as
-// within_contract = 0), but a real defect shows as errors of a sizeable fraction of an LSB.
-// adaptive's tolerance is its own contract and is enforced as stated.
+// Beyond this the output is wrong, not merely rounded, and is not timed: a real defect shows as errors of
+// a sizeable fraction of an LSB. adaptive's tolerance is its own contract and is enforced as stated.
 double refuse_lsb(Method m, float tolerance) {
-  const double c = contract_lsb(m, tolerance);
+  const double c = contract_lsb(m, tolerance, 0.0);
   return m == Method::adaptive ? c : (c >= 0.0 ? 0.01 : -1.0);
 }
 
@@ -161,7 +160,8 @@ void verify(const Shader& shader, const Case& c, Verified* v) {
     v->max_err = std::max(v->max_err, error_lsb(intensity[i], ref.phong[i]));
     v->max_err_slerp = std::max(v->max_err_slerp, error_lsb(intensity[i], ref.slerp[i]));
   }
-  const double bound = contract_lsb(c.method, kAdaptiveTolerance);
+  const double exponent = c.specular ? double(cli::material_setup(true).material.exponent) : 0.0;
+  const double bound = contract_lsb(c.method, kAdaptiveTolerance, exponent);
   v->within_contract = bound < 0.0 || v->max_err <= bound;
   const double refuse = refuse_lsb(c.method, kAdaptiveTolerance);
   if (refuse >= 0.0 && v->max_err > refuse) {

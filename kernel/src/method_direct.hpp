@@ -78,13 +78,21 @@ SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Co
 
 // adaptive tier 1 (and tier 0 in mixed batches): the normalized dot products as quadratics in i, fitted
 // through three normalized nodes by classify_lanes; no per-pixel normalization.
+// Sums in the order of dot_form_pixel<unit> (diffuse terms, then ambient, then specular terms): with
+// a2 = e2 = 0 (tier 0) it returns the same bits, so a span shades the same in a batch of tier-0 spans (the
+// unit loop) and in a mixed one (this loop): shade_spans() == shade_span() (found by the fuzzer).
 template <class Arch, Variant V, class Coef>
 SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
-  return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
-    d = vfma(vfma(c.a2(l), idx, c.b(l)), idx, c.a(l));
-    if constexpr (V != Variant::diffuse) sp = vfma(vfma(c.e2(l), idx, c.f(l)), idx, c.e(l));
-  });
+  F diffuse = broadcast<F>(0.0f);
+  F spec = broadcast<F>(0.0f);
+  for (int l = 0; l < p.light_count; ++l) {
+    diffuse = diffuse + vmax(vfma(vfma(c.a2(l), idx, c.b(l)), idx, c.a(l)), broadcast<F>(0.0f));
+    if constexpr (V != Variant::diffuse) {
+      spec = spec + specular_term<V>(p, vfma(vfma(c.e2(l), idx, c.f(l)), idx, c.e(l)), p.lights[l].ks);
+    }
+  }
+  return vmin(vfma(diffuse, broadcast<F>(1.0f), broadcast<F>(p.ambient)) + spec, broadcast<F>(1.0f));
 }
 
 template <class Arch, Variant V, class S>

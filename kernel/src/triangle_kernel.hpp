@@ -133,6 +133,100 @@ struct SpanFallback {
   }
 };
 
+// adaptive on a triangle that is not tier 0 as a whole: tier 1 of classify_lanes for each span, straight from
+// the planes (the quadratic through the normalized dot products at the span's ends and midpoint, and its
+// bound 0.0397 R (m k)^3 with k = |dn|^2 / |n0 x dn|, which needs no inside test: it is the span's own line).
+// Lanes that miss the budget keep their plain dot products and |P|^2 for exact per-pixel shading (state
+// kSpanExact) if they are short and well away from zero length, else state kSpanOutside: the span kernels
+// take them (with the long-span segments of shade_spans()). Writes a, b, a2 (and e, f, e2) of tier 1.
+inline constexpr std::int32_t kSpanExact = 4;
+inline constexpr float kFitExactMaxPixels = 64.0f;  // longer misses are worth the span kernels' segments
+template <class Arch, Variant V>
+inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const TriangleSpan* spans, int n,
+                               SpanBatch& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  constexpr int W = Lanes<Arch>::kWidth;
+  const int lanes = (n + W - 1) / W * W;
+  alignas(64) float dxs[kBatch], dys[kBatch];
+  for (int k = 0; k < lanes; ++k) {
+    const bool live = k < n;
+    dxs[k] = live ? offset(spans[k].x, t.bx) : 0.0f;
+    dys[k] = live ? offset(spans[k].y, t.by) : 0.0f;
+    s.mf[k] = live ? static_cast<float>(spans[k].count - 1) : 0.0f;
+  }
+  const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f), half = broadcast<F>(0.5f);
+  const auto plane = [](const float* pl, F dx, F dy) SPANSHADE_LAMBDA_INLINE {
+    return broadcast<F>(pl[0]) + dx * broadcast<F>(pl[1]) + dy * broadcast<F>(pl[2]);
+  };
+  for (int v = 0; v < lanes; v += W) {
+    const F dx = vload_lanes<Arch>(dxs + v), dy = vload_lanes<Arch>(dys + v), mf = vload_lanes<Arch>(&s.mf[v]);
+    F n0[3], cr[3];
+    for (int c = 0; c < 3; ++c) {
+      n0[c] = broadcast<F>(t.n[c]) + dx * broadcast<F>(t.gx[c]) + dy * broadcast<F>(t.gy[c]);
+      cr[c] = broadcast<F>(t.cross0[c]) + dy * broadcast<F>(t.crossy[c]);
+    }
+    const F q2 = broadcast<F>(t.q2);
+    const F q0 = n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2];
+    const F q1 = broadcast<F>(2.0f) * (n0[0] * broadcast<F>(t.gx[0]) + n0[1] * broadcast<F>(t.gx[1]) +
+                                       n0[2] * broadcast<F>(t.gx[2]));
+    const F hm = half * mf;
+    const F qh = q0 + hm * (q1 + hm * q2), qm = q0 + mf * (q1 + mf * q2);
+    const F cross2 = vmax(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2], broadcast<F>(1e-30f));
+    const F inv_cross2 = vrcp_nr(cross2);
+    const F mk2 = mf * mf * q2 * q2 * inv_cross2 * broadcast<F>(1.000001f);
+    const F delta = broadcast<F>(0.042f) * mk2 * vsqrt(mk2) + broadcast<F>(1e-6f);
+    const auto amplitude = [&](const float* dc) SPANSHADE_LAMBDA_INLINE {
+      const F dw = broadcast<F>(dc[0]) + dy * broadcast<F>(dc[1]);
+      return vsqrt(vmax(one - dw * dw * inv_cross2, zero)) * broadcast<F>(1.000001f) + broadcast<F>(1e-6f);
+    };
+    const F r0 = vrsqrt_nr(q0), rh = vrsqrt_nr(qh), rm = vrsqrt_nr(qm);
+    const F inv_m = vselect(mf > zero, vrcp_nr(vmax(mf, one)), zero);
+    F fit_error = zero;
+    for (int l = 0; l < p.light_count; ++l) {
+      fit_error = fit_error + broadcast<F>(p.lights[l].kd) * amplitude(t.l_cross[l]) * delta;
+      if constexpr (V != Variant::diffuse) {
+        // N.H over the span is at most its larger end plus its range along the arc (<= 2 R (m k) <= 2 m k).
+        const F e = plane(t.e[l], dx, dy), f = broadcast<F>(t.e[l][1]);
+        const F top = vmin(one, vmax(zero, vmax(e * r0, (e + mf * f) * rm) + broadcast<F>(2.0f) * vsqrt(mk2)) + delta);
+        const float nexp = p.exponent;
+        const F slope = nexp >= 1.0f ? broadcast<F>(nexp) * (V == Variant::specular_int ? pow_int(top, p.int_exponent - 1)
+                                                                                        : pow_general(top, nexp - 1.0f))
+                                     : zero;
+        fit_error = fit_error + broadcast<F>(p.lights[l].ks) * slope * amplitude(t.h_cross[l]) * delta;
+      }
+    }
+    // Spans far outside the triangle may have extrapolated normals out of float range: the span kernels
+    // rescale those.
+    const F big = broadcast<F>(1e30f);
+    const auto in_range = (q0 > zero) & (qh > zero) & (qm > zero) & (q0 < big) & (qh < big) & (qm < big);
+    const auto fits = (fit_error <= broadcast<F>(p.budget)) & in_range;
+    // Exact from the planes: short, and |P|^2 over the span above 1/16 of its largest (the dot form's guard,
+    // as in setup_lanes; the vertex of the convex quadratic counts when it lies inside).
+    const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
+    const F four_q2 = broadcast<F>(4.0f) * q2;
+    const F floor_q = broadcast<F>(0.0625f) * vmax(q0, qm);
+    const auto dips = vertex_inside & !(four_q2 * q0 - q1 * q1 > four_q2 * floor_q);
+    const auto exact = (!fits) & in_range & (mf < broadcast<F>(kFitExactMaxPixels)) & (vmin(q0, qm) > floor_q) & (!dips);
+    const auto fit = [&](const float* pl, float* row0, float* row1, float* row2) SPANSHADE_LAMBDA_INLINE {
+      const F a = plane(pl, dx, dy), b = broadcast<F>(pl[1]);
+      const F v0 = a * r0, vh = (a + hm * b) * rh, vm = (a + mf * b) * rm;
+      const F c2 = broadcast<F>(2.0f) * (v0 + vm - broadcast<F>(2.0f) * vh) * inv_m * inv_m;
+      vstore(row0 + v, vselect(fits, v0, a));
+      vstore(row1 + v, vselect(fits, (vm - v0) * inv_m - c2 * mf, b));
+      vstore(row2 + v, c2);
+    };
+    for (int l = 0; l < p.light_count; ++l) {
+      fit(t.a[l], s.a[l], s.b[l], s.a2[l]);
+      if constexpr (V != Variant::diffuse) fit(t.e[l], s.e[l], s.f[l], s.e2[l]);
+    }
+    vstore(&s.q0[v], q0);
+    vstore(&s.q1[v], q1);
+    vstore(&s.q2[v], q2);
+    store_codes<Arch>(&s.state[v], vselect(fits, broadcast<F>(float(kSpanOk)),
+                                           vselect(exact, broadcast<F>(float(kSpanExact)), broadcast<F>(float(kSpanOutside)))));
+  }
+}
+
 // Shades the batch's spans [0, n) (the triangle's spans [first, first + n)); spans outside go to the fallback.
 template <class Arch, Method M, Variant V, class Shade>
 SPANSHADE_INLINE void shade_triangle_batch(const SpanBatch& b, const TriangleState& t, const TriangleSpan* spans, int n,
@@ -174,15 +268,22 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
         });
         continue;
       }
-      triangle_batch<Arch, M, V>(p, t, part, in_batch, false, batch);
-      // Per span, as in shade_spans(): classify_lanes decides each span's tier from its own |P| range.
-      const int lanes = (in_batch + Lanes<Arch>::kWidth - 1) / Lanes<Arch>::kWidth * Lanes<Arch>::kWidth;
-      for (int v = 0; v < lanes; v += Lanes<Arch>::kWidth) classify_lanes<Arch, V>(p, batch, v);
-      // In span order with a branch on the tier (tiers 0-1 share the fitted loop, so it is taken only for the
-      // few tier-2 spans); grouping the spans by tier into separate passes measured 18 % slower.
-      shade_triangle_batch(batch, t, part, in_batch, fallback, [&](const SpanArgs& args, const SpanSetup& s) SPANSHADE_LAMBDA_INLINE {
-        shade_one<Arch, M, V>(p, args, s);
-      });
+      // Per span: tier 1 from the planes; the spans it does not fit take the span kernels (in span order:
+      // grouping the spans by tier into separate passes measured 18 % slower).
+      triangle_fit_batch<Arch, V>(p, t, part, in_batch, batch);
+      for (int k = 0; k < in_batch; ++k) {
+        const TriangleSpan& ts = part[k];
+        if (ts.count <= 0) continue;
+        const SpanArgs args{ts.count, nullptr, nullptr, ts.intensity, ts.rgba};
+        const SpanSetup s{batch, k, ts.count, ts.count - 1};
+        if (batch.state[k] == kSpanOk) {
+          fitted_loop<Arch, V>(p, args, s);
+        } else if (batch.state[k] == kSpanExact) {
+          dot_form_loop<Arch, V, RFrom::rsqrt_nr>(p, args, s);
+        } else {
+          fallback.add(span_job_of(t, ts));
+        }
+      }
       continue;
     }
     triangle_batch<Arch, M, V>(p, t, part, in_batch, false, batch);

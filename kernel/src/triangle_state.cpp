@@ -33,6 +33,9 @@ dvec3 operator*(const dvec3& a, double s) noexcept { return s * a; }
 dvec3 operator/(const dvec3& a, double s) noexcept { return {a.x / s, a.y / s, a.z / s}; }
 double dot(const dvec3& a, const dvec3& b) noexcept { return a.x * b.x + a.y * b.y + a.z * b.z; }
 double length(const dvec3& a) noexcept { return std::sqrt(dot(a, a)); }
+dvec3 cross(const dvec3& a, const dvec3& b) noexcept {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 
 bool finite(const Triangle& t) noexcept {
   double probe = 0.0;
@@ -110,6 +113,23 @@ void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3&
   }
 }
 
+// adaptive: the planes of each span's great-circle normal N x gx and its dot products with L and H.
+void set_arc_planes(const Prepared& p, const dvec3& nb, const dvec3& gx, const dvec3& gy, TriangleState* out) noexcept {
+  const dvec3 c0 = cross(nb, gx), cy = cross(gy, gx);
+  for (int c = 0; c < 3; ++c) {
+    out->cross0[c] = static_cast<float>(c0[c]);
+    out->crossy[c] = static_cast<float>(cy[c]);
+  }
+  for (int l = 0; l < p.light_count; ++l) {
+    const PreparedLight& L = p.lights[l];
+    const dvec3 ld(L.l[0], L.l[1], L.l[2]), hd(L.h[0], L.h[1], L.h[2]);
+    out->l_cross[l][0] = static_cast<float>(dot(ld, c0));
+    out->l_cross[l][1] = static_cast<float>(dot(ld, cy));
+    out->h_cross[l][0] = static_cast<float>(dot(hd, c0));
+    out->h_cross[l][1] = static_cast<float>(dot(hd, cy));
+  }
+}
+
 }  // namespace
 
 // The pixel of the centroid, clamped to a range where pixel offsets stay exact in float.
@@ -156,8 +176,9 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
     return;
   }
   const dvec3 d1 = n[1] - n[0], d2 = n[2] - n[0];
-  const dvec3 gx = (d1 * ey2 - d2 * ey1) / det;
-  const dvec3 gy = (d2 * ex1 - d1 * ex2) / det;
+  const double inv_det = 1.0 / det;  // double: one rounding more than dividing, far below float's
+  const dvec3 gx = (d1 * ey2 - d2 * ey1) * inv_det;
+  const dvec3 gy = (d2 * ex1 - d1 * ex2) * inv_det;
   const double bxc = double(bx) + 0.5 - x0, byc = double(by) + 0.5 - y0;  // base point relative to vertex 0
   const dvec3 nb = n[0] + bxc * gx + byc * gy;
   for (int c = 0; c < 3; ++c) {
@@ -169,8 +190,8 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
     out->gy[c] = static_cast<float>(gy[c]);
   }
   // Barycentrics: lambda1 = (X ey2 - Y ex2) / det, lambda2 = (Y ex1 - X ey1) / det, X, Y from vertex 0.
-  const double l1[3] = {(bxc * ey2 - byc * ex2) / det, ey2 / det, -ex2 / det};
-  const double l2[3] = {(byc * ex1 - bxc * ey1) / det, -ey1 / det, ex1 / det};
+  const double l1[3] = {(bxc * ey2 - byc * ex2) * inv_det, ey2 * inv_det, -ex2 * inv_det};
+  const double l2[3] = {(byc * ex1 - bxc * ey1) * inv_det, -ey1 * inv_det, ex1 * inv_det};
   for (int k = 0; k < 3; ++k) {
     out->bary[1][k] = static_cast<float>(l1[k]);
     out->bary[2][k] = static_cast<float>(l2[k]);
@@ -184,6 +205,7 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
     plane_of(dot(hd, nb), dot(hd, gx), dot(hd, gy), out->e[l]);
   }
   out->q2 = static_cast<float>(dot(gx, gx));
+  if (p.method == Method::adaptive) set_arc_planes(p, nb, gx, gy, out);
   // The dot form |N|^2 = q0 + i (q1 + i q2) is accurate while |N| stays well away from zero over the
   // triangle (the span kernels' near-zero test, 1/16 of the largest |N|^2, taken over the whole triangle).
   double rmax = 0.0;

@@ -29,6 +29,10 @@ struct TriangleState {
   float a[kMaxLights][3];            // kd L.N as a plane: a[l][0] + dx a[l][1] + dy a[l][2]
   float e[kMaxLights][3];            // H.N as a plane
   float q2;                          // gx.gx: |N|^2 along a span is q0 + i (q1 + i q2)
+  // N(dx, dy) x gx = cross0 + dy crossy (the normal of a span's great circle), and its dot products with each
+  // light's L and H (for the amplitude of N.L and N.H along the arc): planes in dy.
+  float cross0[3], crossy[3];
+  float l_cross[kMaxLights][2], h_cross[kMaxLights][2];
   // adaptive only (2 for every other method):
   //   0: |N| varies so little over the triangle that one constant stands in for 1/|N|: `scaled_a`, `scaled_e`
   //      are a and e times that constant, and the pixels cost what the no-normalization floor costs;

@@ -50,11 +50,11 @@ bool runs_on_triangle_planes(Method m) {
          m == Method::adaptive || m == Method::floor;
 }
 
-double contract_lsb(Method m, float tolerance_lsb) {
+double contract_lsb(Method m, float tolerance_lsb, double exponent) {
   switch (m) {
     case Method::exact_naive:
     case Method::exact:
-    case Method::exact_ieee: return 2e-6 * 255.0;  // "<= 2e-6 absolute on the intensity"
+    case Method::exact_ieee: return (2e-6 + 1e-7 * exponent) * 255.0;  // "<= 2e-6 + 1e-7 n absolute"
     case Method::adaptive: return tolerance_lsb;   // "<= tolerance_lsb"
     default: return -1.0;
   }

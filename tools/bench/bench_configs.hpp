@@ -35,7 +35,8 @@ bool make_configs(const ShadingSetup& material, const std::vector<Isa>& isas, co
 std::string config_label(const Config& c);
 
 // The header's error bound for the method, in LSB; negative if it states none (gouraud, lyon, ...).
-double contract_lsb(Method m, float tolerance_lsb);
+// exponent: the specular exponent n, or 0 for a diffuse-only material.
+double contract_lsb(Method m, float tolerance_lsb, double exponent);
 
 // The methods whose own limit is slerp between the unit span ends (their error is also taken against it).
 bool slerp_based(Method m);

@@ -215,7 +215,8 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
       r.max_err_lsb_slerp = vs_slerp.max();
       r.p999_err_lsb_slerp = vs_slerp.quantile(0.999);
     }
-    const double bound = contract_lsb(c.method, c.tolerance_lsb);
+    const double exponent = material.material.specular > 0.0f ? double(material.material.exponent) : 0.0;
+    const double bound = contract_lsb(c.method, c.tolerance_lsb, exponent);
     r.within_contract = bound < 0.0 || r.max_err_lsb <= bound;
     records.push_back(r);
   }

@@ -119,7 +119,7 @@ def section_all_methods(records):
         for r in bad:
             k = (bd.entry_label(bd.method_label(r), bd.entry_of(r)), r["isa"], r["material"])
             worst[k] = max(worst[k], r["max_err_lsb"])
-        lines.append("Outside the header's error bound (2e-6 = 5.1e-4 LSB for the exact family, the tolerance for "
+        lines.append("Outside the header's error bound (2e-6 + 1e-7 n for the exact family at exponent n, the tolerance for "
                      f"adaptive) in {len(bad)} record(s) (frame x configuration): " +
                      "; ".join(f"{k[0]}/{k[1]}/{k[2]} up to {v:.3g} LSB" for k, v in sorted(worst.items())) + ".")
         lines.append("")

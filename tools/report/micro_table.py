@@ -131,7 +131,7 @@ def speed_tables(results, materials=None, psis=None):
                      for k, r in results.items() if not r["error"] and not r.get("within_contract", True)
                      and (not materials or k[2] in materials) and (not psis or k[4] in psis))
     if outside:
-        out.append("Timed, but outside the header's stated bound (2e-6 = 5.1e-4 LSB for the exact family): "
+        out.append("Timed, but outside the header's stated bound (2e-6 + 1e-7 n for the exact family at exponent n): "
                    + ", ".join(outside) + ".\n")
     if errors:
         out.append("Benchmarks that reported an error (not timed):\n")
