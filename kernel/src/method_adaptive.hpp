@@ -169,6 +169,9 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
 // the same k, and an |N| no smaller) times (L / m)^3, since it grows with the cube of the length.
 inline constexpr float kSegmentMargin = 1e-5f;  // rounding of the segment nodes, in intensity
 inline constexpr std::int32_t kMinSegment = 16;  // pixels: a multiple of every ISA's width
+// Below this, exact shading beats the segments' scalar node chain (measured on AVX-512: 64 px at psi 30 deg
+// 0.45x exact, 256 px 0.80x, 512 px about even, 2048 px 1.29x).
+inline constexpr std::int32_t kSegmentMinPixels = 512;
 
 template <class Arch>
 struct SegmentCoef {  // one segment's quadratics, broadcast (the accessors fitted_pixel reads)
@@ -187,7 +190,7 @@ SPANSHADE_INLINE bool shade_segments(const Prepared& p, const SpanArgs& args, co
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   const float room = p.budget - kSegmentMargin;
-  if (s.count < 4 * kMinSegment || !(room > 0.0f) || !(s.fit_error() > 0.0f) || !(s.fit_error() < 1e30f)) return false;
+  if (s.count < kSegmentMinPixels || !(room > 0.0f) || !(s.fit_error() > 0.0f) || !(s.fit_error() < 1e30f)) return false;
   // Largest L = kMinSegment 2^j with (L / m)^3 fit_error <= room (the same segments on every ISA).
   const float longest = static_cast<float>(s.m) * std::cbrt(room / s.fit_error());
   std::int32_t seg = kMinSegment;

@@ -140,7 +140,7 @@ struct SpanFallback {
 // kSpanExact) if they are short and well away from zero length, else state kSpanOutside: the span kernels
 // take them (with the long-span segments of shade_spans()). Writes a, b, a2 (and e, f, e2) of tier 1.
 inline constexpr std::int32_t kSpanExact = 4;
-inline constexpr float kFitExactMaxPixels = 64.0f;  // longer misses are worth the span kernels' segments
+inline constexpr float kFitExactMaxPixels = float(kSegmentMinPixels - 1);  // longer: the span kernels' segments
 template <class Arch, Variant V>
 inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const TriangleSpan* spans, int n,
                                SpanBatch& s) noexcept {
