@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds spanshade, runs `spanshade bench` on the default mesh set, a high-resolution `spanshade bench` on a few
 # low-poly meshes (2048x2048, avx512 and avx2: about a minute), the micro-benchmarks and `spanshade stability`, and
-# writes BENCHMARKS.md with its plots in docs/images/. Takes about 13 minutes (build included); run it on an
+# writes BENCHMARKS.md with its plots in docs/images/. Takes about 15 minutes (build included); run it on an
 # otherwise idle machine (timings are recorded, never judged, but noise shows in every number).
 #
 #   ./scripts/report.sh           the full report: BENCHMARKS.md, docs/images/*.png
