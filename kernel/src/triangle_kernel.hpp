@@ -11,6 +11,24 @@ inline float offset(std::int32_t v, std::int32_t base) noexcept {
   return static_cast<float>(std::int64_t{v} - std::int64_t{base});  // exact for any pixel the planes serve
 }
 
+// Lanes [0, lanes) of a batch: each span's first pixel relative to the planes' base, and m = count - 1
+// (unused lanes: the base pixel, m = 0).
+inline void span_positions(const TriangleState& t, const TriangleSpan* spans, int n, int lanes, float* dxs,
+                           float* dys, SpanBatch& s) noexcept {
+  for (int k = 0; k < lanes; ++k) {
+    const bool live = k < n;
+    dxs[k] = live ? offset(spans[k].x, t.bx) : 0.0f;
+    dys[k] = live ? offset(spans[k].y, t.by) : 0.0f;
+    s.mf[k] = live ? static_cast<float>(spans[k].count - 1) : 0.0f;
+  }
+}
+
+// A plane pl[0] + dx pl[1] + dy pl[2], in lanes (plain multiplies and adds: the same on every ISA).
+template <class F>
+SPANSHADE_INLINE F plane_at(const float* pl, F dx, F dy) noexcept {
+  return broadcast<F>(pl[0]) + dx * broadcast<F>(pl[1]) + dy * broadcast<F>(pl[2]);
+}
+
 // What a method needs of a span beyond its dot products.
 struct SpanNeeds {
   bool q;   // |N|^2 along the span (exact, lyon, adaptive)
@@ -32,17 +50,10 @@ inline void triangle_batch(const Prepared& p, const TriangleState& t, const Tria
   constexpr SpanNeeds needs = kNeeds<M>;
   const int lanes = (n + W - 1) / W * W;
   alignas(64) float dxs[kBatch], dys[kBatch];
-  for (int k = 0; k < lanes; ++k) {
-    const bool live = k < n;
-    dxs[k] = live ? offset(spans[k].x, t.bx) : 0.0f;
-    dys[k] = live ? offset(spans[k].y, t.by) : 0.0f;
-    s.mf[k] = live ? static_cast<float>(spans[k].count - 1) : 0.0f;
-  }
+  span_positions(t, spans, n, lanes, dxs, dys, s);
   const float (*ap)[3] = scaled ? t.scaled_a : t.a;
   const float (*ep)[3] = scaled ? t.scaled_e : t.e;
-  const auto plane = [](const float* pl, F dx, F dy) SPANSHADE_LAMBDA_INLINE {
-    return broadcast<F>(pl[0]) + dx * broadcast<F>(pl[1]) + dy * broadcast<F>(pl[2]);
-  };
+  const auto plane = [](const float* pl, F dx, F dy) SPANSHADE_LAMBDA_INLINE { return plane_at(pl, dx, dy); };
   for (int v = 0; v < lanes; v += W) {
     const F dx = vload_lanes<Arch>(dxs + v), dy = vload_lanes<Arch>(dys + v), mf = vload_lanes<Arch>(&s.mf[v]);
     if constexpr (CheckInside) {  // floor keeps no bound, so it needs no inside test
@@ -148,16 +159,9 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;
   alignas(64) float dxs[kBatch], dys[kBatch];
-  for (int k = 0; k < lanes; ++k) {
-    const bool live = k < n;
-    dxs[k] = live ? offset(spans[k].x, t.bx) : 0.0f;
-    dys[k] = live ? offset(spans[k].y, t.by) : 0.0f;
-    s.mf[k] = live ? static_cast<float>(spans[k].count - 1) : 0.0f;
-  }
+  span_positions(t, spans, n, lanes, dxs, dys, s);
   const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f), half = broadcast<F>(0.5f);
-  const auto plane = [](const float* pl, F dx, F dy) SPANSHADE_LAMBDA_INLINE {
-    return broadcast<F>(pl[0]) + dx * broadcast<F>(pl[1]) + dy * broadcast<F>(pl[2]);
-  };
+  const auto plane = [](const float* pl, F dx, F dy) SPANSHADE_LAMBDA_INLINE { return plane_at(pl, dx, dy); };
   for (int v = 0; v < lanes; v += W) {
     const F dx = vload_lanes<Arch>(dxs + v), dy = vload_lanes<Arch>(dys + v), mf = vload_lanes<Arch>(&s.mf[v]);
     F n0[3], cr[3];
