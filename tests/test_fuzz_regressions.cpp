@@ -65,6 +65,40 @@ TEST(FuzzRegressions, SmallNormalInsideALargeSpanIsLit) {
   }
 }
 
+// Found as: a one-pixel span with n0 = (0, -0x1.1312a4p-108, 0x1p-77) and dn ~ 0.05 per component. The span
+// never uses dn, but the rescale took dn's magnitude for the span's reach, did not scale n0 up, and its |n0|^2
+// underflowed: adaptive (and exact) shaded it ambient only (0.309 against 1.0 in float64).
+TEST(FuzzRegressions, OnePixelSpanIgnoresItsStep) {
+  spanshade::ShadingSetup setup;
+  setup.material.ambient = 0x1.3c1818p-2f;
+  setup.material.diffuse = 0x1.65636p-1f;
+  setup.material.specular = 0x1.46620ep-2f;
+  setup.material.exponent = 2.0f;
+  setup.tolerance_lsb = 0x1.310708p+2f;
+  setup.lights[0].direction[0] = 0x1.121p-2f;
+  setup.lights[0].direction[1] = 0x1.ffff76p-126f;
+  setup.lights[0].direction[2] = 0x1.fe1p+0f;
+  setup.viewer.direction[0] = 0.0f;
+  setup.viewer.direction[1] = 0.0f;
+  setup.viewer.direction[2] = 1.0f;
+  spanshade::Span span;
+  span.count = 1;
+  span.n0[0] = 0.0f;
+  span.n0[1] = -0x1.1312a4p-108f;
+  span.n0[2] = 0x1p-77f;
+  span.dn[0] = -0x1.99999ap-5f;
+  span.dn[1] = -0x1.4853d4p-5f;
+  span.dn[2] = 0x1.0108d2p-5f;
+  for (Isa isa : supported()) {
+    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
+      spanshade::Shader shader;
+      const std::vector<float> out = shade(setup, m, isa, span, &shader);
+      const double want = spanshade::reference::phong_pixel(lighting_of(setup, shader), span, 0);
+      EXPECT_NEAR(out[0], want, 1e-5) << spanshade::isa_name(isa) << " " << spanshade::method_name(m);
+    }
+  }
+}
+
 // Found as an exact-ieee accuracy failure: light 2 points along +y, the viewer along -y (both given with
 // denormal side components), so L + V is almost zero and the half vector is ill-conditioned. prepare()
 // rounds L + V to float before normalizing, so its H differs from a float64 H (by up to 6e-4 in intensity

@@ -208,7 +208,9 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
     int top = kNoExponent;
     for (int c = 0; c < 3; ++c) {
       top = exponent_bits(sp.n0[c]) > top ? exponent_bits(sp.n0[c]) : top;
-      top = exponent_bits(sp.dn[c]) + reach > top ? exponent_bits(sp.dn[c]) + reach : top;
+      // A one-pixel span never uses dn (m = 0): a large dn must not keep a tiny n0 from being scaled up
+      // (fuzz_span: n0 ~ 2^-77 with dn ~ 2^-5 shaded ambient only, its |n0|^2 underflowing).
+      if (sp.count > 1) top = exponent_bits(sp.dn[c]) + reach > top ? exponent_bits(sp.dn[c]) + reach : top;
     }
     if (top == kNoExponent || (top >= -40 && top <= 40)) continue;
     for (int c = 0; c < 3; ++c) {
