@@ -35,7 +35,7 @@ struct SpanNeeds {
   bool n;   // N itself and at the last pixel (exact-naive's vector form; lyon's and adaptive's qm)
 };
 template <Method M>
-inline constexpr SpanNeeds kNeeds{M != Method::floor, M == Method::exact_naive || M == Method::lyon || M == Method::adaptive};
+inline constexpr SpanNeeds kNeeds{M != Method::floor, M == Method::exact_naive || M == Method::lyon};
 
 // Fills slots [0, n) of a setup batch with spans [0, n) of the triangle: the planes' values at each span's
 // first pixel, in SIMD lanes across the spans (the same SpanBatch the span kernels read, so the per-pixel
@@ -144,7 +144,7 @@ struct SpanFallback {
   }
 };
 
-// adaptive on a triangle that is not tier 0 as a whole: tier 1 of classify_lanes for each span, straight from
+// adaptive on a triangle that is not tier 0 as a whole: classify_lanes' tier 1 for each span, straight from
 // the planes (the quadratic through the normalized dot products at the span's ends and midpoint, and its
 // bound 0.0397 R (m k)^3 with k = |dn|^2 / |n0 x dn|, which needs no inside test: it is the span's own line).
 // Lanes that miss the budget keep their plain dot products and |P|^2 for exact per-pixel shading (state
@@ -288,12 +288,12 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
           fallback.add(span_job_of(t, ts));
         }
       }
-      continue;
+    } else {
+      triangle_batch<Arch, M, V>(p, t, part, in_batch, false, batch);
+      shade_triangle_batch(batch, t, part, in_batch, fallback, [&](const SpanArgs& args, const SpanSetup& s) SPANSHADE_LAMBDA_INLINE {
+        shade_one<Arch, M, V>(p, args, s);
+      });
     }
-    triangle_batch<Arch, M, V>(p, t, part, in_batch, false, batch);
-    shade_triangle_batch(batch, t, part, in_batch, fallback, [&](const SpanArgs& args, const SpanSetup& s) SPANSHADE_LAMBDA_INLINE {
-      shade_one<Arch, M, V>(p, args, s);
-    });
   }
   fallback.flush();
 }

@@ -10,7 +10,7 @@
 // both ends are widened by that slack. With the largest N.L and N.H the triangle reaches (linear in lambda:
 // at a vertex), divided by rmin, the value-aware error of a relative length error err is that of
 // classify_lanes (method_adaptive.hpp); tier 0 is taken for the whole triangle when it fits the budget,
-// else each span is classified on its own (as shade_spans() does).
+// else each span gets its own tier 1 bound (triangle_fit_batch in triangle_kernel.hpp).
 #include "triangle_state.hpp"
 
 #include <algorithm>

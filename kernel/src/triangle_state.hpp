@@ -36,7 +36,7 @@ struct TriangleState {
   // adaptive only (2 for every other method):
   //   0: |N| varies so little over the triangle that one constant stands in for 1/|N|: `scaled_a`, `scaled_e`
   //      are a and e times that constant, and the pixels cost what the no-normalization floor costs;
-  //   2: decided per span, as shade_spans() does (classify_lanes).
+  //   2: decided per span: tier 1 from the planes (triangle_fit_batch), else exact or the span kernels.
   std::int32_t tier;
   float scaled_a[kMaxLights][3], scaled_e[kMaxLights][3];
 };
