@@ -76,32 +76,6 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const F w_raw = (qmax - qmin) * inv_sum * broadcast<F>(1.000001f);
   const F w = vmin(w_raw, half);
   const F e0 = vselect(w_raw < half, half * w * (one + w) + broadcast<F>(1e-6f), one);
-  // Value-aware bounds: kd (N.L)+ <= max(0, a, a + m b) / rmin over the span (a + i b is linear), likewise H.
-  F lit = zero, spec_weight[kMaxLights];
-  for (int l = 0; l < p.light_count; ++l) {
-    const F a = vload_lanes<Arch>(&s.a[l][v]), b = vload_lanes<Arch>(&s.b[l][v]);
-    lit = lit + vmax(zero, vmax(a, a + mf * b)) * inv_rmin;
-    if constexpr (V != Variant::diffuse) {
-      const F e = vload_lanes<Arch>(&s.e[l][v]), f = vload_lanes<Arch>(&s.f[l][v]);
-      const F top = vmin(one, vmax(zero, vmax(e, e + mf * f)) * inv_rmin);
-      const F topn = V == Variant::specular_int ? pow_int(top, p.int_exponent) : pow_general(top, p.exponent);
-      spec_weight[l] = broadcast<F>(p.lights[l].ks) * topn;
-    }
-  }
-  // Error of a relative length error within +-err: diffuse lit * err; specular ks top^n ((1 + err)^n - 1),
-  // bounded by n err (1 + 2 (n - 1) err) while (n - 1) err <= 1/2.
-  const auto error = [&](F err) {
-    F total = lit * err;
-    if constexpr (V != Variant::diffuse) {
-      const float n = p.exponent;
-      const F nm1e = broadcast<F>(n > 1.0f ? n - 1.0f : 0.0f) * err;
-      F growth = broadcast<F>(n) * err * (one + broadcast<F>(2.0f) * nm1e);
-      growth = vselect(nm1e <= half, growth, broadcast<F>(1e30f));
-      for (int l = 0; l < p.light_count; ++l) total = total + spec_weight[l] * growth;
-    }
-    return total;
-  };
-  const F budget = broadcast<F>(p.budget);
   // Tier 1's bound (see the top of this file): (m k)^2 = m^2 |dn|^4 / |n0 x dn|^2, from the components (the
   // dot form 4 q0 q2 - q1^2 would cancel exactly where it matters).
   F n0[3], dn[3];
@@ -120,13 +94,54 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     const F dw = broadcast<F>(d[0]) * cx + broadcast<F>(d[1]) * cy + broadcast<F>(d[2]) * cz;
     return vsqrt(vmax(one - dw * dw * inv_cross2, zero)) * broadcast<F>(1.000001f) + broadcast<F>(1e-6f);
   };
+  // Tier 1 nodes: 1/|P| at i = 0, m/2, m.
+  const F hm = half * mf;
+  const F r0 = vrsqrt_nr(q0), rh = vrsqrt_nr(q0 + hm * (q1 + hm * q2)), rm = vrsqrt_nr(qm);
+  // The largest N.H over the span, two bounds (both hold; the smaller is kept):
+  //   max(e, e + m f) / rmin: the linear dot product of P over its shortest length;
+  //   the larger normalized end + theta^2 / 8: N.H = R cos(phi - phi0) along the arc (R <= 1), whose peak
+  //   lies within theta / 2 of an end, and 1 - cos(theta / 2) <= theta^2 / 8, theta <= m k.
+  // The second is what lets specular spans near a highlight take tier 1 (it was 2 m k: 46-56 % of the
+  // pixels of specular frames went exact; measured with the first bound alone on teapot and spot_1k).
+  const F arc_rise = broadcast<F>(0.125f) * mk2;
+  const auto top_of = [&](F e, F f) SPANSHADE_LAMBDA_INLINE {
+    const F linear = vmax(e, e + mf * f) * inv_rmin;
+    const F arc = vmax(e * r0, (e + mf * f) * rm) + arc_rise + broadcast<F>(1e-6f);
+    return vmin(one, vmax(zero, vmin(arc, linear)));  // min's second operand on NaN: a node's NaN keeps the first
+  };
+  // Value-aware bounds: kd (N.L)+ <= max(0, a, a + m b) / rmin over the span (a + i b is linear); N.H by top_of.
+  F lit = zero, spec_weight[kMaxLights];
+  for (int l = 0; l < p.light_count; ++l) {
+    const F a = vload_lanes<Arch>(&s.a[l][v]), b = vload_lanes<Arch>(&s.b[l][v]);
+    lit = lit + vmax(zero, vmax(a, a + mf * b)) * inv_rmin;
+    if constexpr (V != Variant::diffuse) {
+      const F e = vload_lanes<Arch>(&s.e[l][v]), f = vload_lanes<Arch>(&s.f[l][v]);
+      const F top = top_of(e, f);
+      const F topn = V == Variant::specular_int ? pow_int(top, p.int_exponent) : pow_general(top, p.exponent);
+      spec_weight[l] = broadcast<F>(p.lights[l].ks) * topn;
+    }
+  }
+  // Error of a relative length error within +-err: diffuse lit * err; specular ks top^n ((1 + err)^n - 1),
+  // bounded by n err (1 + 2 (n - 1) err) while (n - 1) err <= 1/2.
+  const F budget = broadcast<F>(p.budget);
+  const auto error = [&](F err) {
+    F total = lit * err;
+    if constexpr (V != Variant::diffuse) {
+      const float n = p.exponent;
+      const F nm1e = broadcast<F>(n > 1.0f ? n - 1.0f : 0.0f) * err;
+      F growth = broadcast<F>(n) * err * (one + broadcast<F>(2.0f) * nm1e);
+      growth = vselect(nm1e <= half, growth, broadcast<F>(1e30f));
+      for (int l = 0; l < p.light_count; ++l) total = total + spec_weight[l] * growth;
+    }
+    return total;
+  };
   F fit_error = zero;
   for (int l = 0; l < p.light_count; ++l) {
     fit_error = fit_error + broadcast<F>(p.lights[l].kd) * amplitude(p.lights[l].l) * delta;
     if constexpr (V != Variant::diffuse) {
       // ks |x^n - y^n| <= ks n max(x, y)^(n - 1) |x - y| for x, y in [0, 1], n >= 1.
       const F e = vload_lanes<Arch>(&s.e[l][v]), f = vload_lanes<Arch>(&s.f[l][v]);
-      const F top = vmin(one, vmax(zero, vmax(e, e + mf * f)) * inv_rmin + delta);
+      const F top = vmin(one, top_of(e, f) + delta);
       const float n = p.exponent;
       const F slope = n >= 1.0f ? broadcast<F>(n) * (V == Variant::specular_int ? pow_int(top, p.int_exponent - 1)
                                                                                : pow_general(top, n - 1.0f))
@@ -141,10 +156,8 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   // d(i) = a + i (b + i a2), so a batch mixing them needs no branch per span, and a batch of tier 0 alone
   // runs the floor's loop (shade_batch_if_flat) with bit-identical results (0 i + b = b exactly).
   const F scale = vrsqrt_nr(half * (qmin + qmax));
-  // Tier 1 nodes: 1/|P| at i = 0, m/2, m; the quadratic through v0, vh, vm is v0 + i (c1 + i c2) with
+  // Tier 1: the quadratic through the nodes' v0, vh, vm is v0 + i (c1 + i c2) with
   // c2 = 2 (v0 + vm - 2 vh) / m^2, c1 = (vm - v0) / m - c2 m.
-  const F hm = half * mf;
-  const F r0 = vrsqrt_nr(q0), rh = vrsqrt_nr(q0 + hm * (q1 + hm * q2)), rm = vrsqrt_nr(qm);
   const F inv_m = vselect(mf > zero, vrcp_nr(vmax(mf, one)), zero);
   const auto fit = [&](float* row0, float* row1, float* row2) SPANSHADE_LAMBDA_INLINE {
     const F a = vload_lanes<Arch>(row0 + v), b = vload_lanes<Arch>(row1 + v);

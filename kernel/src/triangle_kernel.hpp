@@ -189,9 +189,10 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
     for (int l = 0; l < p.light_count; ++l) {
       fit_error = fit_error + broadcast<F>(p.lights[l].kd) * amplitude(t.l_cross[l]) * delta;
       if constexpr (V != Variant::diffuse) {
-        // N.H over the span is at most its larger end plus its range along the arc (<= 2 R (m k) <= 2 m k).
+        // N.H over the span is at most its larger normalized end + theta^2 / 8 (see top_of in classify_lanes).
         const F e = plane(t.e[l], dx, dy), f = broadcast<F>(t.e[l][1]);
-        const F top = vmin(one, vmax(zero, vmax(e * r0, (e + mf * f) * rm) + broadcast<F>(2.0f) * vsqrt(mk2)) + delta);
+        const F arc_top = vmax(e * r0, (e + mf * f) * rm) + broadcast<F>(0.125f) * mk2 + broadcast<F>(1e-6f);
+        const F top = vmin(one, vmax(zero, arc_top) + delta);
         const float nexp = p.exponent;
         const F slope = nexp >= 1.0f ? broadcast<F>(nexp) * (V == Variant::specular_int ? pow_int(top, p.int_exponent - 1)
                                                                                         : pow_general(top, nexp - 1.0f))
