@@ -150,8 +150,8 @@ def section_micro(micro_path):
             "output checked against float64 before timing; `adaptive` at "
             f"{ctx.get('spanshade.adaptive_tolerance_lsb', '?')} LSB. Cells: median ns/pixel [min-max over repetitions] "
             "and speedup against `exact` at the same ISA, length and psi, from the same run.", "",
-            micro_table.speed_tables(results), "### Cycles per pixel of `exact` against the operation-count floor", "",
-            micro_table.cycles_table(ctx, results)]
+            micro_table.speed_tables(results)] + micro_table.adaptive_wins(results) + [
+            "### Cycles per pixel against the operation-count floor", "", micro_table.cycles_table(ctx, results)]
 
 
 def main():

@@ -140,34 +140,57 @@ def speed_tables(results, materials=None, psis=None):
     return "\n".join(out)
 
 
+CYCLE_METHODS = ["floor", "exact", "adaptive"]
+
+
 def cycles_table(context, results):
     tsc_mhz = context.get("spanshade.tsc_mhz_calibrated", "?")
     cpuinfo_mhz = context.get("spanshade.tsc_mhz_cpuinfo", "?")
     lens = sorted({k[3] for k in results})
-    out = [f"TSC ticks per pixel of `exact` (rdtsc around the timed loop; TSC rate {tsc_mhz} MHz calibrated "
-           f"against CLOCK_MONOTONIC_RAW, /proc/cpuinfo says {cpuinfo_mhz} MHz). The TSC ticks at a fixed rate; "
-           "when the core runs faster (boost), core cycles are more than TSC ticks, so the ratio to the floor "
-           "below understates the gap. Median over psi values and repetitions.\n",
-           "Floor = MATH.md section 5 operations per pixel per lane for the exact scalar form "
+    out = [f"TSC ticks per pixel of `floor`, `exact` and `adaptive` (rdtsc around the timed loop; TSC rate {tsc_mhz} "
+           f"MHz calibrated against CLOCK_MONOTONIC_RAW, /proc/cpuinfo says {cpuinfo_mhz} MHz). The TSC ticks at a "
+           "fixed rate; when the core runs faster (boost), core cycles are more than TSC ticks, so the ratio to the "
+           "floor below understates the gap. Median over psi values and repetitions.\n",
+           "Operation-count floor = MATH.md section 5 operations per pixel per lane for the exact scalar form "
            f"({EXACT_OPS_PER_PIXEL['diffuse']} diffuse, {EXACT_OPS_PER_PIXEL['specular']} diffuse + specular) / "
-           "(2 FP pipes x min(lanes, 8) float lanes per cycle); it leaves out the RGBA8 packing and stores.\n",
-           "| ISA | material | floor cycles/px | " + " | ".join(f"len {n}" for n in lens) + " | best / floor |",
-           "|---|---|---|" + "---|" * len(lens) + "---|"]
+           "(2 FP pipes x min(lanes, 8) float lanes per cycle); it leaves out the RGBA8 packing and stores. "
+           "`floor` (no normalization) is the measured floor of every method: what `exact` spends above it is "
+           "the normalization, what `adaptive` spends above it is its decisions and fits.\n",
+           "| ISA | material | method | op-count floor cycles/px | " + " | ".join(f"len {n}" for n in lens) +
+           " | best / op-count floor |",
+           "|---|---|---|---|" + "---|" * len(lens) + "---|"]
     for isa in ISA_ORDER:
         for mat in ("diffuse", "specular"):
-            per_len = []
-            for n in lens:
-                vals = sorted(r["tsc"] for k, r in results.items()
-                              if k[:4] == ("exact", isa, mat, n) and not r["error"] and "tsc" in r)
-                per_len.append(median(vals) if vals else None)
-            if all(v is None for v in per_len):
-                continue
-            floor = EXACT_OPS_PER_PIXEL[mat] / lanes_per_cycle(isa)
-            best = min(v for v in per_len if v is not None)
-            cells = [f"{v:.2f}" if v is not None else "" for v in per_len]
-            out.append(f"| {isa} | {mat} | {floor:.2f} | " + " | ".join(cells) + f" | {best / floor:.1f}x |")
+            for method in CYCLE_METHODS:
+                per_len = []
+                for n in lens:
+                    vals = sorted(r["tsc"] for k, r in results.items()
+                                  if k[:4] == (method, isa, mat, n) and not r["error"] and "tsc" in r)
+                    per_len.append(median(vals) if vals else None)
+                if all(v is None for v in per_len):
+                    continue
+                floor = EXACT_OPS_PER_PIXEL[mat] / lanes_per_cycle(isa)
+                best = min(v for v in per_len if v is not None)
+                cells = [f"{v:.2f}" if v is not None else "" for v in per_len]
+                out.append(f"| {isa} | {mat} | {method} | {floor:.2f} | " + " | ".join(cells) +
+                           f" | {best / floor:.1f}x |")
     out.append("")
     return "\n".join(out)
+
+
+def adaptive_wins(results, threshold=1.3):
+    """Markdown lines: the (ISA, material, psi, length) cells where adaptive is >= threshold x exact."""
+    wins = []
+    for (me, isa, mat, n, psi), r in sorted(results.items(), key=lambda kv: (ISA_ORDER.index(kv[0][1])
+                                                                            if kv[0][1] in ISA_ORDER else 9,
+                                                                            kv[0][2], kv[0][4], kv[0][3])):
+        if me != "adaptive" or r["error"]:
+            continue
+        base = results.get(("exact", isa, mat, n, psi))
+        if base and not base["error"] and base["ns"] / r["ns"] >= threshold:
+            wins.append(f"{isa} {mat} psi {psi} deg, {n} px: {base['ns'] / r['ns']:.2f}x")
+    head = f"Span lengths where `adaptive` is at least {threshold}x `exact` in this run (same ISA, material, psi): "
+    return [head + ("; ".join(wins) if wins else "none") + ".", ""]
 
 
 def main():
