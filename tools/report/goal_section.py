@@ -82,7 +82,8 @@ def section_goal(records):
              "all: its speedup over `exact` (through its faster entry) is the room any normalizing method has. The "
              "floor ratio is adaptive's best time over floor's best time per frame; the error is the largest over "
              "every `adaptive` record at this tolerance, both entries. Computed from the bench JSON. The directions "
-             "tried for `adaptive`, with their measured effects, are in [docs/EXPERIMENTS.md](docs/EXPERIMENTS.md).",
+             "tried for `adaptive`, with their measured effects, are in the section \"Directions tried for "
+             "`adaptive`\" below and in [docs/EXPERIMENTS.md](docs/EXPERIMENTS.md).",
              ""]
     shade = [r for r in bd.shade_records(records) if r["mesh"] in meshes]
     if not shade:

@@ -126,6 +126,13 @@ def section_all_methods(records):
     return lines
 
 
+def section_directions():
+    """The record of the directions tried for `adaptive` (development measurements, a static file)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "adaptive_directions.md")
+    with open(path) as f:
+        return f.read().rstrip("\n").split("\n") + [""]
+
+
 def section_plots(images_dir, out_dir):
     lines = ["## Error against time", "",
              "One point per method x tolerance x ISA x entry (x: ns/pixel over all frames of the material; y: the "
@@ -181,6 +188,7 @@ def main():
     lines += section_claim_meshes(records)
     lines += section_goal(records)
     lines += hires_section.section(a.hires)
+    lines += section_directions()
     lines += section_all_methods(records)
     lines += section_plots(os.path.abspath(a.images), out_dir)
     lines += section_micro(a.micro)
