@@ -8,9 +8,24 @@
 namespace spanshade::detail {
 
 // Which specialization of a method: the specular term left out, or kept with an integer exponent
-// (repeated squaring) or a general one (exp/log).
-enum class Variant : int { diffuse = 0, specular_int = 1, specular_general = 2 };
-inline constexpr int kVariantCount = 3;
+// (repeated squaring) or a general one (exp/log); each for any number of lights, or for exactly one (the
+// light loops compiled out: one light is the common case).
+enum class Variant : int {
+  diffuse = 0,
+  specular_int = 1,
+  specular_general = 2,
+  diffuse_one_light = 3,
+  specular_int_one_light = 4,
+  specular_general_one_light = 5,
+};
+inline constexpr int kVariantCount = 6;
+inline constexpr int kOneLightVariants = 3;  // variant v + kOneLightVariants is v for one light
+template <Variant V>
+inline constexpr bool kSpecular = static_cast<int>(V) % kOneLightVariants != 0;
+template <Variant V>
+inline constexpr bool kIntExponent = static_cast<int>(V) % kOneLightVariants == 1;
+template <Variant V>
+inline constexpr bool kOneLight = static_cast<int>(V) >= kOneLightVariants;
 
 struct KernelTable {
   Isa isa;

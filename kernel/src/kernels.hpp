@@ -15,6 +15,9 @@
 
 namespace spanshade::SPANSHADE_ISA_NS {
 using detail::Variant;
+using detail::kIntExponent;
+using detail::kOneLight;
+using detail::kSpecular;
 
 #include "span_setup.hpp"
 #include "shade_tail.hpp"
@@ -112,9 +115,15 @@ constexpr void fill_row(detail::KernelTable& t) noexcept {
   t.fns[m][0] = &span_kernel<Arch, M, Variant::diffuse>;
   t.fns[m][1] = &span_kernel<Arch, M, Variant::specular_int>;
   t.fns[m][2] = &span_kernel<Arch, M, Variant::specular_general>;
+  t.fns[m][3] = &span_kernel<Arch, M, Variant::diffuse_one_light>;
+  t.fns[m][4] = &span_kernel<Arch, M, Variant::specular_int_one_light>;
+  t.fns[m][5] = &span_kernel<Arch, M, Variant::specular_general_one_light>;
   t.triangle_fns[m][0] = &triangle_kernel<Arch, M, Variant::diffuse>;
   t.triangle_fns[m][1] = &triangle_kernel<Arch, M, Variant::specular_int>;
   t.triangle_fns[m][2] = &triangle_kernel<Arch, M, Variant::specular_general>;
+  t.triangle_fns[m][3] = &triangle_kernel<Arch, M, Variant::diffuse_one_light>;
+  t.triangle_fns[m][4] = &triangle_kernel<Arch, M, Variant::specular_int_one_light>;
+  t.triangle_fns[m][5] = &triangle_kernel<Arch, M, Variant::specular_general_one_light>;
 }
 
 // The table for one ISA, in Method order.

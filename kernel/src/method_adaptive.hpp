@@ -111,13 +111,13 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   };
   // Value-aware bounds: kd (N.L)+ <= max(0, a, a + m b) / rmin over the span (a + i b is linear); N.H by top_of.
   F lit = zero, spec_weight[kMaxLights];
-  for (int l = 0; l < p.light_count; ++l) {
+  for (int l = 0; l < light_count<V>(p); ++l) {
     const F a = vload_lanes<Arch>(&s.a[l][v]), b = vload_lanes<Arch>(&s.b[l][v]);
     lit = lit + vmax(zero, vmax(a, a + mf * b)) * inv_rmin;
-    if constexpr (V != Variant::diffuse) {
+    if constexpr (kSpecular<V>) {
       const F e = vload_lanes<Arch>(&s.e[l][v]), f = vload_lanes<Arch>(&s.f[l][v]);
       const F top = top_of(e, f);
-      const F topn = V == Variant::specular_int ? pow_int(top, p.int_exponent) : pow_general(top, p.exponent);
+      const F topn = kIntExponent<V> ? pow_int(top, p.int_exponent) : pow_general(top, p.exponent);
       spec_weight[l] = broadcast<F>(p.lights[l].ks) * topn;
     }
   }
@@ -126,24 +126,24 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const F budget = broadcast<F>(p.budget);
   const auto error = [&](F err) {
     F total = lit * err;
-    if constexpr (V != Variant::diffuse) {
+    if constexpr (kSpecular<V>) {
       const float n = p.exponent;
       const F nm1e = broadcast<F>(n > 1.0f ? n - 1.0f : 0.0f) * err;
       F growth = broadcast<F>(n) * err * (one + broadcast<F>(2.0f) * nm1e);
       growth = vselect(nm1e <= half, growth, broadcast<F>(1e30f));
-      for (int l = 0; l < p.light_count; ++l) total = total + spec_weight[l] * growth;
+      for (int l = 0; l < light_count<V>(p); ++l) total = total + spec_weight[l] * growth;
     }
     return total;
   };
   F fit_error = zero;
-  for (int l = 0; l < p.light_count; ++l) {
+  for (int l = 0; l < light_count<V>(p); ++l) {
     fit_error = fit_error + broadcast<F>(p.lights[l].kd) * amplitude(p.lights[l].l) * delta;
-    if constexpr (V != Variant::diffuse) {
+    if constexpr (kSpecular<V>) {
       // ks |x^n - y^n| <= ks n max(x, y)^(n - 1) |x - y| for x, y in [0, 1], n >= 1.
       const F e = vload_lanes<Arch>(&s.e[l][v]), f = vload_lanes<Arch>(&s.f[l][v]);
       const F top = vmin(one, top_of(e, f) + delta);
       const float n = p.exponent;
-      const F slope = n >= 1.0f ? broadcast<F>(n) * (V == Variant::specular_int ? pow_int(top, p.int_exponent - 1)
+      const F slope = n >= 1.0f ? broadcast<F>(n) * (kIntExponent<V> ? pow_int(top, p.int_exponent - 1)
                                                                                : pow_general(top, n - 1.0f))
                                 : zero;
       fit_error = fit_error + broadcast<F>(p.lights[l].ks) * slope * amplitude(p.lights[l].h) * delta;
@@ -168,9 +168,9 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     vstore(row1 + v, vselect(flat, b * scale, vselect(fitted, c1, b)));
     vstore(row2 + v, vselect(fitted, c2, zero));
   };
-  for (int l = 0; l < p.light_count; ++l) {
+  for (int l = 0; l < light_count<V>(p); ++l) {
     fit(s.a[l], s.b[l], s.a2[l]);
-    if constexpr (V != Variant::diffuse) fit(s.e[l], s.f[l], s.e2[l]);
+    if constexpr (kSpecular<V>) fit(s.e[l], s.f[l], s.e2[l]);
   }
   // Spans that come near zero length (or are not shaded at all) keep the guarded exact path: tier 2.
   store_codes<Arch>(&s.tier[v], vmax(tier, broadcast<F>(2.0f) * state_of<Arch>(s, v)));
@@ -225,9 +225,9 @@ SPANSHADE_INLINE bool shade_segments(const Prepared& p, const SpanArgs& args, co
       k1 = (vm - v0) * inv_m - k2 * ms;
       k0 = v0;
     };
-    for (int l = 0; l < p.light_count; ++l) {
+    for (int l = 0; l < light_count<V>(p); ++l) {
       fit(s.a(l), s.b(l), c.c0[l], c.c1[l], c.c2[l]);
-      if constexpr (V != Variant::diffuse) fit(s.e(l), s.f(l), c.h0[l], c.h1[l], c.h2[l]);
+      if constexpr (kSpecular<V>) fit(s.e(l), s.f(l), c.h0[l], c.h1[l], c.h2[l]);
     }
     for (std::int32_t base = 0; base < n; base += W) {
       const F idx = lanes + broadcast<F>(static_cast<float>(base));

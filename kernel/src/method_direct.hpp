@@ -55,9 +55,9 @@ SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const
   }
   F diffuse = broadcast<F>(0.0f);
   F spec = broadcast<F>(0.0f);
-  for (int l = 0; l < p.light_count; ++l) {
+  for (int l = 0; l < light_count<V>(p); ++l) {
     diffuse = diffuse + vmax(madd(c.b(l), idx, c.a(l)), broadcast<F>(0.0f));
-    if constexpr (V != Variant::diffuse) {
+    if constexpr (kSpecular<V>) {
       const F h = madd(c.f(l), idx, c.e(l)) * r;
       spec = spec + specular_term<V>(p, h, p.lights[l].ks);
     }
@@ -86,9 +86,9 @@ SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Prepared& p, const C
   using F = typename Lanes<Arch>::F;
   F diffuse = broadcast<F>(0.0f);
   F spec = broadcast<F>(0.0f);
-  for (int l = 0; l < p.light_count; ++l) {
+  for (int l = 0; l < light_count<V>(p); ++l) {
     diffuse = diffuse + vmax(vfma(vfma(c.a2(l), idx, c.b(l)), idx, c.a(l)), broadcast<F>(0.0f));
-    if constexpr (V != Variant::diffuse) {
+    if constexpr (kSpecular<V>) {
       spec = spec + specular_term<V>(p, vfma(vfma(c.e2(l), idx, c.f(l)), idx, c.e(l)), p.lights[l].ks);
     }
   }

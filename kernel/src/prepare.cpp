@@ -157,9 +157,11 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   p.isa = isa;
   prepare_adaptive(setup, p);
 
-  const detail::Variant variant = !p.specular ? detail::Variant::diffuse
-                                  : integral  ? detail::Variant::specular_int
-                                              : detail::Variant::specular_general;
+  const detail::Variant material = !p.specular ? detail::Variant::diffuse
+                                   : integral  ? detail::Variant::specular_int
+                                               : detail::Variant::specular_general;
+  const detail::Variant variant = static_cast<detail::Variant>(
+      static_cast<int>(material) + (p.light_count == 1 ? detail::kOneLightVariants : 0));
   const detail::KernelTable* table = detail::table_for(isa);
   out->fn = table->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
   out->triangle_fn = table->triangle_fns[static_cast<int>(setup.method)][static_cast<int>(variant)];

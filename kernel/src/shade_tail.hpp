@@ -2,6 +2,16 @@
 // exponent, sum the lights, clamp, and write the caller's outputs. Written once over lane type F.
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
+// The number of lights: a constant for the one-light variants, so their light loops unroll away.
+template <Variant V>
+SPANSHADE_INLINE int light_count(const Prepared& p) noexcept {
+  if constexpr (kOneLight<V>) {
+    return 1;
+  } else {
+    return p.light_count;
+  }
+}
+
 // x^n for x in [0, 1] and integer n >= 0, by repeated squaring (n = 32: five multiplies).
 template <class F>
 SPANSHADE_INLINE F pow_int(F x, std::int32_t n) noexcept {
@@ -28,7 +38,7 @@ SPANSHADE_INLINE FB<A> pow_general(FB<A> x, float n) noexcept {
 template <Variant V, class F>
 SPANSHADE_INLINE F specular_term(const Prepared& p, F s, float ks) noexcept {
   const F c = vmin(vmax(s, broadcast<F>(0.0f)), broadcast<F>(1.0f));  // value first: maxps scrubs NaN
-  if constexpr (V == Variant::specular_int) {
+  if constexpr (kIntExponent<V>) {
     return broadcast<F>(ks) * pow_int(c, p.int_exponent);
   } else {
     return broadcast<F>(ks) * pow_general(c, p.exponent);
@@ -77,11 +87,11 @@ template <class Arch, Variant V, class DotFn>
 SPANSHADE_INLINE typename Lanes<Arch>::F shade_unit(const Prepared& p, DotFn&& dots) noexcept {
   using F = typename Lanes<Arch>::F;
   F sum = broadcast<F>(p.ambient);
-  for (int l = 0; l < p.light_count; ++l) {
+  for (int l = 0; l < light_count<V>(p); ++l) {
     F d, s;
     dots(l, d, s);
     sum = sum + vmax(d, broadcast<F>(0.0f));
-    if constexpr (V != Variant::diffuse) sum = sum + specular_term<V>(p, s, p.lights[l].ks);
+    if constexpr (kSpecular<V>) sum = sum + specular_term<V>(p, s, p.lights[l].ks);
   }
   return vmin(sum, broadcast<F>(1.0f));
 }

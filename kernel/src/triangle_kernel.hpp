@@ -67,10 +67,10 @@ inline void triangle_batch(const Prepared& p, const TriangleState& t, const Tria
     } else {
       store_codes<Arch>(&s.state[v], broadcast<F>(float(kSpanOk)));
     }
-    for (int l = 0; l < p.light_count; ++l) {
+    for (int l = 0; l < light_count<V>(p); ++l) {
       vstore(&s.a[l][v], plane(ap[l], dx, dy));
       vstore(&s.b[l][v], broadcast<F>(ap[l][1]));
-      if constexpr (V != Variant::diffuse) {
+      if constexpr (kSpecular<V>) {
         vstore(&s.e[l][v], plane(ep[l], dx, dy));
         vstore(&s.f[l][v], broadcast<F>(ep[l][1]));
       }
@@ -186,15 +186,15 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
     const F r0 = vrsqrt_nr(q0), rh = vrsqrt_nr(qh), rm = vrsqrt_nr(qm);
     const F inv_m = vselect(mf > zero, vrcp_nr(vmax(mf, one)), zero);
     F fit_error = zero;
-    for (int l = 0; l < p.light_count; ++l) {
+    for (int l = 0; l < light_count<V>(p); ++l) {
       fit_error = fit_error + broadcast<F>(p.lights[l].kd) * amplitude(t.l_cross[l]) * delta;
-      if constexpr (V != Variant::diffuse) {
+      if constexpr (kSpecular<V>) {
         // N.H over the span is at most its larger normalized end + theta^2 / 8 (see top_of in classify_lanes).
         const F e = plane(t.e[l], dx, dy), f = broadcast<F>(t.e[l][1]);
         const F arc_top = vmax(e * r0, (e + mf * f) * rm) + broadcast<F>(0.125f) * mk2 + broadcast<F>(1e-6f);
         const F top = vmin(one, vmax(zero, arc_top) + delta);
         const float nexp = p.exponent;
-        const F slope = nexp >= 1.0f ? broadcast<F>(nexp) * (V == Variant::specular_int ? pow_int(top, p.int_exponent - 1)
+        const F slope = nexp >= 1.0f ? broadcast<F>(nexp) * (kIntExponent<V> ? pow_int(top, p.int_exponent - 1)
                                                                                         : pow_general(top, nexp - 1.0f))
                                      : zero;
         fit_error = fit_error + broadcast<F>(p.lights[l].ks) * slope * amplitude(t.h_cross[l]) * delta;
@@ -220,9 +220,9 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
       vstore(row1 + v, vselect(fits, (vm - v0) * inv_m - c2 * mf, b));
       vstore(row2 + v, c2);
     };
-    for (int l = 0; l < p.light_count; ++l) {
+    for (int l = 0; l < light_count<V>(p); ++l) {
       fit(t.a[l], s.a[l], s.b[l], s.a2[l]);
-      if constexpr (V != Variant::diffuse) fit(t.e[l], s.e[l], s.f[l], s.e2[l]);
+      if constexpr (kSpecular<V>) fit(t.e[l], s.e[l], s.f[l], s.e2[l]);
     }
     vstore(&s.q0[v], q0);
     vstore(&s.q1[v], q1);

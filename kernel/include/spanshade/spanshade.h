@@ -215,7 +215,7 @@ struct Shader {
 };
 
 // Validates the setup and picks the kernel specialized for it (method, ISA, diffuse-only or specular,
-// integer or general exponent). All parameter errors are reported here, never per pixel.
+// integer or general exponent, one light or several). All parameter errors are reported here, never per pixel.
 SPANSHADE_API Status prepare(const ShadingSetup& setup, Shader* out) noexcept;
 
 // ---- spans ---------------------------------------------------------------------------------------------------
