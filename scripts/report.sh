@@ -58,8 +58,8 @@ echo "report: spanshade bench ${bench_args[*]} (progress on stderr)" >&2
 # High resolution on low-poly meshes (80-992 triangles; procedural or carried by the repository, so a clean clone
 # has them all): long visible runs, where adaptive normalization has the most to save. One run per ISA (--isa takes
 # one); an ISA the CPU lacks is skipped, and a run that fails leaves no file, which the report then says.
-hires_meshes=(--mesh procedural:icosphere-80 --mesh procedural:torus-324 --mesh meshes/mushroom.off
-              --mesh meshes/teapot.obj)
+hires_meshes=(--mesh procedural:icosphere-80 --mesh procedural:sphere-240 --mesh procedural:torus-324
+              --mesh meshes/mushroom.off --mesh meshes/teapot.obj)
 hires_files=()
 hires_commands=()
 for isa in avx512 avx2; do
