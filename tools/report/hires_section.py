@@ -1,6 +1,6 @@
 """The "High resolution" section of BENCHMARKS.md, from the report's high-resolution `spanshade bench` runs.
 
-scripts/report.sh runs `spanshade bench` on a few low-poly meshes at 2048x2048 (one run per ISA), where the
+scripts/report.sh runs `spanshade bench` on a few low- and mid-poly meshes at 2048x2048 (one run per ISA), where the
 visible runs are long: the regime in which adaptive normalization has the most to save. Every figure comes
 from those JSON files; the one constant is the 1.3x threshold of the project's goal against `exact`.
 """
