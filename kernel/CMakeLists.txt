@@ -17,6 +17,10 @@ set(_isa_flags_avx512 "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-ma
 # gcc 12 defines some AVX-512BW intrinsics as macros with C casts when __OPTIMIZE__ is unset (-O0); those casts
 # reject xsimd 8.1's batch<int> (xsimd::select, reached from xsimd::log). -Og keeps Debug builds debuggable.
 list(APPEND _isa_flags_avx512 "$<$<CONFIG:Debug>:-Og>")
+# scalar means one lane: left to the auto-vectorizer, some kernels (the one-light floor) became SSE2 code and
+# others did not, so the scalar rows compared different things.
+set_source_files_properties(src/isa_scalar.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU>:-fno-tree-vectorize>;$<$<CXX_COMPILER_ID:Clang>:-fno-vectorize>;$<$<CXX_COMPILER_ID:Clang>:-fno-slp-vectorize>")
 foreach(isa IN LISTS SPANSHADE_ISAS)
   if(NOT isa MATCHES "^(sse41|avx2|avx512)$")
     message(FATAL_ERROR "SPANSHADE_ISAS: unknown ISA '${isa}' (expected sse41, avx2, avx512)")
