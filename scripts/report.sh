@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds spanshade, runs `spanshade bench` on the default mesh set, a high-resolution `spanshade bench` on a few
 # low- and mid-poly meshes (2048x2048, avx512 and avx2: about two minutes), the micro-benchmarks and
-# `spanshade stability`, and writes BENCHMARKS.md with its plots in docs/images/. Takes about 15 minutes (build included); run it on an
-# otherwise idle machine (timings are recorded, never judged, but noise shows in every number).
+# `spanshade stability`, and writes BENCHMARKS.md with its plots in docs/images/. Takes about 17 minutes (build
+# included); run it on an otherwise idle machine (timings are recorded, never judged, but noise shows in every number).
 #
 #   ./scripts/report.sh           the full report: BENCHMARKS.md, docs/images/*.png
 #   ./scripts/report.sh --quick   the same pipeline in about a minute, written to build/report/quick/
