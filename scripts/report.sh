@@ -2,7 +2,8 @@
 # Builds spanshade, runs `spanshade bench` on the default mesh set, a high-resolution `spanshade bench` on a few
 # low- and mid-poly meshes (2048x2048, avx512 and avx2: about two minutes), the micro-benchmarks and
 # `spanshade stability`, and writes BENCHMARKS.md with its plots in docs/images/. Takes about 17 minutes (build
-# included); run it on an otherwise idle machine (timings are recorded, never judged, but noise shows in every number).
+# included); run it on an otherwise idle machine (timings are recorded, never judged, but noise shows in every
+# number).
 #
 #   ./scripts/report.sh           the full report: BENCHMARKS.md, docs/images/*.png
 #   ./scripts/report.sh --quick   the same pipeline in about a minute, written to build/report/quick/
@@ -56,8 +57,9 @@ echo "report: spanshade bench ${bench_args[*]} (progress on stderr)" >&2
 "$bin/spanshade" bench "${bench_args[@]}" --json "$out/bench.json" > "$out/bench_summary.txt"
 
 # High resolution on low- and mid-poly meshes (80-1280 triangles; procedural or carried by the repository, so a
-# clean clone has them all): long visible runs, where adaptive normalization has the most to save. One run per ISA (--isa takes
-# one); an ISA the CPU lacks is skipped, and a run that fails leaves no file, which the report then says.
+# clean clone has them all): long visible runs, where adaptive normalization has the most to save. One run per
+# ISA (--isa takes one); an ISA the CPU lacks is skipped, and a run that fails leaves no file, which the report
+# then says.
 hires_meshes=(--mesh procedural:icosphere-80 --mesh procedural:sphere-240 --mesh procedural:torus-324
               --mesh meshes/mushroom.off --mesh meshes/teapot.obj --mesh procedural:icosphere-1280)
 hires_files=()
