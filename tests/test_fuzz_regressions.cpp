@@ -99,6 +99,47 @@ TEST(FuzzRegressions, OnePixelSpanIgnoresItsStep) {
   }
 }
 
+// The same span, diffuse only, three lights: scaled up with n0 by 2^77, the unused step overflowed |dn|^2 to
+// inf, and i * inf at i = 0 is NaN, so exact-ieee shaded 1 instead of 0.550 (fuzz_span, CI). The rescale now
+// drops a one-pixel span's step.
+TEST(FuzzRegressions, OnePixelSpanStepCannotOverflowWhenScaled) {
+  spanshade::ShadingSetup setup;
+  setup.material.ambient = 0x1.55532ap-2f;
+  setup.material.diffuse = 0x1.252242p-1f;
+  setup.material.specular = 0.0f;
+  setup.material.exponent = 1.0f;
+  setup.tolerance_lsb = 0x1.310708p+2f;
+  setup.light_count = 3;
+  const float directions[3][3] = {{0x1.0008p+12f, 0x1.0008p+12f, 0x1p-1f},
+                                  {0x1.64p+0f, -0x1.3d3b38p-64f, -0x1.3d333p-72f},
+                                  {0x1.9e5598p-1f, 0x1.615e88p-126f, 0x1.655d58p-1f}};
+  const float intensities[3] = {0x1.b26db4p-1f, 0x1.2f2d2ap-1f, 0x1.2927eap-1f};
+  for (int l = 0; l < 3; ++l) {
+    setup.lights[l].intensity = intensities[l];
+    for (int c = 0; c < 3; ++c) setup.lights[l].direction[c] = directions[l][c];
+  }
+  spanshade::Span span;
+  span.count = 1;
+  span.n0[0] = 0.0f;
+  span.n0[1] = -0x1.1312a4p-108f;
+  span.n0[2] = 0x1p-77f;
+  span.dn[0] = -0x1.99999ap-5f;
+  span.dn[1] = -0x1.4853d4p-5f;
+  span.dn[2] = 0x1.0108d2p-5f;
+  for (Isa isa : supported()) {
+    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive, Method::floor}) {
+      spanshade::Shader shader;
+      const std::vector<float> out = shade(setup, m, isa, span, &shader);
+      const double want = spanshade::reference::phong_pixel(lighting_of(setup, shader), span, 0);
+      if (m == Method::floor) {
+        EXPECT_TRUE(out[0] >= 0.0f && out[0] <= 1.0f) << spanshade::isa_name(isa);  // no bound, but finite
+      } else {
+        EXPECT_NEAR(out[0], want, 1e-5) << spanshade::isa_name(isa) << " " << spanshade::method_name(m);
+      }
+    }
+  }
+}
+
 // Found as an exact-ieee accuracy failure: light 2 points along +y, the viewer along -y (both given with
 // denormal side components), so L + V is almost zero and the half vector is ill-conditioned. prepare()
 // rounds L + V to float before normalizing, so its H differs from a float64 H (by up to 6e-4 in intensity

@@ -112,7 +112,8 @@ inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   store_codes<Arch>(&s.state[v], state);
   // Finite lanes outside the safe range, including those that read as all-zero: under the caller's DAZ a
   // denormal input reads as zero, so only a look at its bits (in setup_batch) can tell.
-  return (probe == zero) & ((big < broadcast<F>(0x1p-40f)) | (big > broadcast<F>(0x1p40f)));
+  const auto tiny = big < broadcast<F>(0x1p-40f), huge = big > broadcast<F>(0x1p40f);
+  return (probe == zero) & (tiny | huge);
 }
 
 // Power-of-two scaling on the bits of a float, independent of DAZ/FTZ (rare path only).
@@ -215,7 +216,8 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
     if (top == kNoExponent || (top >= -40 && top <= 40)) continue;
     for (int c = 0; c < 3; ++c) {
       s.n0[c][k] = scale_bits(sp.n0[c], -top);
-      s.dn[c][k] = scale_bits(sp.dn[c], -top);
+      // ... and scaled with n0 it may overflow: |dn|^2 = inf times i = 0 is NaN (fuzz_span: exact-ieee gave 1).
+      s.dn[c][k] = sp.count > 1 ? scale_bits(sp.dn[c], -top) : 0.0f;
     }
   }
   for (int v = 0; v < lanes; v += W) setup_lanes<Arch>(p, s, v);
