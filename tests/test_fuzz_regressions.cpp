@@ -65,6 +65,19 @@ TEST(FuzzRegressions, SmallNormalInsideALargeSpanIsLit) {
   }
 }
 
+// The one-pixel span of the two regressions below: n0 tiny, dn ordinary.
+spanshade::Span one_pixel_span_with_tiny_n0() {
+  spanshade::Span span;
+  span.count = 1;
+  span.n0[0] = 0.0f;
+  span.n0[1] = -0x1.1312a4p-108f;
+  span.n0[2] = 0x1p-77f;
+  span.dn[0] = -0x1.99999ap-5f;
+  span.dn[1] = -0x1.4853d4p-5f;
+  span.dn[2] = 0x1.0108d2p-5f;
+  return span;
+}
+
 // Found as: a one-pixel span with n0 = (0, -0x1.1312a4p-108, 0x1p-77) and dn ~ 0.05 per component. The span
 // never uses dn, but the rescale took dn's magnitude for the span's reach, did not scale n0 up, and its |n0|^2
 // underflowed: adaptive (and exact) shaded it ambient only (0.309 against 1.0 in float64).
@@ -81,14 +94,7 @@ TEST(FuzzRegressions, OnePixelSpanIgnoresItsStep) {
   setup.viewer.direction[0] = 0.0f;
   setup.viewer.direction[1] = 0.0f;
   setup.viewer.direction[2] = 1.0f;
-  spanshade::Span span;
-  span.count = 1;
-  span.n0[0] = 0.0f;
-  span.n0[1] = -0x1.1312a4p-108f;
-  span.n0[2] = 0x1p-77f;
-  span.dn[0] = -0x1.99999ap-5f;
-  span.dn[1] = -0x1.4853d4p-5f;
-  span.dn[2] = 0x1.0108d2p-5f;
+  const spanshade::Span span = one_pixel_span_with_tiny_n0();
   for (Isa isa : supported()) {
     for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
       spanshade::Shader shader;
@@ -118,14 +124,7 @@ TEST(FuzzRegressions, OnePixelSpanStepCannotOverflowWhenScaled) {
     setup.lights[l].intensity = intensities[l];
     for (int c = 0; c < 3; ++c) setup.lights[l].direction[c] = directions[l][c];
   }
-  spanshade::Span span;
-  span.count = 1;
-  span.n0[0] = 0.0f;
-  span.n0[1] = -0x1.1312a4p-108f;
-  span.n0[2] = 0x1p-77f;
-  span.dn[0] = -0x1.99999ap-5f;
-  span.dn[1] = -0x1.4853d4p-5f;
-  span.dn[2] = 0x1.0108d2p-5f;
+  const spanshade::Span span = one_pixel_span_with_tiny_n0();
   for (Isa isa : supported()) {
     for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive, Method::floor}) {
       spanshade::Shader shader;
