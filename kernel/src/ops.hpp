@@ -48,8 +48,14 @@ inline float vsqrt(float a) noexcept { return std::sqrt(a); }
 inline float vfma(float a, float b, float c) noexcept { return a * b + c; }
 inline float vselect(bool m, float a, float b) noexcept { return m ? a : b; }
 inline void vstore(float* p, float v) noexcept { *p = v; }
-inline std::int32_t vtrunc(float v) noexcept { return static_cast<std::int32_t>(v); }  // cvttss2si, like cvttps2dq
+inline std::int32_t vbits(float v) noexcept {  // the float's bit pattern, as movd would give it
+  std::int32_t i;
+  std::memcpy(&i, &v, sizeof i);
+  return i;
+}
 inline void vstore_u32(std::uint32_t* p, std::uint32_t v) noexcept { *p = v; }
+// r | g << 8 | b << 16 | alpha 255, each channel in its low byte: anything in bits 24-31 above it (rgba_of's
+// exponent bits) is shifted out for g and b and covered by alpha for r.
 inline std::uint32_t vpack_rgba(std::int32_t r, std::int32_t g, std::int32_t b) noexcept {
   return static_cast<std::uint32_t>(r) | static_cast<std::uint32_t>(g) << 8 | static_cast<std::uint32_t>(b) << 16 |
          0xFF000000u;
@@ -86,7 +92,7 @@ inline FB<A> vselect(xsimd::batch_bool<float, A> m, FB<A> a, FB<A> b) noexcept {
 template <class A>
 inline void vstore(float* p, FB<A> v) noexcept { v.store_unaligned(p); }
 template <class A>
-inline IB<A> vtrunc(FB<A> v) noexcept { return xsimd::to_int(v); }  // cvttps2dq on every x86 ISA in 8.1
+inline IB<A> vbits(FB<A> v) noexcept { return xsimd::bitwise_cast<IB<A>>(v); }  // no instruction
 template <class A>
 inline void vstore_u32(std::uint32_t* p, IB<A> v) noexcept { v.store_unaligned(reinterpret_cast<std::int32_t*>(p)); }
 template <class A>

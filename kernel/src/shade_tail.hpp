@@ -45,14 +45,18 @@ SPANSHADE_INLINE F specular_term(const Prepared& p, F s, float ks) noexcept {
   }
 }
 
-// Packed 8-bit RGBA of an intensity vector: intensity and colour lie in [0, 1], so i*c*255 + 0.5
-// truncates to round-to-nearest in [0, 255].
+// Packed 8-bit RGBA of an intensity vector. Each channel x = I c 255 lies in [0, 255] (intensity and colour
+// lie in [0, 1]), so x + 2^23 rounds it to an integer (to nearest, ties to even, in the default rounding mode)
+// and leaves that integer in the low mantissa bits, under the exponent bits 0x4B000000: no float-to-int
+// conversion, one operation per channel fewer than truncating x + 0.5 (the pixels' output is a large share of
+// every method's time). vpack_rgba's shifts push g's and b's exponent bits out of the word; alpha covers r's.
 template <class Arch>
 SPANSHADE_INLINE auto rgba_of(const Prepared& p, typename Lanes<Arch>::F intensity) noexcept {
   using F = typename Lanes<Arch>::F;
-  const auto r = vtrunc(intensity * broadcast<F>(p.colour[0] * 255.0f) + broadcast<F>(0.5f));
-  const auto g = vtrunc(intensity * broadcast<F>(p.colour[1] * 255.0f) + broadcast<F>(0.5f));
-  const auto b = vtrunc(intensity * broadcast<F>(p.colour[2] * 255.0f) + broadcast<F>(0.5f));
+  const F round_to_integer = broadcast<F>(8388608.0f);  // 2^23
+  const auto r = vbits(intensity * broadcast<F>(p.colour[0] * 255.0f) + round_to_integer);
+  const auto g = vbits(intensity * broadcast<F>(p.colour[1] * 255.0f) + round_to_integer);
+  const auto b = vbits(intensity * broadcast<F>(p.colour[2] * 255.0f) + round_to_integer);
   return vpack_rgba(r, g, b);
 }
 

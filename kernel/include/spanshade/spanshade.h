@@ -14,7 +14,8 @@
 // Shading model (Blinn-Phong, directional lights, infinite viewer), per pixel with unit normal N:
 //   I = ambient + sum_l intensity_l * (diffuse * max(N.L_l, 0) + specular * max(N.H_l, 0)^exponent)
 //   intensity output = clamp(I, 0, 1);  rgba8 = round(255 * clamp(I * colour_c, 0, 1)) per channel, alpha 255,
-//   packed as r | g << 8 | b << 16 | a << 24 (bytes R, G, B, A in memory on little-endian machines).
+//   packed as r | g << 8 | b << 16 | a << 24 (bytes R, G, B, A in memory on little-endian machines);
+//   round is to nearest, ties to even, in the default floating-point rounding mode.
 //   Specular is not gated by N.L (pure Phong term); 0^0 = 1.
 //
 // Threads: prepare() and shade_span() touch no global mutable state except the process-wide default ISA,
