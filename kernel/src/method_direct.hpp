@@ -40,32 +40,6 @@ struct Broadcast {
   F e2(int l) const noexcept { return broadcast<F>(s.e2(l)); }
 };
 
-// One vector of pixels of exact Phong in dot form (or adaptive tier-0 batches with Mode = unit).
-template <class Arch, Variant V, RFrom Mode, class Coef>
-SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
-  using F = typename Lanes<Arch>::F;
-  constexpr bool Ieee = Mode == RFrom::ieee || (Mode == RFrom::rsqrt_nr && kSqrtBeatsRsqrt<Arch>);
-  const auto madd = [](F x, F y, F z) SPANSHADE_LAMBDA_INLINE { return Ieee ? x * y + z : vfma(x, y, z); };
-  F r;
-  if constexpr (Mode == RFrom::unit) {
-    r = broadcast<F>(1.0f);  // x * 1 and fma(x, 1, y) round as adaptive's fitted loop does when a2 = e2 = 0
-  } else {
-    const F q = madd(madd(c.q2(), idx, c.q1()), idx, c.q0());
-    r = Ieee || kSqrtBeatsRsqrt<Arch> ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
-  }
-  F diffuse = broadcast<F>(0.0f);
-  F spec = broadcast<F>(0.0f);
-  for (int l = 0; l < light_count<V>(p); ++l) {
-    diffuse = diffuse + vmax(madd(c.b(l), idx, c.a(l)), broadcast<F>(0.0f));
-    if constexpr (kSpecular<V>) {
-      const F h = madd(c.f(l), idx, c.e(l)) * r;
-      spec = spec + specular_term<V>(p, h, p.lights[l].ks);
-    }
-  }
-  // r > 0, so max(a + i b, 0) r = max((a + i b) r, 0): one multiply for all lights.
-  return vmin(madd(diffuse, r, broadcast<F>(p.ambient)) + spec, broadcast<F>(1.0f));
-}
-
 // One vector of pixels with no normalization: the dot products of the unnormalized normal as they are.
 template <class Arch, Variant V, class Coef>
 SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
@@ -77,22 +51,46 @@ SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Prepared& p, const Co
 }
 
 // adaptive tier 1 (and tier 0 in mixed batches): the normalized dot products as quadratics in i, fitted
-// through three normalized nodes by classify_lanes; no per-pixel normalization.
-// Sums in the order of dot_form_pixel<unit> (diffuse terms, then ambient, then specular terms): with
-// a2 = e2 = 0 (tier 0) it returns the same bits, so a span shades the same in a batch of tier-0 spans (the
-// unit loop) and in a mixed one (this loop): shade_spans() == shade_span() (found by the fuzzer).
+// through three normalized nodes by classify_lanes; no per-pixel normalization. Summed as floor_pixel sums:
+// with a2 = e2 = 0 (tier 0) fma(0, i, b) = b exactly, so a span shades to the same bits in a batch of tier-0
+// spans (floor_pixel) and in a mixed one (this loop): shade_spans() == shade_span() (found by the fuzzer).
 template <class Arch, Variant V, class Coef>
 SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
-  F diffuse = broadcast<F>(0.0f);
-  F spec = broadcast<F>(0.0f);
-  for (int l = 0; l < light_count<V>(p); ++l) {
-    diffuse = diffuse + vmax(vfma(vfma(c.a2(l), idx, c.b(l)), idx, c.a(l)), broadcast<F>(0.0f));
+  return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
+    d = vfma(vfma(c.a2(l), idx, c.b(l)), idx, c.a(l));
+    sp = vfma(vfma(c.e2(l), idx, c.f(l)), idx, c.e(l));
+  });
+}
+
+// One vector of pixels of exact Phong in dot form (or, with Mode = unit, adaptive's tier-0 batches: the
+// floor's pixels on dot products that already carry the span's constant).
+template <class Arch, Variant V, RFrom Mode, class Coef>
+SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const Coef& c, typename Lanes<Arch>::F idx) noexcept {
+  using F = typename Lanes<Arch>::F;
+  if constexpr (Mode == RFrom::unit) {
+    return floor_pixel<Arch, V>(p, c, idx);
+  } else {
+    constexpr bool Ieee = Mode == RFrom::ieee || kSqrtBeatsRsqrt<Arch>;
+    const auto madd = [](F x, F y, F z) SPANSHADE_LAMBDA_INLINE { return Ieee ? x * y + z : vfma(x, y, z); };
+    const F q = madd(madd(c.q2(), idx, c.q1()), idx, c.q0());
+    const F r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
+    // The sums start from the first light's term (0 + x is an addition the compiler may not drop: -0).
+    F diffuse = vmax(madd(c.b(0), idx, c.a(0)), broadcast<F>(0.0f));
+    F spec = broadcast<F>(0.0f);
+    if constexpr (kSpecular<V>) spec = specular_term<V>(p, madd(c.f(0), idx, c.e(0)) * r, p.lights[0].ks);
+    for (int l = 1; l < light_count<V>(p); ++l) {
+      diffuse = diffuse + vmax(madd(c.b(l), idx, c.a(l)), broadcast<F>(0.0f));
+      if constexpr (kSpecular<V>) spec = spec + specular_term<V>(p, madd(c.f(l), idx, c.e(l)) * r, p.lights[l].ks);
+    }
+    // r > 0, so max(a + i b, 0) r = max((a + i b) r, 0): one multiply for all lights.
+    const F lit = madd(diffuse, r, broadcast<F>(p.ambient));
     if constexpr (kSpecular<V>) {
-      spec = spec + specular_term<V>(p, vfma(vfma(c.e2(l), idx, c.f(l)), idx, c.e(l)), p.lights[l].ks);
+      return vmin(lit + spec, broadcast<F>(1.0f));
+    } else {
+      return vmin(lit, broadcast<F>(1.0f));
     }
   }
-  return vmin(vfma(diffuse, broadcast<F>(1.0f), broadcast<F>(p.ambient)) + spec, broadcast<F>(1.0f));
 }
 
 template <class Arch, Variant V, class S>
