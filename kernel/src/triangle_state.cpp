@@ -58,6 +58,17 @@ double hull_min_bound(const dvec3 n[3]) noexcept {
   return std::min({dot(n[0], u), dot(n[1], u), dot(n[2], u)});
 }
 
+// x^n for the specular bound: repeated squaring when n is an integer (std::pow costs more than the rest of
+// this setup for a small triangle).
+double power(double x, const Prepared& p) noexcept {
+  if (p.int_exponent < 0) return std::pow(x, double(p.exponent));
+  double result = 1.0;
+  for (std::int32_t n = p.int_exponent; n > 0; n >>= 1, x *= x) {
+    if (n & 1) result *= x;
+  }
+  return result;
+}
+
 void plane_of(double at_base, double gx, double gy, float out[3]) noexcept {
   out[0] = static_cast<float>(at_base);
   out[1] = static_cast<float>(gx);
@@ -85,7 +96,7 @@ void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3&
     lit += double(L.kd) * top_d / rmin;
     if (p.specular) {
       const double top = std::min(1.0, top_s / rmin);
-      spec_weight[l] = double(L.ks) * (p.exponent == 0.0f ? 1.0 : std::pow(top, double(p.exponent)));
+      spec_weight[l] = double(L.ks) * (p.exponent == 0.0f ? 1.0 : power(top, p));
     }
   }
   const auto error = [&](double err) {
@@ -205,7 +216,6 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
     plane_of(dot(hd, nb), dot(hd, gx), dot(hd, gy), out->e[l]);
   }
   out->q2 = static_cast<float>(dot(gx, gx));
-  if (p.method == Method::adaptive) set_arc_planes(p, nb, gx, gy, out);
   // The dot form |N|^2 = q0 + i (q1 + i q2) is accurate while |N| stays well away from zero over the
   // triangle (the span kernels' near-zero test, 1/16 of the largest |N|^2, taken over the whole triangle).
   double rmax = 0.0;
@@ -224,6 +234,7 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
   if (!(terms <= 4.0 * rmax)) return;
   out->path = TrianglePath::planes;
   classify(p, n, gx, gy, nb, hull_min, rmax, out);
+  if (p.method == Method::adaptive && out->tier != 0) set_arc_planes(p, nb, gx, gy, out);  // tier 1's bound
 }
 
 }  // namespace spanshade::detail
