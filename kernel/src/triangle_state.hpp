@@ -30,7 +30,8 @@ struct TriangleState {
   float e[kMaxLights][3];            // H.N as a plane
   float q2;                          // gx.gx: |N|^2 along a span is q0 + i (q1 + i q2)
   // N(dx, dy) x gx = cross0 + dy crossy (the normal of a span's great circle), and its dot products with each
-  // light's L and H (for the amplitude of N.L and N.H along the arc): planes in dy.
+  // light's L and H (for the amplitude of N.L and N.H along the arc): planes in dy. Filled for adaptive's
+  // triangles decided per span (tier 2) only.
   float cross0[3], crossy[3];
   float l_cross[kMaxLights][2], h_cross[kMaxLights][2];
   // adaptive only (2 for every other method):
