@@ -259,7 +259,7 @@ inline ::testing::AssertionResult outputs_sane(const Shaded& out, const ShadingS
     for (int c = 0; c < 3; ++c) {
       const double want = 255.0 * double(setup.material.colour[c]) * double(v);
       const double got = double((px >> (8 * c)) & 0xFFu);
-      // float rounding of v * (255 c) + 0.5 before truncation: a few ulps of 255.
+      // float rounding of v * (255 c) before it is rounded to an integer (rgba_of): a few ulps of 255.
       if (std::fabs(got - want) > 0.5 + 1e-4) {
         return ::testing::AssertionFailure() << "pixel " << i << " channel " << c << ": " << got << " for 255*c*I = "
                                              << want;
