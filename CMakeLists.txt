@@ -17,6 +17,9 @@ option(SPANSHADE_SANITIZE "Build with ASan and UBSan" OFF)
 option(SPANSHADE_TSAN "Build with ThreadSanitizer (not together with SPANSHADE_SANITIZE)" OFF)
 option(SPANSHADE_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(SPANSHADE_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; instruments the whole build)" OFF)
+# Meshes from outside the repository, opt-in: the benchmarks' default mesh set and the mesh tests add every
+# mesh file in this directory. Empty (the default): only the bundled meshes/ and the procedural ones.
+set(SPANSHADE_EXTRA_MESH_DIR "" CACHE PATH "Directory of extra meshes for the default mesh set (empty: none)")
 
 if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -10,24 +10,34 @@
 #                                 (never overwrites BENCHMARKS.md)
 #   --bin DIR                     use the executables in DIR (e.g. build-foo/bin) instead of building
 #                                 build/; output then goes to DIR/../report/
+#   --extra-meshes DIR            add every mesh file in DIR to the default mesh set (configures build/
+#                                 with SPANSHADE_EXTRA_MESH_DIR=DIR; without it the set is the bundled meshes/
+#                                 and the procedural ones, whatever an earlier run configured)
 # Raw JSON goes to build/report/ (bench.json, bench_hires_<isa>.json, micro.json, stability.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 quick=0
 bin=
+extra_meshes=
 args=("$@")
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1 ;;
     --bin) bin=${2:?--bin needs a directory}; shift ;;
-    *) echo "usage: $0 [--quick] [--bin DIR]" >&2; exit 2 ;;
+    --extra-meshes) extra_meshes=${2:?--extra-meshes needs a directory}; shift ;;
+    *) echo "usage: $0 [--quick] [--bin DIR] [--extra-meshes DIR]" >&2; exit 2 ;;
   esac
   shift
 done
 
+if [ -n "$bin" ] && [ -n "$extra_meshes" ]; then
+  echo "$0: --extra-meshes configures build/; with --bin, configure that build with -DSPANSHADE_EXTRA_MESH_DIR" >&2
+  exit 2
+fi
 if [ -z "$bin" ]; then
-  scripts/build.sh
+  [ -z "$extra_meshes" ] || extra_meshes=$(cd "$extra_meshes" && pwd)
+  scripts/build.sh -DSPANSHADE_EXTRA_MESH_DIR="$extra_meshes"
   bin=build/bin
 fi
 py=/usr/bin/python3

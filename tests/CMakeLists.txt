@@ -12,7 +12,7 @@ target_link_libraries(spanshade_tests PRIVATE
   GTest::gtest GTest::gtest_main spanshade_warnings)
 target_compile_definitions(spanshade_tests PRIVATE
   SPANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SPANSHADE_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
+  SPANSHADE_EXTRA_MESH_DIR="${SPANSHADE_EXTRA_MESH_DIR}"
   SPANSHADE_CLI="$<$<TARGET_EXISTS:spanshade_cli>:$<TARGET_FILE:spanshade_cli>>")
 gtest_discover_tests(spanshade_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

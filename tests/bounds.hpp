@@ -1,4 +1,4 @@
-// Error bounds the tests assert, each computed from the span in double (MATH.md sections cited).
+// Error bounds the tests assert, each computed from the span in double (docs/MATH.md sections cited; the table of §6).
 // Two kinds of term:
 //   model terms: the method's own approximation in exact arithmetic (Gouraud, Lyon, the slerp/Phong gap,
 //     the bisection residual d);
@@ -58,7 +58,7 @@ inline double kappa(const Span& s, int i) {
 }
 
 // Float error of the dot-product error e for the methods that evaluate pixel i directly.
-//   exact, exact-ieee (dot form, MATH.md 5): a + i b, e + i f carry the dot3 roundings of their coefficients
+//   exact, exact-ieee (dot form, docs/MATH.md §5.3): a + i b, e + i f carry the dot3 roundings of their coefficients
 //     (3u S each, +u for kd) and <= 2 roundings of the affine step: 6u S, i.e. 6u kappa after the division by
 //     |P|, plus (lights-1) u kappa for summing the lights before the multiply by r. |P|^2 = q0 + i(q1 + i q2):
 //     3u S^2 from the coefficients, <= 4u S^2 from Horner without FMA, so r = q^-1/2 has relative error
@@ -85,7 +85,7 @@ inline double exact_bound(Method m, const Terms& t, const Span& s, int i) {
   return intensity_error(t, direct_float_error(m, t, kappa(s, i)));
 }
 
-// lyon at pixel i (MATH.md 6): the direction is standard Phong's, the length is g(s) = sqrt(s)(15 - 10s + 3s^2)/8
+// lyon at pixel i (docs/MATH.md §5.6): the direction is standard Phong's, the length is g(s) = sqrt(s)(15 - 10s + 3s^2)/8
 // with s = |P(i)|^2 / (|P(0)| |P(m)|) (the kernel scales the span so its end lengths are reciprocal). For unit ends
 // |g - 1| ~= 5 e^3/16, e = 1 - s <= sin^2(psi/2). Diffuse error kd |g - 1|; specular |min(xg, 1)^n - x^n| <= |g^n - 1|.
 inline double lyon_bound(const Terms& t, const Span& s, int i) {
@@ -128,15 +128,15 @@ inline int ceil_log2(int m) {
 
 // Float error of a slerp-family method against float64 slerp between the unit ends, as a dot-product error.
 //   Ends: n0 + m dn rounded (2u kappa_m), normalized (4u). Their error moves the arc's interior points by up to
-//   1/(2 cos(psi/2)) times as much (the midpoint direction's conditioning, MATH.md 4.4).
+//   1/(2 cos(psi/2)) times as much (the midpoint direction's conditioning, docs/MATH.md §7.5).
 //   bisection (and adaptive down to `levels`): z_1 = |Na + Nb| has absolute error ~8u, i.e. relative 4u/cos(psi/2);
 //     each level adds 3u (sum, product, 1/z) and scales inherited errors by 2/z_j = 1/cos(psi/2^j), whose product
-//     over all levels is (psi/2)/sin(psi/2) <= pi/2 (MATH.md 4.1: z's error contracts, nothing accumulates);
+//     over all levels is (psi/2)/sin(psi/2) <= pi/2 (docs/MATH.md §7.1: z's error contracts, nothing accumulates);
 //     the one-FMA interpolation inside a segment adds 4u (8u for adaptive's B + p G form, |B| <= 2).
 //   angular: psi, U and the seed are double-evaluated and rounded once (4u, and U = unit(Nb - cos(psi) Na) has the
 //     ends' error over sin(psi), multiplied by sin(p phi) <= sin(psi) near the ends: <= 2 + 1/cos(psi/2) times the
 //     ends' error); between re-seeds (every 256 pixels, chebyshev.inl) N += D rounds each of (c, s) by <= u/2 per
-//     step: <= 255 * u / sqrt(2) in the vector (MATH.md 6: "re-seeding every ~256 px").
+//     step: <= 255 * u / sqrt(2) in the vector (docs/MATH.md §5.7).
 inline double slerp_float_error(Method m, const Arc& arc, int levels) {
   const double c = std::max(std::cos(0.5 * arc.psi), 1e-6);
   const double ends = (2.0 * arc.kappa_end + 4.0) * kU;
@@ -148,32 +148,32 @@ inline double slerp_float_error(Method m, const Arc& arc, int levels) {
 inline int bisection_levels(const Arc& arc) { return std::min(13, ceil_log2(arc.m)); }
 
 // Angle (rad) between slerp of the unit ends and standard Phong at t: both run along the same great arc, the
-// nlerp of ends of lengths 1 and rho at angle atan2(t rho sin psi, 1 - t + t rho cos psi) from Na (MATH.md 2.1,
-// Table A; with rho != 1 it includes the end-length term of Table B).
+// nlerp of ends of lengths 1 and rho at angle atan2(t rho sin psi, 1 - t + t rho cos psi) from Na (docs/MATH.md §3.2,
+// with rho != 1 it includes the end-length term of §3.3).
 inline double slerp_phong_gap(const Arc& arc, double t) {
   const double nl = std::atan2(t * arc.rho * std::sin(arc.psi), 1.0 - t + t * arc.rho * std::cos(arc.psi));
   return std::fabs(nl - t * arc.psi);
 }
 
-// Largest slope of max(cos theta, 0)^n: M_n = sqrt(n) ((n-1)/n)^((n-1)/2) (MATH.md 2.1), for n >= 1.
+// Largest slope of max(cos theta, 0)^n: M_n = sqrt(n) ((n-1)/n)^((n-1)/2) (docs/MATH.md §3.4), for n >= 1.
 inline double specular_slope(double n) {
   if (n == 0.0) return 0.0;
   if (n <= 1.0) return 1.0;
   return std::sqrt(n) * std::pow((n - 1.0) / n, 0.5 * (n - 1.0));
 }
 
-// Intensity change when the unit normal turns by dtheta (MATH.md 2.1): diffuse 2 sin(dtheta/2) (chord), specular
+// Intensity change when the unit normal turns by dtheta (docs/MATH.md §3.4): diffuse 2 sin(dtheta/2) (chord), specular
 // M_n dtheta.
 inline double turn_error(const Terms& t, double dtheta) {
   return t.kd * 2.0 * std::sin(0.5 * dtheta) + (t.ks > 0.0 ? t.ks * std::min(1.0, specular_slope(t.n) * dtheta) : 0.0);
 }
 
-// The bisection residual d's intensity error (MATH.md 2.3, tight against slerp): kd d + ks (1 - (1-d)^n).
+// The bisection residual d's intensity error (docs/MATH.md §4.2, tight against slerp): kd d + ks (1 - (1-d)^n).
 inline double residual_error(const Terms& t, double d) {
   return t.kd * d + (t.ks > 0.0 ? t.ks * -std::expm1(t.n * std::log1p(-d)) : 0.0);
 }
 
-// Gouraud against standard Phong at t for unit ends (MATH.md 6), per light with x = L.N at the ends:
+// Gouraud against standard Phong at t for unit ends (docs/MATH.md §5.5), per light with x = L.N at the ends:
 //   where the lit sides agree the error is L.P (1/|P| - 1) <= 1 - |P(t)| (P = lerp of the unit ends);
 //   across the terminator Gouraud exceeds max(L.P, 0) by min((1-t) x_a, t |x_b|) <= t(1-t)(x_a - x_b)
 //   <= 2 t (1-t) sin(psi/2) (sin(psi/2)/2 at t = 1/2, the printed worst case), and falls below it by at most

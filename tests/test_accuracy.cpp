@@ -1,7 +1,7 @@
 // Every method against the float64 references (kernel/reference) over seeded random spans, once per ISA:
 // lengths 0-2048, psi 0-179 deg, unit, edge-interpolated and arbitrarily scaled ends, diffuse only and
 // specular n = 1, 8, 32, 128. Each pixel's error must lie within the bound derived for its method
-// (tests/bounds.hpp, MATH.md), computed from the span; the worst error/bound ratio is printed.
+// (tests/bounds.hpp, docs/MATH.md §6), computed from the span; the worst error/bound ratio is printed.
 #include <cstdio>
 #include <map>
 
@@ -96,7 +96,7 @@ TEST_P(Accuracy, ExactMethodsWithinFloatRounding) {
   tally.print(isa());
 }
 
-// lyon: length error of the 3-term series (MATH.md 6) plus float rounding.
+// lyon: length error of the 3-term series (docs/MATH.md §5.6) plus float rounding.
 TEST_P(Accuracy, LyonWithinSeriesLengthError) {
   std::mt19937 rng(1002);
   Tally tally;
@@ -111,7 +111,7 @@ TEST_P(Accuracy, LyonWithinSeriesLengthError) {
   tally.print(isa());
 }
 
-// gouraud, diffuse only, unit ends: the terminator bound of MATH.md 6 (bounds.hpp gouraud_model_bound), plus the
+// gouraud, diffuse only, unit ends: the terminator bound of docs/MATH.md §5.5 (bounds.hpp gouraud_model_bound), plus the
 // rounding of the two exactly shaded ends (as exact-naive at kappa 1: 12u) and of the interpolation (3u).
 TEST_P(Accuracy, GouraudWithinTerminatorBound) {
   std::mt19937 rng(1003);
@@ -134,8 +134,8 @@ TEST_P(Accuracy, GouraudWithinTerminatorBound) {
   tally.print(isa());
 }
 
-// angular, bisection: slerp at float32 level (MATH.md 4.2, 6), and standard Phong within the slerp/Phong gap
-// (MATH.md 2.1 Table A, per pixel; for non-unit ends the same formula carries the Table B term).
+// angular, bisection: slerp at float32 level (docs/MATH.md §5.7, §7.2), and standard Phong within the slerp/Phong gap
+// (docs/MATH.md §3.2, per pixel; for non-unit ends the same formula carries the end-length term of §3.3).
 TEST_P(Accuracy, SlerpMethodsFollowSlerpAndStayWithinTheGap) {
   std::mt19937 rng(1004);
   Tally tally;
@@ -148,8 +148,8 @@ TEST_P(Accuracy, SlerpMethodsFollowSlerpAndStayWithinTheGap) {
         const Shaded out = shade_with(c, m, isa(), k % 16);
         const int levels = bisection_levels(arc);
         const double e = slerp_float_error(m, arc, levels);
-        // bisection interpolates linearly between its level-J nodes (J = ceil(log2 m), MATH.md 6): residual
-        // d = 1 - cos(psi / 2^(J+1)) <= psi^2 / (8 m^2) against slerp (MATH.md 2.3); angular has no residual.
+        // bisection interpolates linearly between its level-J nodes (J = ceil(log2 m), docs/MATH.md §5.8): residual
+        // d = 1 - cos(psi / 2^(J+1)) <= psi^2 / (8 m^2) against slerp (docs/MATH.md §4.2); angular has no residual.
         const double own = m == Method::bisection ? residual_error(c.terms, 1.0 - std::cos(arc.psi / std::ldexp(1.0, levels + 1))) : 0.0;
         const std::string label = label_of(isa(), m, c.label);
         check_pixels(label + " vs slerp", out, c.slerp, [&](int) { return own + intensity_error(c.terms, e); }, tally,
@@ -169,8 +169,8 @@ TEST_P(Accuracy, SlerpMethodsFollowSlerpAndStayWithinTheGap) {
 // adaptive: against standard Phong within tolerance_lsb for every pixel (tolerance 0: as exact, i.e. within
 // exact's float bound), and, on the spans it shaded along the arc (bisection), against slerp within the residual
 // of its stop level: kd d + ks (1 - (1-d)^n), d = 1 - cos(psi / 2^(j+1)), j the first level with d <= d_max
-// (MATH.md 1, 2.3). Float rounding is added to both (the tolerance is the method's budget in exact arithmetic,
-// MATH.md 8.9; prepare() keeps 2 % of it for rounding, less than exact's own float error at high n).
+// (docs/MATH.md §4.2, §4.3). Float rounding is added to both (the tolerance is the method's budget in exact arithmetic,
+// docs/MATH.md §5.9; prepare() keeps 2 % of it for rounding, less than exact's own float error at high n).
 // Which spans bisect is the kernel's choice (spanshade.h: only tier-2 spans >= 128 px follow slerp; others are
 // shaded along Phong's direction); a span counts as bisected when its output is unambiguously closer to slerp
 // than to Phong (4x in max norm). Besides the random spans, spans with ends of length ratio 1.5-2 and psi < 0.3

@@ -141,7 +141,7 @@ TEST_P(Extremes, ZeroLengthNormals) {
     EXPECT_EQ(outs[std::size_t(m)].intensity[0], 0.1f) << label_of(isa(), m, "zero normal at pixel 0");
   }
   expect_exact_methods_accurate(setup, half, outs, "zero first normal");
-  // The arc methods have no arc to follow (an end without direction) and shade as exact (MATH.md 8.2).
+  // The arc methods have no arc to follow (an end without direction) and shade as exact (docs/MATH.md §5.1).
   const reference::Lighting lit = reference::lighting_from(setup);
   const Terms t = terms_of(lit);
   for (Method m : {Method::angular, Method::bisection, Method::adaptive}) {

@@ -1,12 +1,15 @@
 // Loading real and generated meshes in every supported format: triangle and vertex counts after welding,
-// unit normals that point outwards, and the bundled and shared meshes.
+// unit normals that point outwards, the bundled meshes and the opt-in extra mesh directory.
 #include <spanshade_raster/mesh.hpp>
 #include <spanshade_raster/mesh_set.hpp>
 #include <spanshade_raster/procedural.hpp>
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "mesh_files.hpp"
 
@@ -101,9 +104,10 @@ TEST(MeshLoad, UpperCaseExtension) {
   expect_cube(raster::load_mesh(dir.write("CUBE.OFF", cube_off())), 8);
 }
 
-// The repository's and the shared meshes, with the counts the shared README gives (after welding).
+// The repository's meshes and any opt-in extra ones (SPANSHADE_EXTRA_MESH_DIR), with their known counts
+// (after welding).
 TEST(MeshLoad, DefaultMeshSet) {
-  const auto set = raster::default_mesh_set(SPANSHADE_SOURCE_DIR);
+  const auto set = raster::default_mesh_set(SPANSHADE_SOURCE_DIR, SPANSHADE_EXTRA_MESH_DIR);
   bool saw_teapot = false;
   for (const raster::MeshSource& source : set) {
     const Mesh m = raster::load_mesh_source(source);
@@ -129,6 +133,32 @@ TEST(MeshLoad, DefaultMeshSet) {
     }
   }
   EXPECT_TRUE(saw_teapot);
+}
+
+// An extra mesh directory adds its mesh files by name, skips names the bundled set has and other files, and
+// one that cannot be listed is an error, not an empty set.
+TEST(MeshLoad, ExtraMeshDirectory) {
+  TempDir dir;
+  dir.write("b_cube.off", cube_off());
+  dir.write("a_cube.OFF", cube_off());
+  dir.write("teapot.obj", cube_off());  // a bundled name: the repository's teapot stays
+  dir.write("notes.txt", "not a mesh");
+  const auto bundled = raster::default_mesh_set(SPANSHADE_SOURCE_DIR);
+  const auto set = raster::default_mesh_set(SPANSHADE_SOURCE_DIR, dir.path());
+  ASSERT_EQ(set.size(), bundled.size() + 2);
+  std::vector<std::string> names;
+  for (const auto& m : set) names.push_back(m.name);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "teapot"), 1);
+  const auto a = std::find(names.begin(), names.end(), "a_cube"), b = std::find(names.begin(), names.end(), "b_cube");
+  ASSERT_NE(a, names.end());
+  ASSERT_NE(b, names.end());
+  EXPECT_LT(a, b);
+  for (const auto& m : set) {
+    if (m.name == "teapot") {
+      EXPECT_EQ(m.path, std::string(SPANSHADE_SOURCE_DIR) + "/meshes/teapot.obj");
+    }
+  }
+  EXPECT_THROW(raster::default_mesh_set(SPANSHADE_SOURCE_DIR, dir.path() + "/missing"), std::exception);
 }
 
 TEST(MeshLoad, ProceduralCountsInPaperRange) {

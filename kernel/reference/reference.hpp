@@ -1,4 +1,4 @@
-// The float64 references every method is judged against (MATH.md 0, 8.1, 8.10):
+// The float64 references every method is judged against (docs/MATH.md §2):
 //   phong: standard per-pixel Phong, normalize(n0 + i dn) in double (= normalize((1-t) Na' + t Nb'));
 //   slerp: slerp between the normalized span ends, the limit of the paper's bisection (its own bound).
 // Same shading model as the kernels (spanshade.h); GLM dvec3 for the vector math. Not part of the

@@ -3,7 +3,7 @@
 // Included inside a namespace by the kernels (per ISA) and by the stability tool, so each copy is compiled
 // with its includer's flags. Needs <cmath>.
 
-// Stable form (MATH.md 6): kappa = 4 sin^2(phi/2); D(p+1) = D(p) - kappa N(p); N(p+1) = N(p) + D(p+1),
+// Stable form (docs/MATH.md §5.7): kappa = 4 sin^2(phi/2); D(p+1) = D(p) - kappa N(p); N(p+1) = N(p) + D(p+1),
 // re-seeded from a direct evaluation every kReseed pixels, where N += D would start to lose the increment.
 struct ChebyshevStable {
   static constexpr int kReseed = 256;

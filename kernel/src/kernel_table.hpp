@@ -41,6 +41,6 @@ extern const KernelTable kAvx2Table;
 extern const KernelTable kAvx512Table;
 
 // Bounds the kernels rely on.
-inline constexpr int kMaxLevel = 13;          // bisection depth cap: 8192 segments (MATH.md 4.2, 8.4)
+inline constexpr int kMaxLevel = 13;          // bisection depth cap: 8192 segments (docs/MATH.md §4.6)
 
 }  // namespace spanshade::detail

@@ -15,20 +15,20 @@
 //   tier 2: otherwise long spans take the paper's bisection, short ones exact per-pixel shading.
 // Both residual tests are bounds on the error against float64 standard Phong, so max error <= tolerance.
 //
-// The paper's bisection, for long spans (tier 2), with MATH.md's corrections:
+// The paper's bisection, for long spans (tier 2), with docs/MATH.md's corrections (§4):
 //   1. normalize the ends; fall back to exact where the arc is not worth following: psi > 45 deg, or the
-//      slerp/Phong gap plus the end-length term exceeds its share of the tolerance (MATH.md 2.1-2.3);
+//      slerp/Phong gap plus the end-length term exceeds its share of the tolerance (docs/MATH.md §3.2-§3.3, §4.3);
 //   2. pick the stop level j: the first with d_(j+1) = 1 - cos(psi/2^(j+1)) <= d_max, by comparing
 //      1 - cos psi = |Nb - Na|^2 / 2 with precomputed thresholds (no sqrt chain, no cancellation),
 //      bounded by j <= min(13, ceil(log2 m)); no such j: exact;
 //   3. bisect to level j with z <- sqrt(2 + z), one 1/z per level (formula (1));
 //   4. inside each segment the unnormalized normal is linear, so the unclamped dot products are too:
-//      each pixel is B + p G per dot product (one FMA), clamped after interpolation (MATH.md 5, 8.7).
+//      each pixel is B + p G per dot product (one FMA), clamped after interpolation (docs/MATH.md §4.4-§4.5).
 // The error against float64 standard Phong is then within tolerance_lsb (prepare() splits the budget).
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
 // Upper bound on the direction gap (rad) between the method's arc and standard Phong for this span.
-//   slerp vs nlerp of unit ends: <= 1.05 psi^3 / (36 sqrt 3) for psi <= 45 deg (MATH.md Table A, with margin);
+//   slerp vs nlerp of unit ends: <= 1.05 psi^3 / (36 sqrt 3) for psi <= 45 deg (docs/MATH.md §3.2, with margin);
 //   unit ends vs unnormalized ends: <= 2 tan(psi/2) |sqrt(rho) - 1| / (sqrt(rho) + 1), rho = |P(m)| / |P(0)|
 //   (the largest parameter shift between the two nlerps times the largest angular speed of nlerp).
 // psi is bounded above by 2 tan(psi/2), which needs no trigonometry.
@@ -40,7 +40,7 @@ inline float arc_gap_bound(const SpanSetup& s, float tan_half) noexcept {
   return slerp_gap + psi_up * shift;
 }
 
-// Spans shorter than this never bisect: on SIMD, exact pixels beat segment setup (MATH.md 5, break-even).
+// Spans shorter than this never bisect: on SIMD, exact pixels beat segment setup (docs/MATH.md §8, break-even).
 inline constexpr std::int32_t kBisectMinPixels = 128;
 
 // 1 for lanes whose setup state is not kSpanOk, else 0.
@@ -267,7 +267,7 @@ SPANSHADE_INLINE bool shade_adaptive(const Prepared& p, const SpanArgs& args, co
   auto leaf = [&](std::int32_t i, const float* vp, const float* vg) {
     std::int32_t first, last;
     leaf_pixels(i, level, s.m, first, last);
-    // v(p) = B + p G, with G = (v_(i+1) - v_i) 2^j / m and B = v_i - i (v_(i+1) - v_i) (MATH.md 3).
+    // v(p) = B + p G, with G = (v_(i+1) - v_i) 2^j / m and B = v_i - i (v_(i+1) - v_i) (docs/MATH.md §4.4).
     float base_v[kValues], grad[kValues];
     for (int k = 0; k < kValues; ++k) {
       const float delta = vg[k] - vp[k];

@@ -3,7 +3,7 @@
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
 // Exact Phong in dot form: I = ambient + r sum_l max(a + i b, 0) + sum_l ks clamp((e + i f) r)^n,
-// r = 1/sqrt(q0 + i (q1 + i q2)) (MATH.md 5, Duff / Bishop-Weimer).
+// r = 1/sqrt(q0 + i (q1 + i q2)) (docs/MATH.md §5.3, Duff / Bishop-Weimer).
 //   Ieee = false: rsqrt estimate + one Newton step, FMA where the ISA has it (`exact`, the baseline).
 //   Ieee = true:  IEEE sqrt and one division, no FMA: bit-identical across ISAs (`exact-ieee`).
 //   Spans whose |P|^2 comes near zero, or whose ends are far apart, take the vector form (see shade_exact).
@@ -156,7 +156,7 @@ SPANSHADE_INLINE void shade_floor(const Prepared& p, const SpanArgs& args, const
 }
 
 // Lyon-style: 1/|P| by the 3-term Taylor series about |P| = 1, r ~ (15 - 10 s + 3 s^2)/8 with s = |P|^2
-// (MATH.md 6). The direction is exactly standard Phong's; only the length is approximate. The span is
+// (docs/MATH.md §5.6). The direction is exactly standard Phong's; only the length is approximate. The span is
 // first scaled by c = (|P(0)| |P(m)|)^(-1/2), which changes no direction and makes the end lengths
 // reciprocal, so the series is expanded where it is most accurate. 15 - 10 s + 3 s^2 > 0 for every s.
 template <class Arch, Variant V, class S>

@@ -1,5 +1,5 @@
 // Gouraud: shade the two span ends exactly (clamp and pow included), interpolate the intensity.
-// Worst-case diffuse error sin(psi/2)/2 at the terminator; highlights inside the span are lost (MATH.md 6).
+// Worst-case diffuse error sin(psi/2)/2 at the terminator; highlights inside the span are lost (docs/MATH.md §5.5).
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
 // Exact shading of one normal in scalar IEEE float: the same on every ISA.

@@ -1,7 +1,7 @@
 // Methods that follow the great arc between the unit span ends (slerp): the sphere-angle recurrence
 // (`angular`, ref. [6]) and bisection to pixel level (`bisection`, ref. [5]), plus the bisection tree
-// that `adaptive` stops early. Against standard Phong they carry the slerp/nlerp gap (MATH.md 2.1) and
-// the end-normalization term (MATH.md 2.2) on top of their own error.
+// that `adaptive` stops early. Against standard Phong they carry the slerp/nlerp gap (docs/MATH.md §3.2) and
+// the end-normalization term (docs/MATH.md §3.3) on top of their own error.
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
 #include "chebyshev.inl"
@@ -21,14 +21,14 @@ inline bool unit_ends(const Prepared& p, const SpanSetup& s, UnitEnds& u) noexce
   float n0[3], nm[3];
   s.first_normal(n0);
   s.last_normal(nm);
-  // A zero-length end has no direction: no arc (MATH.md 8.2), the caller falls back to exact.
+  // A zero-length end has no direction: no arc (docs/MATH.md §5.1), the caller falls back to exact.
   const float len_a = normalize3(n0, u.na), len_b = normalize3(nm, u.nb);
   float sum[3], diff[3];
   for (int k = 0; k < 3; ++k) {
     sum[k] = u.na[k] + u.nb[k];
     diff[k] = u.nb[k] - u.na[k];
   }
-  u.z1 = std::sqrt(dot3(sum, sum));  // never sqrt(2(1 + Na.Nb)): NaN near 180 deg (MATH.md 4.1)
+  u.z1 = std::sqrt(dot3(sum, sum));  // never sqrt(2(1 + Na.Nb)): NaN near 180 deg (docs/MATH.md §7.1)
   u.chord2 = dot3(diff, diff);
   for (int l = 0; l < p.light_count; ++l) {
     u.va[l] = p.lights[l].kd * dot3(p.lights[l].l, u.na);
@@ -75,7 +75,7 @@ struct StagedPixels {
   }
 };
 
-// Sphere-angle recurrence, stable form, on the coefficients of N(p) = c Na + s U (MATH.md 6).
+// Sphere-angle recurrence, stable form, on the coefficients of N(p) = c Na + s U (docs/MATH.md §5.7).
 template <class Arch, Variant V>
 inline bool shade_angular(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
   UnitEnds u;
@@ -107,7 +107,7 @@ inline bool shade_angular(const Prepared& p, const SpanArgs& args, const SpanSet
   return true;
 }
 
-// Bisection tree over t in [0, 1] with nodes at t = i / 2^J (no padding, MATH.md 3): each level's
+// Bisection tree over t in [0, 1] with nodes at t = i / 2^J (no padding, docs/MATH.md §4.4): each level's
 // midpoints are (N_p + N_g) / z_j with one shared 1/z_j per level, z_(j+1) = sqrt(2 + z_j) (formula (1)).
 // Visits the 2^J leaf segments left to right with their end values.
 struct Bisection {

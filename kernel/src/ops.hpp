@@ -60,7 +60,7 @@ inline std::uint32_t vpack_rgba(std::int32_t r, std::int32_t g, std::int32_t b) 
   return static_cast<std::uint32_t>(r) | static_cast<std::uint32_t>(g) << 8 | static_cast<std::uint32_t>(b) << 16 |
          0xFF000000u;
 }
-// 1/sqrt(q) to ~2e-7 relative: hardware estimate + one Newton-Raphson step (MATH.md 4.6).
+// 1/sqrt(q) to ~2e-7 relative: hardware estimate + one Newton-Raphson step (docs/MATH.md §7.6).
 inline float vrsqrt_nr(float q) noexcept {
 #if defined(__SSE__)
   const float r = _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(q)));

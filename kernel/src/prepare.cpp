@@ -22,14 +22,14 @@ bool unit3(const float* v, double* out) noexcept {
   return true;
 }
 
-// Largest slope of cos^n over the angle: M_n = sqrt(n) ((n-1)/n)^((n-1)/2) (MATH.md 2.1); infinite for 0 < n < 1.
+// Largest slope of cos^n over the angle: M_n = sqrt(n) ((n-1)/n)^((n-1)/2) (docs/MATH.md §3.4); infinite for 0 < n < 1.
 double specular_slope(double n) noexcept {
   if (n == 0.0) return 0.0;
   if (n < 1.0) return INFINITY;
   return std::sqrt(n) * std::pow((n - 1.0) / n, 0.5 * (n - 1.0));
 }
 
-// The largest residual d with kd d + ks (1 - (1-d)^n) <= budget (MATH.md 1 and 8.4), by bisection.
+// The largest residual d with kd d + ks (1 - (1-d)^n) <= budget (docs/MATH.md §4.3), by bisection.
 double residual_budget(double kd, double ks, double n, double budget) noexcept {
   auto error = [&](double d) { return kd * d + ks * (n > 0.0 ? -std::expm1(n * std::log1p(-d)) : 0.0); };
   if (error(1.0) <= budget) return 1.0;

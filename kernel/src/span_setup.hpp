@@ -1,9 +1,9 @@
 // Per-span setup shared by every method, done for kBatch spans at once in SIMD lanes (one span per lane):
 // sanitize the normals, rescale them into a safe range, and turn each span into "dot form", where every
 // quantity a pixel needs is a polynomial in its index i:
-//   P(i)   = n0 + i dn                      (unnormalized normal, affine in screen x; MATH.md 8.1)
+//   P(i)   = n0 + i dn                      (unnormalized normal, affine in screen x; docs/MATH.md §1.3)
 //   |P|^2  = q0 + i (q1 + i q2)             (quadratic)
-//   kd L.P = a + i b,   H.P = e + i f       (linear; MATH.md 5, "exact, scalar form")
+//   kd L.P = a + i b,   H.P = e + i f       (linear; docs/MATH.md §5.1, §5.3)
 // Spans are short (4-9 px median on real meshes), so this setup costs as much as the pixels; across spans
 // it vectorizes perfectly. Plain IEEE float operations without FMA (the library is built with
 // -ffp-contract=off), the same per lane on every ISA, so the ISAs differ only where per-pixel code lets them.

@@ -17,5 +17,6 @@ function(spanshade_bench_build_info target)
   endforeach()
   string(REGEX REPLACE "  +" " " _flags "${_flags}")
   target_compile_definitions(${target} PRIVATE
-    SPANSHADE_BUILD_FLAGS="${_flags}" SPANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    SPANSHADE_BUILD_FLAGS="${_flags}" SPANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SPANSHADE_EXTRA_MESH_DIR="${SPANSHADE_EXTRA_MESH_DIR}")
 endfunction()

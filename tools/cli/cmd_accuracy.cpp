@@ -1,10 +1,10 @@
 // spanshade accuracy: each method's max and mean error (LSB) against float64 standard Phong over a sweep
 // of span lengths, angles psi between the unit span ends, and exponents, with light directions swept
 // densely (in the arc plane, where the worst cases lie, plus a sphere grid). Beside the measured diffuse
-// worst cases it prints what MATH.md's formulas predict, computed here from the same psi:
-//   gouraud    sin(psi/2)/2                                    (MATH.md 6)
-//   lyon       1 - sqrt(1-e)(1 + e/2 + 3e^2/8), e = sin^2(psi/2) (MATH.md 6, unit ends)
-//   slerp gap  2 sin(gap/2), gap = max_t |theta_nlerp - theta_slerp| (MATH.md 2.1, Table A) for angular/bisection
+// worst cases it prints what docs/MATH.md's formulas predict, computed here from the same psi:
+//   gouraud    sin(psi/2)/2                                    (docs/MATH.md §5.5)
+//   lyon       1 - sqrt(1-e)(1 + e/2 + 3e^2/8), e = sin^2(psi/2) (docs/MATH.md §5.6, unit ends)
+//   slerp gap  2 sin(gap/2), gap = max_t |theta_nlerp - theta_slerp| (docs/MATH.md §3.2) for angular/bisection
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,7 +33,7 @@ struct Stats {
   double mean() const { return pixels ? sum_lsb / double(pixels) : 0.0; }
 };
 
-// Max angle between nlerp and slerp of unit ends psi apart (MATH.md 2.1), by a dense sweep over t.
+// Max angle between nlerp and slerp of unit ends psi apart (docs/MATH.md §3.2), by a dense sweep over t.
 double slerp_nlerp_gap(double psi) {
   double gap = 0.0;
   for (int k = 0; k <= 4000; ++k) {
@@ -102,7 +102,7 @@ Stats measure(Method method, Isa isa, float tolerance, double psi, float exponen
       ShadingSetup setup = material_setup(exponent > 0.0f);
       setup.material.exponent = exponent > 0.0f ? exponent : 1.0f;
       setup.material.ambient = 0.0f;
-      setup.material.diffuse = exponent > 0.0f ? 0.0f : 1.0f;  // isolate one term: MATH.md's units (k = 1)
+      setup.material.diffuse = exponent > 0.0f ? 0.0f : 1.0f;  // isolate one term: docs/MATH.md's units (k = 1)
       setup.material.specular = exponent > 0.0f ? 1.0f : 0.0f;
       setup.method = method;
       setup.isa = isa;

@@ -148,7 +148,7 @@ bool make_plan(const Args& args, Plan* plan, std::string* error) {
   }
   try {
     if (mesh_args.empty()) {
-      plan->meshes = raster::default_mesh_set(SPANSHADE_SOURCE_DIR);
+      plan->meshes = raster::default_mesh_set(SPANSHADE_SOURCE_DIR, SPANSHADE_EXTRA_MESH_DIR);
     } else {
       for (const auto& m : mesh_args) plan->meshes.push_back(raster::mesh_source_from_arg(m));
     }

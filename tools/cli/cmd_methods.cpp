@@ -16,7 +16,7 @@ const char* describe(Method m) {
     case Method::lyon: return "3-term Taylor series of 1/sqrt(P.P) (direction exact, length approximate)";
     case Method::angular: return "sphere-angle recurrence between the unit ends, stable form (slerp)";
     case Method::bisection: return "bisection z <- sqrt(2+z) down to pixel level (slerp)";
-    case Method::adaptive: return "the paper's adaptive bisection with MATH.md's corrections; error <= tolerance";
+    case Method::adaptive: return "the paper's adaptive bisection with docs/MATH.md's corrections; error <= tolerance";
     case Method::floor: return "no normalization at all: the speed floor (unbounded error; benchmarks only)";
   }
   return "";

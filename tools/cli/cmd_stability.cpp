@@ -1,7 +1,7 @@
 // spanshade stability: the stiff and extreme input families (tools/stability/families.*) shaded by every
 // method, max error against float64 standard Phong and a NaN / [0, 1] check (table 1); and the float32
 // drift of the sphere-angle recurrence and of the linear normal against span length (table 2,
-// tools/stability/drift.*), beside the figures MATH.md gives where the sweeps overlap.
+// tools/stability/drift.*), beside the independent check's figures docs/MATH.md §7.3-§7.4 quotes, where the sweeps overlap.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,15 +20,16 @@ namespace {
 
 constexpr const char* kName = "stability";
 
-// MATH.md's own measurements, printed in columns labelled "MATH.md" beside ours (never as ours).
+// The independent check's measurements quoted in docs/MATH.md §7.3-§7.4, printed in columns labelled
+// "MATH.md" beside ours (never as ours).
 struct MathRecurrence {
   int l;
-  double psi_deg, naive_rad, stable_rad;  // section 6 "Float32 drift", columns naive / stable, all terms
+  double psi_deg, naive_rad, stable_rad;  // docs/MATH.md §7.4's table
 };
 constexpr MathRecurrence kMathRecurrence[] = {
     {512, 10, 2.5e-3, 4.5e-7}, {4096, 60, 0.81, 9.3e-7}, {8192, 60, 0.24, 9.2e-7}, {8192, 1, 4.6e-5, 5.0e-5}};
 struct MathLinear {
-  int s;  // px per segment; MATH.md 4.3 states no psi
+  int s;  // px per segment; docs/MATH.md §7.3's table states no psi
   double direct, repeated;
 };
 constexpr MathLinear kMathLinear[] = {{64, 3.1e-8, 1.3e-6}, {1024, 3.4e-8, 3.1e-5}, {8192, 3.4e-8, 1.6e-4}};
@@ -131,7 +132,7 @@ void print_table1(const std::vector<FamilyResult>& results, Isa isa) {
 void print_table2(const std::vector<DriftRow>& rows, int trials) {
   std::printf("\nTable 2a: sphere-angle recurrence (kernel/src/chebyshev.inl, compiled with the CLI's flags), pixels "
               "p = 0..l, phi = psi / l,\nmax angle (rad) and max ||N| - 1| against float64 slerp, %d random arc "
-              "planes;\nMATH.md columns: MATH.md section 6 \"Float32 drift\" (its own run, written for the recurrence on the 3D "
+              "planes;\nMATH.md columns: the independent check quoted in docs/MATH.md section 7.4 (its own run, written for the recurrence on the 3D "
               "normal; chebyshev.inl runs it on the coefficient pair (c, s))\n\n", trials);
   std::printf("%6s %5s %11s %11s %11s %11s %11s %11s\n", "l", "psi", "naive", "MATH.md", "stable", "MATH.md",
               "naive |N|-1", "stable |N|-1");
@@ -146,7 +147,7 @@ void print_table2(const std::vector<DriftRow>& rows, int trials) {
                 r.rec.stable_angle_rad, stable_ref, r.rec.naive_length_err, r.rec.stable_length_err);
   }
   std::printf("\nTable 2b: linear normal, dN = (Nb - Na) / l in float32, pixels i = 0..l, max component error against "
-              "the float64 lerp of the same float32 inputs;\nMATH.md columns: MATH.md 4.3 at S = l px per segment "
+              "the float64 lerp of the same float32 inputs;\nMATH.md columns: docs/MATH.md section 7.3 at S = l px per segment "
               "(its own run; it states no psi)\n\n");
   std::printf("%6s %5s %11s %11s %11s %11s\n", "l", "psi", "N += dN", "MATH.md", "N0 + i dN", "MATH.md");
   for (const DriftRow& r : rows) {
@@ -304,7 +305,7 @@ int run(const Args& args) {
 
   const int trials = quick ? 2 : 8;
   std::vector<int> lengths = {16, 64, 256, 1024, 4096, 8192, 65535};
-  if (!quick) lengths.insert(lengths.begin() + 3, 512);  // MATH.md 6's l = 512 row
+  if (!quick) lengths.insert(lengths.begin() + 3, 512);  // docs/MATH.md §7.4's l = 512 row
   std::vector<DriftRow> rows;
   for (int l : lengths) {
     for (double psi : {1.0, 10.0, 60.0}) {

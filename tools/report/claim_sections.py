@@ -133,6 +133,6 @@ def section_verdict(records):
     if shade:
         lines.append(f"- Mean visible run length on these frames: "
                      f"{sum(r['pixels'] for r in shade) / sum(r['spans'] for r in shade):.1f} px "
-                     f"(MATH.md section 5 puts adaptive's SIMD break-even at tens of pixels per segment).")
+                     f"(docs/MATH.md §8 puts adaptive's SIMD break-even at tens of pixels per segment).")
     lines.append("")
     return lines

@@ -7,7 +7,7 @@ Prints, per material and angle psi, a table with rows = method x ISA and columns
 cell is the median ns/pixel over the repetitions (min-max when there were repetitions) and the speedup
 against `exact` at the same ISA, material, length and psi (exact median / method median), all from the
 same run. Then the TSC ticks per pixel of the SIMD `exact` kernel against the operation-count floor of
-MATH.md section 5. Benchmarks that reported an error are shown as "error" with their message below.
+docs/MATH.md §8. Benchmarks that reported an error are shown as "error" with their message below.
 """
 import argparse
 import json
@@ -18,7 +18,7 @@ NAME_RE = re.compile(r"^span/(?P<method>[^/]+)/(?P<isa>[^/]+)/(?P<material>[^/]+
 METHOD_ORDER = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection", "adaptive", "floor"]
 ISA_ORDER = ["scalar", "sse41", "avx2", "avx512"]
 
-# The operation-count floor (MATH.md section 5, column "exact, scalar form", which is what the `exact`
+# The operation-count floor (docs/MATH.md §8, column "exact, dot form", which is what the `exact`
 # kernel implements: N.L and N.H linear in t, |P|^2 quadratic, rsqrt + Newton step): operations per pixel
 # per SIMD lane. These are model inputs from the spec, not measurements.
 EXACT_OPS_PER_PIXEL = {"diffuse": 12, "specular": 21}
@@ -151,7 +151,7 @@ def cycles_table(context, results):
            f"MHz calibrated against CLOCK_MONOTONIC_RAW, /proc/cpuinfo says {cpuinfo_mhz} MHz). The TSC ticks at a "
            "fixed rate; when the core runs faster (boost), core cycles are more than TSC ticks, so the ratio to the "
            "floor below understates the gap. Median over psi values and repetitions.\n",
-           "Operation-count floor = MATH.md section 5 operations per pixel per lane for the exact scalar form "
+           "Operation-count floor = docs/MATH.md §8 operations per pixel per lane for the exact dot form "
            f"({EXACT_OPS_PER_PIXEL['diffuse']} diffuse, {EXACT_OPS_PER_PIXEL['specular']} diffuse + specular) / "
            "(2 FP pipes x min(lanes, 8) float lanes per cycle); it leaves out the RGBA8 packing and stores. "
            "`floor` (no normalization) is the measured floor of every method: what `exact` spends above it is "

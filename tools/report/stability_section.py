@@ -1,6 +1,6 @@
 """The "Stability" section of BENCHMARKS.md, from `spanshade stability --json` output.
 
-Every figure comes from that file: our measurements, and the MATH.md figures that `spanshade stability`
+Every figure comes from that file: our measurements, and the independent check's figures (docs/MATH.md §7.3-§7.4) that `spanshade stability`
 records beside them (fields math_md*, labelled as MATH.md's in the tables).
 """
 import json
@@ -77,12 +77,12 @@ def section(path):
     lines += [f"- {f['name']}: {f['behaviour']}" for f in doc["families"]]
     lines += ["", "**Sphere-angle recurrence against float64 slerp** (`kernel/src/chebyshev.inl`, which runs it on the "
               "coefficient pair (cos p phi, sin p phi); pixels p = 0..l, phi = psi / l; max over "
-              f"{doc.get('drift_trials', '?')} random arc planes). The MATH.md columns are MATH.md section 6's own "
-              "figures (written for the recurrence on the 3D normal), where the sweeps overlap. "
+              f"{doc.get('drift_trials', '?')} random arc planes). The MATH.md columns are the independent check's figures quoted in "
+              "docs/MATH.md §7.4 (written for the recurrence on the 3D normal), where the sweeps overlap. "
               f"Largest drift: naive {_g(max(naive))} rad, stable {_g(max(stable))} rad.", ""]
     lines += table2a
     lines += ["", "**Linear normal against the float64 lerp of the same float32 inputs** (dN = (Nb - Na) / l, max "
-              "component error over pixels 0..l; MATH.md 4.3's figures are per segment of S = l px and state no psi). "
+              "component error over pixels 0..l; docs/MATH.md §7.3's figures are per segment of S = l px and state no psi). "
               f"Largest: repeated addition {_g(max(acc))}, direct evaluation {_g(max(direct))}.", ""]
     lines += table2b
     lines.append("")

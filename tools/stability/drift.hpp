@@ -1,4 +1,4 @@
-// Float32 drift against span length, for `spanshade stability` (MATH.md 4.3 and 6):
+// Float32 drift against span length, for `spanshade stability` (docs/MATH.md §7.3, §7.4):
 //   the sphere-angle recurrence (kernel/src/chebyshev.inl, compiled here with the CLI's flags) in its naive
 //   and stable forms, against float64 slerp; the linear normal by repeated N += dN and by direct
 //   N0 + i dN, against the float64 lerp of the same float32 inputs.
@@ -6,7 +6,7 @@
 
 namespace spanshade::stability {
 
-// Pixels p = 0..l with phi = psi / l (MATH.md 6's indexing), max over `trials` random arc planes.
+// Pixels p = 0..l with phi = psi / l (docs/MATH.md §5.7's indexing), max over `trials` random arc planes.
 struct RecurrenceDrift {
   double naive_angle_rad = 0.0, stable_angle_rad = 0.0;  // max angle to the float64 slerp normal
   double naive_length_err = 0.0, stable_length_err = 0.0;  // max ||N| - 1|

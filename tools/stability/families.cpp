@@ -132,14 +132,14 @@ std::vector<Family> build_families(bool quick) {
     if (psi == 95.0) {
       family("psi 95-178 (> 90 deg)",
              "adaptive: exact per pixel (it bisects only psi <= 45 deg); exact's float32 bound is stated below ~150 "
-             "deg; angular, bisection follow slerp (MATH.md Table A gap against Phong)");
+             "deg; angular, bisection follow slerp (docs/MATH.md §3.2 gap against Phong)");
     }
     add_cases(fams.back(), trials, rng, [psi](std::mt19937& r) { return make_span(r, 500, psi, 1.0, 0.95); });
   }
   {
     Family& f = family("zero-length normals",
                        "a zero normal shades ambient only at that pixel; an end of zero length: angular, bisection, "
-                       "adaptive fall back to exact (MATH.md 8.2)");
+                       "adaptive fall back to exact (docs/MATH.md §5.1)");
     add_cases(f, trials, rng, [](std::mt19937&) {
       Span s;
       s.count = 40;
@@ -206,7 +206,7 @@ std::vector<Family> build_families(bool quick) {
   }
   {
     Family& f = family("non-unit ends (ratio 1000, 4, edge-interpolated)",
-                       "direction as standard Phong; lyon's series assumes |P| near 1 (MATH.md 6)");
+                       "direction as standard Phong; lyon's series assumes |P| near 1 (docs/MATH.md §5.6)");
     add_cases(f, trials, rng, [](std::mt19937& r) { return make_span(r, 700, 30.0, 1e-3, 1.0); });
     add_cases(f, trials, rng, [](std::mt19937& r) { return make_span(r, 300, 20.0, 0.25, 1.0); });
     add_cases(f, trials, rng, [](std::mt19937& r) { return make_span(r, 300, 20.0, std::cos(kPi / 6), std::cos(kPi / 12)); });

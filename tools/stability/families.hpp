@@ -16,7 +16,7 @@ struct Case {
 
 struct Family {
   std::string name;       // short row label, stable across runs (the JSON key)
-  std::string behaviour;  // what spanshade.h / MATH.md document for these inputs (fallbacks named)
+  std::string behaviour;  // what spanshade.h / docs/MATH.md document for these inputs (fallbacks named)
   // true: the documented result is ambient only on every pixel (non-finite inputs), and the error is
   // measured against that; false: against float64 standard Phong (reference::phong_span).
   bool ambient_reference = false;

@@ -51,9 +51,9 @@ enum class Method : std::uint8_t {
   exact_ieee,   // "exact-ieee": the same arithmetic with IEEE sqrt and division only, no FMA:
                 //   bit-identical output on every ISA and every x86 vendor.
   gouraud,      // "gouraud": shade both span ends exactly, interpolate the intensity. Error sin(psi/2)/2 diffuse.
-  lyon,         // "lyon": 3-term Taylor series of 1/sqrt(P.P) (MATH.md section 6); direction exact, length approximate.
+  lyon,         // "lyon": 3-term Taylor series of 1/sqrt(P.P) (docs/MATH.md §5.6); direction exact, length approximate.
   angular,      // "angular": sphere-angle (Chebyshev) recurrence between the unit ends, stable form (ref. [6]):
-                //   slerp, so it carries the slerp-vs-Phong gap of MATH.md Table A.
+                //   slerp, so it carries the slerp-vs-Phong gap of docs/MATH.md §3.2.
   bisection,    // "bisection": recursive bisection z <- sqrt(2+z) down to pixel level (ref. [5]): slerp.
   adaptive,     // "adaptive": normalize only where the tolerance says it matters, decided per span from its own
                 //   residual (value-aware bounds against float64 standard Phong, computed in SIMD across spans;
@@ -64,7 +64,7 @@ enum class Method : std::uint8_t {
                 //           bisection) and fill each normalized dot product with the quadratic through them
                 //           (one FMA per pixel more than the floor), bounded by its third derivative along the
                 //           span's great circle;
-                //   tier 2: spans >= 128 px take the paper's bisection z <- sqrt(2+z) with MATH.md's corrections
+                //   tier 2: spans >= 128 px take the paper's bisection z <- sqrt(2+z) with docs/MATH.md's corrections
                 //           (residual d <= d_max, linear dot products inside segments, slerp/Phong gap bounded),
                 //           everything else exact per pixel.
                 //   Max error <= tolerance_lsb against standard Phong on every pixel. Only tier-2 bisected spans
@@ -182,11 +182,11 @@ struct Prepared {
   float exponent;
   std::int32_t int_exponent;      // exponent when it is an integer, else -1
   float tolerance_lsb;
-  float d_max;                    // adaptive: residual budget d_max (MATH.md 1), 0 if adaptive never bisects
+  float d_max;                    // adaptive: residual budget d_max (docs/MATH.md §4.3), 0 if adaptive never bisects
   float stop_e0[16];              // adaptive: stop at the first level j with 1 - cos(psi) <= stop_e0[j]
   float budget;                   // adaptive: the tolerance in intensity units, less a float32 margin
   float gap_max;                  // adaptive: largest direction gap (rad) left for the slerp/Phong and
-                                  //   end-length terms (MATH.md 2.1, 2.2); beyond it, exact fallback
+                                  //   end-length terms (docs/MATH.md §3.2, §3.3); beyond it, exact fallback
   bool specular;                  // any ks > 0
   Method method;
   Isa isa;
@@ -242,7 +242,7 @@ SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const flo
 //   exact-ieee bit-identical on all ISAs for diffuse and integer exponents (non-integer exponents use each ISA's
 //   exp/log: 1 ulp apart); every method within 1 LSB in rgba between ISAs;
 //   adaptive: <= tolerance_lsb (and for tolerance 0, as exact);
-//   gouraud, lyon, angular, bisection: as MATH.md derives (see README), within 1 LSB between ISAs.
+//   gouraud, lyon, angular, bisection: as docs/MATH.md §5 derives, within 1 LSB between ISAs.
 SPANSHADE_API Status shade_span(const Shader& shader, const Span& span, float* intensity,
                                 std::uint32_t* rgba) noexcept;
 
@@ -267,7 +267,7 @@ SPANSHADE_API Status shade_spans(const Shader& shader, const SpanJob* jobs, std:
 //
 // A triangle in screen space: vertex positions in pixels (pixel centres at integer + 0.5, the convention of
 // TriangleSpan) and vertex normals of any length (typically unit). The normal at (x, y) is the affine
-// interpolation of the vertex normals (screen-space barycentrics, no perspective correction; MATH.md 8.1).
+// interpolation of the vertex normals (screen-space barycentrics, no perspective correction; docs/MATH.md §1.3).
 struct Triangle {
   float x[3] = {0.0f, 1.0f, 0.0f};
   float y[3] = {0.0f, 0.0f, 1.0f};

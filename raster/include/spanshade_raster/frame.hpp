@@ -12,7 +12,7 @@ namespace spanshade::raster {
 
 // One horizontal run of pixels of one triangle on row y: pixels x0 .. x0+count-1. n0 is the interpolated,
 // unnormalized view-space normal at the first pixel centre and dn its per-pixel step: the normal is affine
-// in screen x (MATH.md 8.1), exactly the spanshade::Span a kernel takes.
+// in screen x (docs/MATH.md §1.3), exactly the spanshade::Span a kernel takes.
 struct SpanRecord {
   std::int32_t y = 0;
   std::int32_t x0 = 0;

@@ -1,5 +1,6 @@
-// The default mesh set for renders and benchmarks: the meshes the repository carries (meshes/), the
-// shared ones read in place from ../shared/meshes/ when that folder exists, and procedural meshes.
+// The default mesh set for renders and benchmarks: the meshes the repository carries (meshes/), any opt-in
+// directory of further meshes (the CMake cache variable SPANSHADE_EXTRA_MESH_DIR, empty by default), and
+// procedural meshes.
 #pragma once
 
 #include <spanshade_raster/mesh.hpp>
@@ -19,9 +20,10 @@ struct MeshSource {
 inline constexpr const char* kProceduralPrefix = "procedural:";
 
 // repo_root is the repository's top directory (the CLI and tests know it as SPANSHADE_SOURCE_DIR).
-// Bundled meshes missing from repo_root/meshes are an error (the repository ships them); shared ones are
-// listed only if present.
-std::vector<MeshSource> default_mesh_set(const std::string& repo_root);
+// Bundled meshes missing from repo_root/meshes are an error (the repository ships them). extra_mesh_dir, if
+// not empty, adds every .obj/.off/.ply/.stl file in it (sorted by name; names the bundled set has are skipped);
+// a directory that cannot be listed is an error.
+std::vector<MeshSource> default_mesh_set(const std::string& repo_root, const std::string& extra_mesh_dir = {});
 
 // A command-line mesh argument: "procedural:NAME" or a file path.
 MeshSource mesh_source_from_arg(const std::string& arg);

@@ -8,7 +8,7 @@
 // both triangles get the same bits).
 //
 // Normals: the view-space vertex normals are interpolated affinely in screen space, with no perspective
-// correction. That is the contract of the kernel (MATH.md 8.1: the span normal is n0 + i*dn, affine in
+// correction. That is the contract of the kernel (docs/MATH.md §1.3: the span normal is n0 + i*dn, affine in
 // screen x; with perspective correction it would not be, and the dyadic pixel grid of the adaptive method
 // would not apply). Depth (NDC z) is affine in screen space too, so the same plane equations serve it.
 // Two-sided lighting: where a triangle's face (oriented by its vertex normals) faces away from the viewer,
