@@ -13,6 +13,10 @@ add_library(spanshade_raster STATIC
   procedural.cpp
   mesh_set.cpp
   camera.cpp
+  triangle_setup.cpp
+  depth_pass.cpp
+  worker_pool.cpp
+  frame_context.cpp
   rasterizer.cpp
   shade_frame.cpp
   span_capture.cpp
@@ -23,3 +27,5 @@ target_include_directories(spanshade_raster PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(spanshade_raster
   PUBLIC spanshade spanshade_reference glm::glm
   PRIVATE assimp::assimp PNG::PNG Threads::Threads spanshade_warnings)
+# The depth pass must decide alike on every ISA (depth_pass.hpp): no multiply-add contraction.
+target_compile_options(spanshade_raster PRIVATE -ffp-contract=off)

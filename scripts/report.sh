@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds spanshade, runs `spanshade bench` on the default mesh set, a high-resolution `spanshade bench` on a few
-# low- and mid-poly meshes (2048x2048, avx512 and avx2: about two minutes), the micro-benchmarks and
-# `spanshade stability`, and writes BENCHMARKS.md with its plots in docs/images/. Takes about 17 minutes (build
+# low- and mid-poly meshes (2048x2048, avx512 and avx2: about two minutes), Mesa's llvmpipe on the same scenes
+# (spanshade_llvmpipe, when built: half a minute), the micro-benchmarks and `spanshade stability`, and writes
+# BENCHMARKS.md with its plots in docs/images/. Takes about 17 minutes (build
 # included); run it on an otherwise idle machine (timings are recorded, never judged, but noise shows in every
 # number).
 #
@@ -89,6 +90,46 @@ for isa in avx512 avx2; do
     echo "report: the high-resolution run for $isa failed (see above)" >&2
 done
 
+# Mesa's llvmpipe on the same scenes as the bench's whole frames (view 0, 1024x1024 or the quick size, specular):
+# the 300-1500-triangle meshes a clean clone has (and the shared Spot meshes when ../shared is there), on one
+# raster thread (pinned to one CPU) and on every CPU. About half a minute. Without the tool (no EGL/GL
+# development files at build time) or without a usable llvmpipe, the report says why instead.
+lp_size=1024
+lp_rounds=15
+[ "$quick" -eq 1 ] && lp_size=512 && lp_rounds=3
+lp_meshes=(meshes/teapot.obj meshes/mushroom.off meshes/spider.obj procedural:sphere-960 procedural:torus-1024
+           procedural:icosphere-1280)
+for f in spot_control_mesh.obj spot_1k.obj spot_1500.obj; do
+  if [ -f "../shared/meshes/$f" ]; then lp_meshes+=("../shared/meshes/$f"); fi
+done
+lp_files=()
+rm -f "$out"/llvmpipe_*.json
+cpus=$(nproc)
+if [ ! -x "$bin/spanshade_llvmpipe" ]; then
+  echo '{"skipped": "spanshade_llvmpipe was not built (EGL or OpenGL development files not found: libegl-dev, libgl-dev)"}' \
+    > "$out/llvmpipe_skipped.json"
+  lp_files+=(--llvmpipe "$out/llvmpipe_skipped.json")
+else
+  echo "report: spanshade_llvmpipe on ${#lp_meshes[@]} meshes, 1 and $cpus threads" >&2
+  for m in "${lp_meshes[@]}"; do
+    name=$(basename "${m#procedural:}")
+    name=${name%.*}
+    for t in 1 "$cpus"; do
+      json=$out/llvmpipe_${name}_t$t.json
+      pin=()
+      [ "$t" -eq 1 ] && command -v taskset >/dev/null && pin=(taskset -c 0)
+      if ! err=$("${pin[@]}" "$bin/spanshade_llvmpipe" --mesh "$m" --size "$lp_size" --threads "$t" \
+                  --rounds "$lp_rounds" --json "$json" 2>&1); then
+        reason=${err//\"/\'}
+        echo "report: llvmpipe on $m failed: $reason" >&2
+        printf '{"skipped": "llvmpipe on %s, %s thread(s): %s"}\n' "$m" "$t" "$reason" > "$json"
+      fi
+      lp_files+=(--llvmpipe "$json")
+      if [ "$cpus" -eq 1 ]; then break; fi
+    done
+  done
+fi
+
 echo "report: spanshade_bench_micro ${micro_args[*]}" >&2
 "$bin/spanshade_bench_micro" "${micro_args[@]}" > "$out/micro.json"
 
@@ -114,5 +155,5 @@ done
   --command "$bin/spanshade bench ${bench_args[*]} --json $out/bench.json" \
   "${hires_commands[@]}" \
   --command "$bin/spanshade_bench_micro ${micro_args[*]}" \
-  "${hires_files[@]}" "${stability_args[@]}" -o "$md"
+  "${hires_files[@]}" "${stability_args[@]}" "${lp_files[@]}" -o "$md"
 echo "report: wrote $md" >&2

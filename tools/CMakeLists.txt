@@ -18,3 +18,4 @@ target_include_directories(spanshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sta
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/build_info.cmake)
 spanshade_bench_build_info(spanshade_cli)
 add_subdirectory(example)  # tools/example: the minimal embedding example (spanshade_example)
+add_subdirectory(llvmpipe)  # tools/llvmpipe: the report's llvmpipe comparison (only with EGL + GL found)

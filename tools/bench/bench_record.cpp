@@ -45,6 +45,11 @@ void write_record(JsonWriter& w, const Record& r) {
   w.key("max_err_lsb_slerp"), w.value(r.max_err_lsb_slerp);
   w.key("p999_err_lsb_slerp"), w.value(r.p999_err_lsb_slerp);
   w.key("within_contract"), w.value(r.within_contract);
+  w.key("threads"), w.value(r.threads);
+  if (r.kind == "frame") {
+    w.key("pass"), w.value(r.pass);
+    w.key("rasterized_pixels"), w.value(r.rasterized_pixels);
+  }
   w.end_object();
 }
 
@@ -70,6 +75,10 @@ void write_bench_json(std::FILE* out, const RunInfo& info, const std::vector<Rec
   w.key("rounds"), w.value(info.rounds);
   w.key("frame_rounds"), w.value(info.frame_rounds);
   w.key("batch_spans"), w.value(info.batch_spans);
+  w.key("frame_threads");
+  w.begin_array();
+  for (int t : info.frame_threads) w.value(t);
+  w.end_array();
   string_list(w, "isas", info.isas);
   string_list(w, "methods", info.methods);
   string_list(w, "meshes", info.meshes);
@@ -92,9 +101,9 @@ void write_bench_json(std::FILE* out, const RunInfo& info, const std::vector<Rec
 }
 
 void fill_speedups(std::vector<Record>& records) {
-  using Key = std::tuple<std::string, std::string, int, std::string, int, int, std::string, std::string>;
+  using Key = std::tuple<std::string, std::string, int, std::string, int, int, std::string, int, std::string>;
   auto key = [](const Record& r, const std::string& method) {
-    return Key{r.kind, r.mesh, r.view, r.material, r.width, r.height, r.isa, method};
+    return Key{r.kind, r.mesh, r.view, r.material, r.width, r.height, r.isa, r.threads, method};
   };
   // The baselines are the faster of their entry points: the strongest exact kernel the project has.
   std::map<Key, double> baseline;

@@ -33,6 +33,11 @@ struct Record {
   double max_err_lsb = NAN, p999_err_lsb = NAN;              // against float64 standard Phong
   double max_err_lsb_slerp = NAN, p999_err_lsb_slerp = NAN;  // against float64 slerp (angular, bisection, adaptive)
   bool within_contract = true;  // the header's bound for exact-naive, exact, exact-ieee, adaptive
+  // Whole frames (kind "frame"): the threads that rendered it and the raster's shading pass ("visible" or
+  // "forward"; empty for "shade" records, written only for frames), and the pixels the depth test saw.
+  int threads = 1;
+  std::string pass;
+  long long rasterized_pixels = 0;
 };
 
 struct RunInfo {
@@ -41,6 +46,7 @@ struct RunInfo {
   int pinned_cpu = -1;
   bool quick = false;
   int rounds = 0, frame_rounds = 0, batch_spans = 0;
+  std::vector<int> frame_threads;  // thread counts the whole frame was timed at
   std::vector<std::string> isas, methods, meshes, sizes;
   std::vector<double> tolerances;
   std::vector<int> views;
@@ -51,7 +57,7 @@ struct RunInfo {
 void write_bench_json(std::FILE* out, const RunInfo& info, const std::vector<Record>& records);
 
 // Fills speedup_vs_exact and speedup_vs_exact_naive of every record from the records of the same case,
-// kind and ISA (records of other cases are ignored, so pass one case at a time or all: the key covers it).
+// kind, ISA and thread count (records of other cases are ignored, so pass one case at a time or all: the key covers it).
 // The baseline is the faster entry point of exact (exact-naive): the strongest kernel, whatever the entry.
 void fill_speedups(std::vector<Record>& records);
 

@@ -37,6 +37,18 @@ int pin_to_cpu(int cpu, std::string* error) {
   return cpu;
 }
 
+std::vector<int> allowed_cpus() {
+  std::vector<int> cpus;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) {
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+      if (CPU_ISSET(c, &set)) cpus.push_back(c);
+    }
+  }
+  return cpus;
+}
+
 namespace {
 double monotonic_raw_seconds() {
   timespec ts{};

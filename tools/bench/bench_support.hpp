@@ -15,6 +15,8 @@ namespace spanshade::bench {
 // machine this keeps the scheduler from migrating the benchmark between cores mid-measurement.
 // Returns the CPU pinned to, or -1 with *error set.
 int pin_to_cpu(int cpu, std::string* error);
+// The CPUs the calling thread may run on (sched_getaffinity), in increasing order.
+std::vector<int> allowed_cpus();
 
 // Time-stamp counter. On this kind of VM the TSC is invariant (cpuinfo flags constant_tsc, nonstop_tsc):
 // it ticks at a fixed rate, which is not the (boosting) core clock, so TSC ticks are reference cycles.

@@ -1,8 +1,8 @@
 #include "frame_bench.hpp"
 
 #include <spanshade_raster/camera.hpp>
+#include <spanshade_raster/frame_context.hpp>
 #include <spanshade_raster/rasterizer.hpp>
-#include <spanshade_raster/shade_frame.hpp>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -234,31 +234,47 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
   return records;
 }
 
-std::vector<Record> bench_whole_frame(const CaseInfo& info, const raster::Mesh& mesh, const raster::Frame& frame,
+std::vector<Record> bench_whole_frame(const CaseInfo& info, const raster::Scene& scene, const raster::Frame& frame,
                                       const std::vector<const Config*>& configs,
+                                      const std::vector<raster::FrameContext*>& contexts,
                                       const std::vector<Record>& shade_records, const CaseOptions& options) {
-  const raster::View view{info.view};
+  const std::size_t nc = configs.size(), nt = contexts.size();
+  raster::RenderOptions render;
+  render.pass = options.pass;
+  std::vector<raster::FrameStats> stats(nc * nt);
   const auto seconds = time_interleaved(
-      static_cast<int>(configs.size()), options.frame_rounds,
-      [&](int c) {
-        const raster::Frame f = raster::capture_frame(mesh, view, info.width, info.height);
-        const raster::ShadedFrame shaded = raster::shade_frame(f, configs[static_cast<std::size_t>(c)]->shader);
-        if (shaded.image.rgba.empty()) throw std::runtime_error("shade_frame returned no image");
+      static_cast<int>(nc * nt), options.frame_rounds,
+      [&](int k) {
+        const std::size_t c = static_cast<std::size_t>(k) / nt, t = static_cast<std::size_t>(k) % nt;
+        stats[static_cast<std::size_t>(k)] = contexts[t]->render(scene, info.width, info.height, configs[c]->shader, render);
       },
       options.seed + 1);
   std::vector<Record> records;
-  for (std::size_t c = 0; c < configs.size(); ++c) {
-    Record r = base_record(info, frame, *configs[c], "frame");
-    set_times(r, seconds[c]);
+  for (std::size_t k = 0; k < nc * nt; ++k) {
+    const Config& config = *configs[k / nt];
+    if (stats[k].covered_pixels != frame.visible_pixels()) {
+      throw std::runtime_error("the frame covered " + std::to_string(stats[k].covered_pixels) +
+                               " pixels, its span capture " + std::to_string(frame.visible_pixels()));
+    }
+    Record r = base_record(info, frame, config, "frame");
+    r.entry = entry_name(Entry::triangles);
+    r.threads = contexts[k % nt]->threads();
+    r.pass = raster::shading_pass_name(options.pass);
+    r.rasterized_pixels = static_cast<long long>(stats[k].rasterized_pixels);
+    set_times(r, seconds[k]);
+    // Errors: the triangles entry's record where the bench has one for this method, else the spans entry's
+    // (shade_triangle() shades those methods span by span).
+    const Record* best = nullptr;
     for (const Record& s : shade_records) {
-      if (s.method == r.method && s.isa == r.isa && s.entry == r.entry &&
-          (s.tolerance_lsb == r.tolerance_lsb || (std::isnan(s.tolerance_lsb) && std::isnan(r.tolerance_lsb)))) {
-        r.max_err_lsb = s.max_err_lsb;
-        r.p999_err_lsb = s.p999_err_lsb;
-        r.max_err_lsb_slerp = s.max_err_lsb_slerp;
-        r.p999_err_lsb_slerp = s.p999_err_lsb_slerp;
-        r.within_contract = s.within_contract;
-      }
+      const bool same_tol = s.tolerance_lsb == r.tolerance_lsb || (std::isnan(s.tolerance_lsb) && std::isnan(r.tolerance_lsb));
+      if (s.method == r.method && s.isa == r.isa && same_tol && (best == nullptr || s.entry == r.entry)) best = &s;
+    }
+    if (best != nullptr) {
+      r.max_err_lsb = best->max_err_lsb;
+      r.p999_err_lsb = best->p999_err_lsb;
+      r.max_err_lsb_slerp = best->max_err_lsb_slerp;
+      r.p999_err_lsb_slerp = best->p999_err_lsb_slerp;
+      r.within_contract = best->within_contract;
     }
     records.push_back(r);
   }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <spanshade_raster/frame.hpp>
+#include <spanshade_raster/frame_context.hpp>
 #include <spanshade_raster/mesh.hpp>
 
 #include <cstdint>
@@ -24,7 +25,8 @@ struct CaseInfo {
 
 struct CaseOptions {
   int rounds = 15;        // interleaved rounds of shading the captured frame
-  int frame_rounds = 9;   // interleaved rounds of raster + shade
+  int frame_rounds = 9;   // interleaved rounds of whole frames
+  raster::ShadingPass pass = raster::ShadingPass::visible;
   std::uint32_t seed = 1;
   std::function<void(const std::string&)> progress;  // optional status line
 };
@@ -36,10 +38,14 @@ struct CaseOptions {
 std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& frame, const std::vector<Config>& configs,
                                   const ShadingSetup& material, const CaseOptions& options);
 
-// Times the whole frame, capture_frame() + shade_frame(), for the given configurations in interleaved
-// rounds; the errors are copied from the matching "shade" record. One "frame" record per configuration.
-std::vector<Record> bench_whole_frame(const CaseInfo& info, const raster::Mesh& mesh, const raster::Frame& frame,
+// Times the whole frame, raster::FrameContext::render() (setup, depth pass, shade_triangle() per triangle and
+// band), for every configuration on every context (one per thread count), all pairs interleaved in the same
+// rounds. `frame` is the scene's span capture: its visible pixels are the covered pixels each time is divided
+// by (checked against what the render covered). The errors are copied from the matching "shade" record
+// (triangles entry where there is one). One "frame" record per configuration and context.
+std::vector<Record> bench_whole_frame(const CaseInfo& info, const raster::Scene& scene, const raster::Frame& frame,
                                       const std::vector<const Config*>& configs,
+                                      const std::vector<raster::FrameContext*>& contexts,
                                       const std::vector<Record>& shade_records, const CaseOptions& options);
 
 }  // namespace spanshade::bench

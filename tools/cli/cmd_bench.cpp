@@ -3,16 +3,20 @@
 // For each mesh, view, size and material the frame is rasterized once (capture_frame); its depth-visible
 // runs are then shaded with every configuration through shade_spans() (one batch per row), first
 // untimed to measure the error per pixel against float64 Phong (and slerp), then timed in interleaved,
-// shuffled rounds. The whole frame (raster + shade) is timed too for exact-naive, exact and adaptive
-// (at 0.5 LSB).
+// shuffled rounds. The whole frame (raster::FrameContext::render: setup, depth pass, shade_triangle()) is
+// timed too for every method (adaptive at 0.5 LSB) on one thread and on --threads N (default: every CPU the
+// process may use; the extra threads are pinned to the other CPUs).
 // Speedups are ratios of medians measured in the same rounds, against exact and exact-naive at the same
 // ISA. The process is pinned to one CPU. Timings are recorded, never judged.
 #include <spanshade_raster/camera.hpp>
 #include <spanshade_raster/error.hpp>
+#include <spanshade_raster/frame_context.hpp>
 #include <spanshade_raster/mesh_set.hpp>
 #include <spanshade_raster/rasterizer.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <exception>
 #include <map>
@@ -34,22 +38,25 @@ constexpr const char* kName = "bench";
 void usage() {
   std::printf(
       "usage: spanshade bench [--mesh FILE|procedural:NAME]... [--json FILE] [--quick] [--isa ISA]\n"
-      "                       [--size N]... [--rounds N] [--frame-rounds N] [--cpu N]\n\n"
+      "                       [--size N]... [--rounds N] [--frame-rounds N] [--cpu N] [--threads N]\n"
+      "                       [--pass visible|forward]\n\n"
       "Times every shading method x ISA x tolerance on captured frames of each mesh (default: the default\n"
       "mesh set), views 0-2, sizes 1024x1024 and 512x512, materials diffuse and specular (n = 32), and the\n"
-      "whole frame (raster + shade) for exact-naive, exact and adaptive at 0.5 LSB. Prints a summary; --json FILE\n"
-      "writes every record with the run's metadata.\n\n"
+      "whole frame (raster + shade, shade_triangle() per triangle) for every method (adaptive at 0.5 LSB) on 1 and\n"
+      "N threads. Prints a summary; --json FILE writes every record with the run's metadata.\n\n"
       "  --quick          CI mode: view 0, 512x512 only, 3 rounds (same code path; under a minute)\n"
       "  --isa ISA        only this ISA (scalar, sse41, avx2, avx512; one the CPU lacks is an error)\n"
       "  --size N         frames of N x N pixels instead of the default sizes (repeatable; 16..8192)\n"
       "  --rounds N       interleaved shading rounds per frame (default 15, quick 3)\n"
       "  --frame-rounds N interleaved raster+shade rounds per frame (default 9, quick 2)\n"
-      "  --cpu N          pin to CPU N (default: the CPU the command starts on)\n");
+      "  --cpu N          pin to CPU N (default: the CPU the command starts on)\n"
+      "  --threads N      also time whole frames on N threads (default: the CPUs this process may use; 1: single\n"
+      "                   thread only); thread k is pinned to the k-th of those CPUs after --cpu's\n"
+      "  --pass P         the whole frame's shading pass: visible (each covered pixel shaded once) or forward\n");
 }
 
 const std::vector<float> kTolerances = {0.25f, 0.5f, 1.0f, 2.0f};
-// The whole frame is raster-dominated, so its rounds are long and the shading difference small: it is timed
-// for the two exact baselines and adaptive at the library's default tolerance only, with more rounds.
+// The whole frame times adaptive at the library's default tolerance only.
 constexpr float kFrameTolerance = 0.5f;
 constexpr int kBatchIsRow = 0;  // recorded as batch_spans = 0: one shade_spans() batch per row
 
@@ -61,6 +68,7 @@ struct Plan {
   bench::CaseOptions options;
   bool quick = false;
   int cpu = -1;
+  int threads = 0;  // 0: every allowed CPU
   std::string json_path;
 };
 
@@ -79,7 +87,8 @@ bool parse_count(const Options& opt, const char* flag, int* out, std::string* er
 bool make_plan(const Args& args, Plan* plan, std::string* error) {
   const Options opt(args);
   const std::string bad =
-      opt.unknown({"--mesh", "--json", "--quick", "--isa", "--size", "--rounds", "--frame-rounds", "--cpu", "--help"});
+      opt.unknown({"--mesh", "--json", "--quick", "--isa", "--size", "--rounds", "--frame-rounds", "--cpu", "--threads",
+                   "--pass", "--help"});
   if (!bad.empty()) {
     *error = "unknown option '" + bad + "' (see spanshade bench --help)";
     return false;
@@ -118,6 +127,24 @@ bool make_plan(const Args& args, Plan* plan, std::string* error) {
       return false;
     }
     plan->cpu = static_cast<int>(n);
+  }
+  if (opt.has("--threads")) {
+    const auto v = opt.value("--threads");
+    long long n = 0;
+    if (!v || !parse_int(*v, 1, 64, &n)) {
+      *error = "--threads expects an integer in [1, 64], got '" + v.value_or("") + "'";
+      return false;
+    }
+    plan->threads = static_cast<int>(n);
+  }
+  if (opt.has("--pass")) {
+    const auto v = opt.value("--pass");
+    if (v && *v == "forward") {
+      plan->options.pass = raster::ShadingPass::forward;
+    } else if (!v || *v != "visible") {
+      *error = "--pass expects visible or forward, got '" + v.value_or("") + "'";
+      return false;
+    }
   }
   if (opt.has("--json")) {
     const auto path = opt.value("--json");
@@ -214,8 +241,20 @@ int run(const Args& args) {
   if (!make_plan(args, &plan, &error)) return fail(kName, error);
 
   bench::RunInfo info;
+  std::vector<int> cpus = bench::allowed_cpus();  // before pinning narrows them to one
   info.pinned_cpu = bench::pin_to_cpu(plan.cpu, &error);
   if (info.pinned_cpu < 0) return fail(kName, error);
+  // Worker k of a frame context pins itself to cpus[k]: the pinned CPU first, then the others.
+  cpus.erase(std::remove(cpus.begin(), cpus.end(), info.pinned_cpu), cpus.end());
+  cpus.insert(cpus.begin(), info.pinned_cpu);
+  const int many = plan.threads > 0 ? plan.threads : static_cast<int>(cpus.size());
+  std::vector<std::unique_ptr<raster::FrameContext>> owned;
+  std::vector<raster::FrameContext*> contexts;
+  for (int n : many > 1 ? std::vector<int>{1, many} : std::vector<int>{1}) {
+    owned.push_back(std::make_unique<raster::FrameContext>(n, cpus));
+    contexts.push_back(owned.back().get());
+    info.frame_threads.push_back(n);
+  }
   info.cpu_model = bench::cpu_model();
   info.cpu_mhz_cpuinfo = bench::cpuinfo_mhz_hz() * 1e-6;
   info.tsc_mhz_calibrated = bench::calibrate_tsc_hz(0.1) * 1e-6;
@@ -245,7 +284,8 @@ int run(const Args& args) {
       info.meshes.push_back(source.name);
       for (int view : plan.views) {
         for (int size : plan.sizes) {
-          const raster::Frame frame = raster::capture_frame(mesh, raster::View{view}, size, size);
+          const raster::Scene scene = raster::make_scene(mesh, raster::View{view}, size, size);
+          const raster::Frame frame = raster::rasterize(scene, size, size);
           for (bool specular : {false, true}) {
             ++case_no;
             bench::CaseInfo ci{source.name, static_cast<long long>(mesh.triangles.size()), view,
@@ -271,16 +311,17 @@ int run(const Args& args) {
                              r.method.c_str(), r.isa.c_str(), r.max_err_lsb);
               }
             }
+            // One configuration per method and ISA (the frame shades through shade_triangle() whatever the
+            // config's entry).
             std::vector<const bench::Config*> frame_configs;
             for (const auto& c : configs) {
-              if (c.entry != bench::Entry::spans) continue;  // raster::shade_frame() shades through shade_spans()
-              if (c.method == Method::exact_naive || c.method == Method::exact ||
-                  (c.method == Method::adaptive && c.tolerance_lsb == kFrameTolerance)) {
+              if (c.entry == bench::Entry::spans && (c.method != Method::adaptive || c.tolerance_lsb == kFrameTolerance)) {
                 frame_configs.push_back(&c);
               }
             }
-            plan.options.progress("raster + shade rounds");
-            std::vector<bench::Record> whole = bench::bench_whole_frame(ci, mesh, frame, frame_configs, shade, plan.options);
+            plan.options.progress("whole-frame rounds");
+            std::vector<bench::Record> whole =
+                bench::bench_whole_frame(ci, scene, frame, frame_configs, contexts, shade, plan.options);
             records.insert(records.end(), shade.begin(), shade.end());
             records.insert(records.end(), whole.begin(), whole.end());
           }

@@ -1,8 +1,11 @@
 // `spanshade render`: rasterize a mesh, shade it with the kernel, write a PNG, and report the error
-// against float64 Phong. The rasterizer calls the kernel only through its public API.
+// against float64 Phong. The image is the fast frame (raster::FrameContext, shade_triangle() per triangle);
+// the span capture (raster::rasterize) runs beside it for the statistics, the error map and --capture. The
+// rasterizer calls the kernel only through its public API.
 #include <spanshade/spanshade.h>
 #include <spanshade_raster/error.hpp>
 #include <spanshade_raster/error_map.hpp>
+#include <spanshade_raster/frame_context.hpp>
 #include <spanshade_raster/mesh_set.hpp>
 #include <spanshade_raster/png_io.hpp>
 #include <spanshade_raster/procedural.hpp>
@@ -32,7 +35,9 @@ void usage() {
       "  --isa I             scalar sse41 avx2 avx512 (default: the best this CPU has)\n"
       "  -o FILE             write the image as PNG\n"
       "  --error-map FILE    write the per-pixel error against float64 Phong, false colour, legend in LSB\n"
-      "  --threads N         split rows across N threads (1); the image is the same for any N\n"
+      "  --threads N         split bands of rows across N threads (1); the image is the same for any N\n"
+      "  --pass P            visible (depth and ids first, then each covered pixel shaded once) or forward\n"
+      "                      (each span shaded as it passes the depth test) (visible)\n"
       "  --view V            fixed view 0..%d orbiting the mesh (0)\n"
       "  --material K        diffuse or specular (diffuse)\n"
       "  --capture FILE      save the frame's spans and visible runs for replay\n",
@@ -52,10 +57,10 @@ int run(const Args& args) {
     return 0;
   }
   const std::string unknown = opt.unknown({"--method", "--tolerance", "--size", "--isa", "-o", "--error-map",
-                                           "--threads", "--view", "--material", "--capture", "--help"});
+                                           "--threads", "--view", "--material", "--capture", "--pass", "--help"});
   if (!unknown.empty()) return fail(kName, "unknown option '" + unknown + "' (see spanshade render --help)");
   for (const char* flag : {"--method", "--tolerance", "--size", "--isa", "-o", "--error-map", "--threads", "--view",
-                           "--material", "--capture"}) {
+                           "--material", "--capture", "--pass"}) {
     if (opt.has(flag) && !opt.value(flag)) return fail(kName, std::string(flag) + " needs a value");
   }
   if (opt.positional().size() > 1) return fail(kName, "more than one mesh given: '" + opt.positional()[1] + "'");
@@ -85,6 +90,16 @@ int run(const Args& args) {
     return fail(kName, "--view '" + *opt.value("--view") + "': expected 0.." + std::to_string(raster::kViewCount - 1));
   }
 
+  raster::RenderOptions render_options;
+  render_options.intensity = true;  // for the error against float64 Phong
+  if (const auto pass = opt.value("--pass")) {
+    if (*pass == "forward") {
+      render_options.pass = raster::ShadingPass::forward;
+    } else if (*pass != "visible") {
+      return fail(kName, "--pass '" + *pass + "': expected visible or forward");
+    }
+  }
+
   Shader shader;
   const Status prepared = prepare(setup, &shader);
   if (prepared != Status::ok) return fail(kName, std::string("cannot prepare the shader: ") + status_message(prepared));
@@ -97,15 +112,21 @@ int run(const Args& args) {
                                           : raster::mesh_source_from_arg(opt.positional()[0]);
     const raster::Mesh mesh = raster::load_mesh_source(source);
     const int w = static_cast<int>(width), h = static_cast<int>(height), n = static_cast<int>(threads);
-    const raster::Frame frame = raster::capture_frame(mesh, raster::View{static_cast<int>(view)}, w, h, n);
-    const raster::ShadedFrame shaded = raster::shade_frame(frame, shader, n);
-    const std::vector<float> err = raster::error_lsb(frame, shaded, setup);
+    const raster::Scene scene = raster::make_scene(mesh, raster::View{static_cast<int>(view)}, w, h);
+    raster::FrameContext context(n);
+    const raster::FrameStats drawn = context.render(scene, w, h, shader, render_options);
+    const raster::Frame frame = raster::rasterize(scene, w, h, n);
+    if (drawn.covered_pixels != frame.visible_pixels()) {
+      return fail(kName, "internal error: the frame covered " + std::to_string(drawn.covered_pixels) +
+                             " pixels, its span capture " + std::to_string(frame.visible_pixels()));
+    }
+    const std::vector<float> err = raster::error_lsb_triangles(frame, context.intensity(), setup);
     const raster::ErrorStats stats = raster::error_stats(err);
     const double scale = raster::error_scale(stats.max_lsb);
 
     // Every output is staged and renamed only once all are written: an error leaves none behind.
     raster::StagedOutputs outputs;
-    if (opt.value("-o")) raster::write_png(outputs.stage(*opt.value("-o")), shaded.image);
+    if (opt.value("-o")) raster::write_png(outputs.stage(*opt.value("-o")), context.image());
     if (opt.value("--error-map")) {
       raster::write_png(outputs.stage(*opt.value("--error-map")), raster::error_map_image(err, w, h, scale));
     }
@@ -117,6 +138,9 @@ int run(const Args& args) {
     std::printf("setup: method %s, isa %s, material %s, view %lld, %lldx%lld, %lld thread%s\n",
                 method_name(setup.method), isa_name(shader.prepared.isa), material.c_str(), view, width, height,
                 threads, threads == 1 ? "" : "s");
+    std::printf("raster: %s pass, back faces %s, %u triangles drawn, %u culled or outside, %llu pixels shaded\n",
+                raster::shading_pass_name(render_options.pass), scene.cull_back_faces ? "culled (closed mesh)" : "two-sided (open mesh)",
+                drawn.triangles_drawn, drawn.triangles_culled, static_cast<unsigned long long>(drawn.shaded_pixels));
     if (method_uses_tolerance(setup.method)) std::printf("tolerance: %g LSB\n", double(setup.tolerance_lsb));
     std::printf("triangles: %u\n", frame.triangle_count);
     std::printf("spans: %zu\n", frame.spans.size());

@@ -46,7 +46,8 @@ def entries_in(records):
 
 def frame_key(r):
     """One captured frame at one ISA and kind: the unit every per-frame ratio is taken over."""
-    return (r.get("kind", "shade"), r["mesh"], r["view"], r["material"], r["width"], r["height"], r["isa"])
+    return (r.get("kind", "shade"), r["mesh"], r["view"], r["material"], r["width"], r["height"], r["isa"],
+            r.get("threads", 1))
 
 
 def faster_entry(records):

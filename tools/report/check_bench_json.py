@@ -6,7 +6,8 @@
 bench: metadata present; records present; every required field in every record; "entry" is "spans" or
 "triangles", and "triangles" only on "shade" records of the methods shade_triangle() serves; every method of
 the metadata's method list present for every ISA listed, as a "shade" record, and `adaptive` at every
-listed tolerance; "frame" records for exact-naive, exact and adaptive; when the run has triangle-entry
+listed tolerance; "frame" records for every method on every thread count of metadata.frame_threads (older
+runs: exact-naive, exact and adaptive); when the run has triangle-entry
 records, every shaded frame and ISA has `exact` through both entries (the speedups are against the faster
 one); errors finite for every method (a NaN or Inf error is a broken kernel, not noise).
 micro: at least one span benchmark per method, none reported an error, counters present.
@@ -54,9 +55,14 @@ def check_bench(path):
             if method == "adaptive":
                 tols = {r["tolerance_lsb"] for r in got}
                 problems += [f"{path}: no adaptive@{t:g}/{isa} record" for t in meta["tolerances_lsb"] if t not in tols]
-        for method in ("exact-naive", "exact", "adaptive"):
-            if not any(r.get("kind") == "frame" and r["isa"] == isa and r["method"] == method for r in records):
-                problems.append(f"{path}: no frame record for {method}/{isa}")
+        # Whole frames: every method on every thread count the run lists (older runs: exact-naive, exact and
+        # adaptive on one thread).
+        frame_methods = meta["methods"] if "frame_threads" in meta else ("exact-naive", "exact", "adaptive")
+        for threads in meta.get("frame_threads", [1]):
+            for method in frame_methods:
+                if not any(r.get("kind") == "frame" and r["isa"] == isa and r["method"] == method
+                           and r.get("threads", 1) == threads for r in records):
+                    problems.append(f"{path}: no frame record for {method}/{isa} on {threads} thread(s)")
     for r in shade:
         for k in ("max_err_lsb", "p999_err_lsb", "ns_per_pixel_median", "speedup_vs_exact", "speedup_vs_exact_naive"):
             v = r[k]
@@ -72,9 +78,10 @@ def check_entries(path, records):
         if entry not in bd.ENTRIES:
             problems.append(f"{path}: record {i} ({r['method']}/{r['isa']}): entry = {entry!r}, "
                             f"expected one of {', '.join(bd.ENTRIES)}")
-        elif entry == "triangles" and (r.get("kind") != "shade" or r["method"] not in TRIANGLE_METHODS):
-            problems.append(f"{path}: record {i}: a triangles-entry record of kind {r.get('kind')!r}, "
-                            f"method {r['method']} (expected kind shade and one of {', '.join(sorted(TRIANGLE_METHODS))})")
+        elif entry == "triangles" and r.get("kind") == "shade" and r["method"] not in TRIANGLE_METHODS:
+            # (Whole frames go through shade_triangle() for every method, as the rasterizer does.)
+            problems.append(f"{path}: record {i}: a triangles-entry shade record of method {r['method']} "
+                            f"(expected one of {', '.join(sorted(TRIANGLE_METHODS))})")
     if not any(r["entry"] == "triangles" for r in records):
         return problems  # a run through shade_spans() only: nothing to pair
     exact = {}
@@ -84,7 +91,7 @@ def check_entries(path, records):
     for k in sorted({bd.frame_key(r) for r in records if r.get("kind") == "shade"}, key=str):
         missing = [e for e in bd.ENTRIES if e not in exact.get(k, set())]
         if missing:
-            _, mesh, view, material, w, h, isa = k
+            _, mesh, view, material, w, h, isa, _ = k
             problems.append(f"{path}: {mesh} view {view} {w}x{h} {material} {isa}: no exact record through "
                             f"{', '.join(missing)}")
     return problems

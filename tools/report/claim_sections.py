@@ -24,9 +24,10 @@ def claim_meshes(records):
 
 
 def adaptive_at(records, kind, tol, entry=None):
-    """adaptive records at one tolerance and kind, through one entry (None: both)."""
+    """adaptive records at one tolerance and kind, through one entry (None: both); whole frames single-threaded
+    only (the section "Whole frames" has the thread scaling)."""
     return [r for r in records if r.get("kind", "shade") == kind and r["method"] == "adaptive"
-            and r["tolerance_lsb"] == tol and (entry is None or bd.entry_of(r) == entry)]
+            and r["tolerance_lsb"] == tol and (entry is None or bd.entry_of(r) == entry) and r.get("threads", 1) == 1]
 
 
 def adaptive_name(entry):
@@ -84,7 +85,7 @@ def section_verdict(records):
              f"{len(meshes)} mesh(es) in that range ({', '.join(sorted(meshes)) or 'none'}), per ISA and material, "
              f"for `adaptive` at {PRIMARY_TOLERANCE:g} LSB through each entry point: `adaptive` is `shade_spans()` "
              "(one batch per row), `adaptive (triangles)` is `shade_triangle()` (the same runs grouped by triangle; "
-             "shading only, the whole-frame timing goes through `shade_spans()`). The paper's baseline is "
+             "the whole frame, on one thread, goes through `shade_triangle()` as the rasterizer does). The paper's baseline is "
              "`exact-naive` (sqrt and three divisions per pixel); `exact` is the strongest exact kernel; each is "
              "taken through whichever of its own two entries was faster on the frame. Geometric mean [min-max] over "
              f"the frames; a cell reads **holds** when the mean is >= {CLAIM_LOW:.2f}, *faster* when in "

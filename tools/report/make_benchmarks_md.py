@@ -7,7 +7,7 @@
 Every number in the document is computed from the JSON files (or copied from their metadata); the only
 constants are the paper's claim (20-30 %, 300-1500 triangles) and the project's thresholds used to
 classify results, which are stated where they are used. The sections live in claim_sections.py,
-goal_section.py, hires_section.py, stability_section.py and micro_table.py; the rest are here.
+goal_section.py, frame_section.py, hires_section.py, stability_section.py and micro_table.py; the rest are here.
 """
 import argparse
 import os
@@ -16,6 +16,7 @@ from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_data as bd  # noqa: E402
+import frame_section  # noqa: E402
 import hires_section  # noqa: E402
 import micro_table  # noqa: E402
 import stability_section  # noqa: E402
@@ -65,9 +66,10 @@ def section_method(meta, records):
         "Phong (and slerp for angular, bisection, adaptive): max and 99.9th percentile, in LSB = 1/255.",
         f"- Timing: the process is pinned to one CPU; each round times every method x ISA x tolerance x entry once, "
         f"in a shuffled order, after one untimed warm-up round; {meta.get('rounds')} rounds for shading, "
-        f"{meta.get('frame_rounds')} for the whole frame (capture_frame + shade_frame, through `shade_spans()`; "
-        f"exact-naive, exact and adaptive at {PRIMARY_TOLERANCE:g} LSB). Reported: median, min and max ns per "
-        "shaded pixel.",
+        f"{meta.get('frame_rounds')} for the whole frame (raster::FrameContext::render: setup, SIMD depth pass, "
+        f"`shade_triangle()` per triangle and band; every method, adaptive at {PRIMARY_TOLERANCE:g} LSB, on "
+        f"{' and '.join(str(t) for t in meta.get('frame_threads', [1]))} thread(s)). Reported: median, min and max "
+        "ns per shaded (covered) pixel.",
         "- Every speedup is a ratio of medians from the same rounds of the same frame, against `exact` (or "
         "`exact-naive`) at the same ISA through whichever of its two entries was faster on that frame: the "
         "strongest exact kernel the library has. Aggregates over frames are geometric means of those per-frame "
@@ -169,6 +171,9 @@ def main():
     ap.add_argument("--hires", action="append", default=[],
                     help="a high-resolution `spanshade bench --json` run (repeatable, one per ISA); a missing file "
                          "is reported in the section")
+    ap.add_argument("--llvmpipe", action="append", default=[],
+                    help="a `spanshade_llvmpipe` JSON file (repeatable: one per mesh and thread count), or one holding "
+                         "{\"skipped\": reason}; feeds the llvmpipe part of the Whole frames section")
     ap.add_argument("--images", default="docs/images")
     ap.add_argument("--command", action="append", default=[])
     ap.add_argument("-o", "--output", default="BENCHMARKS.md")
@@ -187,6 +192,7 @@ def main():
     lines += section_verdict(records)
     lines += section_claim_meshes(records)
     lines += section_goal(records)
+    lines += frame_section.section(records, a.llvmpipe, meta.get("default_isa"))
     lines += hires_section.section(a.hires)
     lines += section_directions()
     lines += section_all_methods(records)

@@ -15,6 +15,11 @@ namespace spanshade::raster {
 // |kernel intensity - reference intensity| * 255 per pixel (LSB); kNoPixel where uncovered.
 std::vector<float> error_lsb(const Frame& frame, const ShadedFrame& shaded, const ShadingSetup& setup);
 
+// The same for a frame shaded through shade_triangle() (FrameContext::render): the reference at each visible
+// pixel is float64 standard Phong of its triangle's normal field (Frame::plane_triangles, interpolated in
+// double at the pixel centre). `intensity` is the frame's width x height float intensities.
+std::vector<float> error_lsb_triangles(const Frame& frame, const float* intensity, const ShadingSetup& setup);
+
 struct ErrorStats {
   std::uint64_t pixels = 0;
   double max_lsb = 0.0;

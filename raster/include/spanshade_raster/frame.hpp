@@ -11,8 +11,9 @@
 namespace spanshade::raster {
 
 // One horizontal run of pixels of one triangle on row y: pixels x0 .. x0+count-1. n0 is the interpolated,
-// unnormalized view-space normal at the first pixel centre and dn its per-pixel step: the normal is affine
-// in screen x (docs/MATH.md §1.3), exactly the spanshade::Span a kernel takes.
+// unnormalized view-space normal at the first pixel centre and dn its per-pixel step: the field of the
+// triangle's vertex normals divided by clip w, affine in screen x (docs/MATH.md §1.3), whose direction is the
+// perspective-correct normal; exactly the spanshade::Span a kernel takes.
 struct SpanRecord {
   std::int32_t y = 0;
   std::int32_t x0 = 0;
@@ -22,8 +23,8 @@ struct SpanRecord {
   std::uint32_t triangle = 0;  // index into Mesh::triangles and Frame::triangle_normals
 };
 
-// The view-space unit vertex normals a triangle's spans interpolate (after the two-sided flip, see
-// rasterizer.hpp), for later per-triangle decisions.
+// The view-space unit vertex normals of a drawn triangle (after the two-sided flip, see frame_context.hpp);
+// zero for triangles culled or outside the view.
 struct TriangleNormals {
   glm::vec3 n[3];
 };

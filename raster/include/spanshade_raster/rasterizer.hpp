@@ -1,28 +1,16 @@
-// A scanline rasterizer that produces the spans a span shader takes, as an embedding rasterizer would.
+// The span capture: the rasterizer's frames as data (every span and depth-visible run with its normal at the
+// first pixel and per-pixel step), for error maps, capture files and benchmarks that replay exactly what the
+// rasterizer produced. It runs the same setup, culling, clipping, fill rule and depth pass as
+// FrameContext::render() (frame_context.hpp, the fast frame), so its visible runs are exactly the pixels a
+// render shades, and the span normals follow the same perspective-correct field (the kernel Triangle's
+// vertex normals n / w, interpolated affinely in screen space: docs/MATH.md §1.3).
 //
-// Per triangle: vertices go through the camera to clip space; triangles are clipped against the near and
-// far planes in homogeneous clip space (x and y are scissored to the viewport per row and pixel, which is
-// exact and adds no vertices). Coverage uses pixel centres and the top-left fill rule: a centre exactly on
-// a left or top edge is inside, on a right or bottom edge outside, so triangles sharing an edge cover each
-// pixel along it exactly once (edge crossings are computed from the endpoints in one canonical order, so
-// both triangles get the same bits).
-//
-// Normals: the view-space vertex normals are interpolated affinely in screen space, with no perspective
-// correction. That is the contract of the kernel (docs/MATH.md §1.3: the span normal is n0 + i*dn, affine in
-// screen x; with perspective correction it would not be, and the dyadic pixel grid of the adaptive method
-// would not apply). Depth (NDC z) is affine in screen space too, so the same plane equations serve it.
-// Two-sided lighting: where a triangle's face (oriented by its vertex normals) faces away from the viewer,
-// as the inside of the teapot seen through its opening does, its normals are flipped for shading.
-//
-// Depth: a float z-buffer, nearer wins, ties go to the earlier triangle. After all triangles are in, each
-// span is cut into its maximal depth-visible runs (Frame::visible), the spans a rasterizer with a depth
-// pre-pass would shade.
-//
-// Threads: rows are split into contiguous bands, one per thread; a row is only ever touched by one thread
-// and its spans are produced in triangle order, so the frame (and the image) is the same for any count.
+// Depth: nearer wins, ties go to the earlier triangle. Threads take bands of rows; the frame is the same for
+// any count.
 #pragma once
 
 #include <spanshade_raster/camera.hpp>
+#include <spanshade_raster/frame_context.hpp>
 #include <spanshade_raster/frame.hpp>
 #include <spanshade_raster/mesh.hpp>
 
@@ -34,7 +22,9 @@ inline constexpr long long kMaxImagePixels = 1ll << 26;
 // Throws Error("image size WxH: <problem>") unless 1 <= w, h <= kMaxImageSide and w*h <= kMaxImagePixels.
 void check_image_size(long long width, long long height);
 
-// Rasterizes the mesh from the camera into spans and visible runs, without shading.
+// Rasterizes the scene into spans and visible runs, without shading.
+Frame rasterize(const Scene& scene, int width, int height, int threads = 1);
+// The same for make_scene(mesh, camera) (back faces culled exactly when the mesh is closed).
 Frame rasterize(const Mesh& mesh, const Camera& camera, int width, int height, int threads = 1);
 
 // The same with the camera fitted to the mesh from one of the fixed views.

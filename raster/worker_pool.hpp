@@ -1,0 +1,51 @@
+// A fixed set of threads that run the tasks of one call at a time (internal to raster/). Tasks are claimed
+// in order from a shared counter, so the split adapts to uneven work; a task's result must not depend on
+// which thread ran it. Threads stay alive between calls: a frame costs no thread creation.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace spanshade::raster::detail {
+
+class WorkerPool {
+ public:
+  // `threads` in total, the caller's own thread included. If cpus is not empty, worker k (1..threads-1)
+  // pins itself to cpus[k % cpus.size()] (the caller's thread is left as it is).
+  explicit WorkerPool(int threads, const std::vector<int>& cpus = {});
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+  // Runs fn(task, thread) for every task in [0, tasks) and returns when all are done. thread is 0 for the
+  // caller and 1..threads-1 for the workers. fn must not throw.
+  template <class Fn>
+  void run(int tasks, Fn& fn) {
+    run_erased(tasks, [](void* f, int task, int thread) { (*static_cast<Fn*>(f))(task, thread); }, &fn);
+  }
+
+ private:
+  using Thunk = void (*)(void*, int, int);
+  void run_erased(int tasks, Thunk thunk, void* fn);
+  void work(int thread);
+  void drain(int thread);
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::uint64_t generation_ = 0;
+  int busy_ = 0;
+  bool stop_ = false;
+  Thunk thunk_ = nullptr;
+  void* fn_ = nullptr;
+  int tasks_ = 0;
+  std::atomic<int> next_{0};
+};
+
+}  // namespace spanshade::raster::detail
