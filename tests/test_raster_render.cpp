@@ -276,6 +276,25 @@ TEST(RasterClip, HugeQuadCoversEveryPixelOnce) {
   EXPECT_EQ(f.visible_pixels(), 96u * 72u);
 }
 
+// Suite "Threads" so that CI's ThreadSanitizer job (Threads.*) runs the frame context's worker pool.
+TEST(Threads, FrameContextBandsAgreeWithOneThread) {
+  const Mesh mesh = raster::make_torus(1024);
+  const Scene scene = raster::make_scene(mesh, raster::View{2}, 128, 96);
+  const Shader shader = shader_for(Method::adaptive, true);
+  FrameContext one, four(4);
+  one.render(scene, 128, 96, shader, with_intensity());
+  for (auto pass : {raster::ShadingPass::visible, raster::ShadingPass::forward, raster::ShadingPass::visible}) {
+    four.render(scene, 128, 96, shader, with_intensity(pass));
+    EXPECT_EQ(covered(four), covered(one)) << raster::shading_pass_name(pass);
+    if (pass == raster::ShadingPass::visible) {
+      EXPECT_EQ(std::memcmp(one.rgba(), four.rgba(), 128 * 96 * 4), 0);
+    }
+  }
+  const raster::Frame a = raster::rasterize(scene, 128, 96, 1), b = raster::rasterize(scene, 128, 96, 4);
+  EXPECT_EQ(a.visible_pixels(), b.visible_pixels());
+  EXPECT_EQ(a.spans.size(), b.spans.size());
+}
+
 TEST(RasterRender, SteadyStateFramesDoNotFaultPages) {
   const Mesh mesh = raster::make_torus(1024);
   const Scene scene = raster::make_scene(mesh, raster::View{0}, 512, 512);
