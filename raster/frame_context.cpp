@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -33,13 +34,25 @@ const char* shading_pass_name(ShadingPass p) { return p == ShadingPass::forward 
 
 namespace {
 
-// Rows per band: the unit threads take and the working set a band keeps in cache (at 1024 px wide, 32 rows
-// of depth, ids and colour are 384 KB).
+// Rows per band: the unit threads take. A band's depth and triangle ids live in its thread's own scratch
+// (at 1024 px wide, 32 rows of both are 256 KB, kept in L2), never in frame-sized buffers; only the colour
+// (and the optional intensity) is written to the frame.
 constexpr int kBandRows = 32;
+// Depth buffer clear value: bytes 0x7f (3.39e38, beyond every depth in [0, 1]), so a clear is a memset.
+constexpr unsigned char kFarDepthByte = 0x7f;
+
+// One row span of a triangle in the band, found once by the depth pass and reused by the shading pass.
+struct RowSpan {
+  std::int32_t y, x0, x1;
+};
 constexpr int kMaxThreads = 64;
 
 // What one thread accumulates over the bands it takes (padded: threads write these concurrently).
 struct alignas(64) ThreadState {
+  std::vector<float> depth;         // kBandRows x width
+  std::vector<std::uint32_t> ids;   // kBandRows x width
+  std::vector<RowSpan> rows;        // the band's row spans, triangle after triangle
+  std::vector<std::uint32_t> row_begin;  // triangle k of the band has rows[row_begin[k], row_begin[k+1])
   std::vector<TriangleSpan> spans;  // one triangle's runs in one band, handed to shade_triangle()
   std::vector<SpanRecord> captured, visible;  // capture only
   FrameStats stats;
@@ -58,8 +71,7 @@ struct FrameContext::Impl {
   std::vector<unsigned char> live;           // per triangle: set up and drawn
   std::vector<std::uint32_t> band_begin;     // band b's triangles are band_list[band_begin[b], band_begin[b+1])
   std::vector<std::uint32_t> band_list;
-  std::vector<float> depth;
-  std::vector<std::uint32_t> ids, rgba;
+  std::vector<std::uint32_t> rgba;
   std::vector<float> intensity;
   bool has_intensity = false;
   int width = 0, height = 0, bands = 0;
@@ -71,9 +83,11 @@ struct FrameContext::Impl {
     height = h;
     bands = (h + kBandRows - 1) / kBandRows;
     const std::size_t pixels = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-    depth.resize(pixels);
-    ids.resize(pixels);
     rgba.resize(pixels);
+    for (ThreadState& ts : state) {
+      ts.depth.resize(static_cast<std::size_t>(kBandRows) * static_cast<std::size_t>(w));
+      ts.ids.resize(ts.depth.size());
+    }
     if (want_intensity) intensity.resize(pixels);
     has_intensity = want_intensity;
   }
@@ -123,27 +137,41 @@ struct FrameContext::Impl {
 
   std::size_t at(int x, int y) const { return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x; }
 
-  void clear_band(int r0, int r1, bool colour) {
-    const std::size_t a = at(0, r0), e = at(0, r1);
-    std::fill(depth.begin() + a, depth.begin() + e, std::numeric_limits<float>::infinity());
-    std::fill(ids.begin() + a, ids.begin() + e, detail::kNoTriangle);
-    if (colour) std::fill(rgba.begin() + a, rgba.begin() + e, kBackground);
-    if (colour && has_intensity) std::fill(intensity.begin() + a, intensity.begin() + e, kNoPixel);
+  void clear_band(int r0, int r1, bool colour, ThreadState& ts) {
+    const std::size_t n = static_cast<std::size_t>(r1 - r0) * static_cast<std::size_t>(width);
+    std::memset(ts.depth.data(), kFarDepthByte, n * sizeof(float));
+    std::memset(ts.ids.data(), 0xff, n * sizeof(std::uint32_t));  // kNoTriangle
+    static_assert(detail::kNoTriangle == 0xffffffffu, "the id clear is a memset");
+    if (colour) std::fill_n(rgba.data() + at(0, r0), n, kBackground);
+    if (colour && has_intensity) std::fill_n(intensity.data() + at(0, r0), n, kNoPixel);
   }
 
-  // Depth and ids of every triangle of band b over rows [r0, r1).
+  // Band-local depth and id rows.
+  static float* depth_row(ThreadState& ts, int y, int r0, int w) {
+    return ts.depth.data() + static_cast<std::size_t>(y - r0) * static_cast<std::size_t>(w);
+  }
+  static std::uint32_t* id_row(ThreadState& ts, int y, int r0, int w) {
+    return ts.ids.data() + static_cast<std::size_t>(y - r0) * static_cast<std::size_t>(w);
+  }
+
+  // Depth and ids of every triangle of band b over rows [r0, r1); records the row spans in ts.rows.
   void depth_pass(int b, int r0, int r1, ThreadState& ts) {
+    ts.rows.clear();
+    ts.row_begin.clear();
     for (std::uint32_t k = band_begin[b]; k < band_begin[b + 1]; ++k) {
       const PreparedTriangle& t = prepared[band_list[k]];
+      ts.row_begin.push_back(static_cast<std::uint32_t>(ts.rows.size()));
       for (int y = std::max(t.y0, r0), ye = std::min(t.y1, r1); y < ye; ++y) {
         int x0, x1;
         if (!detail::row_span(t, y, width, &x0, &x1)) continue;
         float z0, dz;
         detail::row_depth(t, y, x0, &z0, &dz);
-        ops->depth_id(depth.data() + at(x0, y), ids.data() + at(x0, y), x1 - x0, z0, dz, t.index);
+        ops->depth_id(depth_row(ts, y, r0, width) + x0, id_row(ts, y, r0, width) + x0, x1 - x0, z0, dz, t.index);
         ts.stats.rasterized_pixels += static_cast<std::uint64_t>(x1 - x0);
+        ts.rows.push_back({y, x0, x1});
       }
     }
+    ts.row_begin.push_back(static_cast<std::uint32_t>(ts.rows.size()));
   }
 
   // Calls emit(y, x, count) for the runs of triangle t's span on row y that `test` (a 64-pixel mask
@@ -182,15 +210,15 @@ struct FrameContext::Impl {
 
   void band_visible(int b, const Shader& shader, ThreadState& ts) {
     const int r0 = b * kBandRows, r1 = std::min(height, r0 + kBandRows);
-    clear_band(r0, r1, true);
+    clear_band(r0, r1, true, ts);
     depth_pass(b, r0, r1, ts);
     for (std::uint32_t k = band_begin[b]; k < band_begin[b + 1]; ++k) {
       const PreparedTriangle& t = prepared[band_list[k]];
-      for (int y = std::max(t.y0, r0), ye = std::min(t.y1, r1); y < ye; ++y) {
-        int x0, x1;
-        if (!detail::row_span(t, y, width, &x0, &x1)) continue;
-        const std::uint32_t* row = ids.data() + at(0, y);
-        runs(y, x0, x1, [&](int x, int n) { return ops->match64(row + x, n, t.index); },
+      const std::uint32_t kk = k - band_begin[b];
+      for (std::uint32_t i = ts.row_begin[kk]; i < ts.row_begin[kk + 1]; ++i) {
+        const RowSpan rs = ts.rows[i];
+        const std::uint32_t* row = id_row(ts, rs.y, r0, width);
+        runs(rs.y, rs.x0, rs.x1, [&](int x, int n) { return ops->match64(row + x, n, t.index); },
              [&](int ry, int rx, int rn) { push_span(ts, ry, rx, rn); });
       }
       ts.stats.covered_pixels += shade(shader, t, ts);  // visible runs: each covered pixel once
@@ -199,7 +227,7 @@ struct FrameContext::Impl {
 
   void band_forward(int b, const Shader& shader, ThreadState& ts) {
     const int r0 = b * kBandRows, r1 = std::min(height, r0 + kBandRows);
-    clear_band(r0, r1, true);
+    clear_band(r0, r1, true, ts);
     for (std::uint32_t k = band_begin[b]; k < band_begin[b + 1]; ++k) {
       const PreparedTriangle& t = prepared[band_list[k]];
       for (int y = std::max(t.y0, r0), ye = std::min(t.y1, r1); y < ye; ++y) {
@@ -207,23 +235,23 @@ struct FrameContext::Impl {
         if (!detail::row_span(t, y, width, &x0, &x1)) continue;
         float z0, dz;
         detail::row_depth(t, y, x0, &z0, &dz);
-        float* row = depth.data() + at(0, y);
+        float* row = depth_row(ts, y, r0, width);
         ts.stats.rasterized_pixels += static_cast<std::uint64_t>(x1 - x0);
         runs(y, x0, x1, [&](int x, int n) { return ops->depth_test64(row + x, n, x - x0, z0, dz); },
              [&](int ry, int rx, int rn) { push_span(ts, ry, rx, rn); });
       }
       shade(shader, t, ts);
     }
-    const float* d = depth.data() + at(0, r0);
+    const float* d = ts.depth.data();
     std::uint64_t covered = 0;
-    for (std::size_t i = 0, n = at(0, r1) - at(0, r0); i < n; ++i) covered += d[i] < INFINITY;
+    for (std::size_t i = 0, n = at(0, r1) - at(0, r0); i < n; ++i) covered += d[i] < 1e38f;  // below the clear value
     ts.stats.covered_pixels += covered;
   }
 
   // The spans and visible runs of band b as SpanRecords (row order, then triangle order, then x).
   void band_capture(int b, ThreadState& ts, std::vector<SpanRecord>* spans, std::vector<SpanRecord>* visible) {
     const int r0 = b * kBandRows, r1 = std::min(height, r0 + kBandRows);
-    clear_band(r0, r1, false);
+    clear_band(r0, r1, false, ts);
     depth_pass(b, r0, r1, ts);
     auto record = [&](const PreparedTriangle& t, int y, int x, int n) {
       // The normal field of the kernel's triangle, in double, at the first pixel centre, and its x step.
@@ -246,19 +274,18 @@ struct FrameContext::Impl {
     };
     for (std::uint32_t k = band_begin[b]; k < band_begin[b + 1]; ++k) {
       const PreparedTriangle& t = prepared[band_list[k]];
-      for (int y = std::max(t.y0, r0), ye = std::min(t.y1, r1); y < ye; ++y) {
-        int x0, x1;
-        if (!detail::row_span(t, y, width, &x0, &x1)) continue;
-        spans->push_back(record(t, y, x0, x1 - x0));
-        const std::uint32_t* row = ids.data() + at(0, y);
-        runs(y, x0, x1, [&](int x, int n) { return ops->match64(row + x, n, t.index); },
+      const std::uint32_t kk = k - band_begin[b];
+      for (std::uint32_t i = ts.row_begin[kk]; i < ts.row_begin[kk + 1]; ++i) {
+        const RowSpan rs = ts.rows[i];
+        spans->push_back(record(t, rs.y, rs.x0, rs.x1 - rs.x0));
+        const std::uint32_t* row = id_row(ts, rs.y, r0, width);
+        runs(rs.y, rs.x0, rs.x1, [&](int x, int n) { return ops->match64(row + x, n, t.index); },
              [&](int ry, int rx, int rn) { visible->push_back(record(t, ry, rx, rn)); });
       }
     }
     auto by_row = [](const SpanRecord& a, const SpanRecord& c) { return a.y < c.y; };
     std::stable_sort(spans->begin(), spans->end(), by_row);
     std::stable_sort(visible->begin(), visible->end(), by_row);
-    (void)ts;
   }
 
   void gather_stats() {

@@ -14,6 +14,7 @@
 #include <glm/vec4.hpp>
 #include <spanshade/spanshade.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -47,6 +48,14 @@ struct PreparedTriangle {
   glm::vec3 unit_normals[3];  // the view-space unit normals of the mesh triangle (after the two-sided flip)
 };
 
+// ceil(v) for |v| < 2^24 (the guard band keeps screen coordinates far inside), clamped to +-2^24 beyond.
+// Cheaper than std::ceil without SSE4.1's roundss (the library's baseline is SSE2).
+inline int ceil_clamped(float v) {
+  const float c = v < -16777216.0f ? -16777216.0f : (v > 16777216.0f ? 16777216.0f : v);
+  const int i = static_cast<int>(c);  // truncates towards zero
+  return i + (static_cast<float>(i) < c ? 1 : 0);
+}
+
 // Where a span of a triangle lies on row y: pixels [*x0, *x1) (false if none). Pixel centres exactly on a
 // left edge are inside, on a right edge outside; rows use top-inclusive, bottom-exclusive edges: the top-left
 // fill rule, so triangles sharing an edge cover each pixel along it exactly once.
@@ -62,10 +71,9 @@ inline bool row_span(const PreparedTriangle& t, int y, int width, int* x0, int* 
     xr = x > xr ? x : xr;
     ++crossings;
   }
-  if (crossings < 2) return false;
-  const float first = std::ceil(xl - 0.5f), end = std::ceil(xr - 0.5f);
-  *x0 = first > 0.0f ? static_cast<int>(first) : 0;
-  *x1 = end < static_cast<float>(width) ? static_cast<int>(end) : width;
+  if (crossings < 2 || !(xl <= xr)) return false;  // (also false for NaN)
+  *x0 = std::max(ceil_clamped(xl - 0.5f), 0);
+  *x1 = std::min(ceil_clamped(xr - 0.5f), width);
   return *x1 > *x0;
 }
 

@@ -2,6 +2,8 @@
 
 #include <sched.h>
 
+#include <chrono>
+
 namespace spanshade::raster::detail {
 
 WorkerPool::WorkerPool(int threads, const std::vector<int>& cpus) {
@@ -23,6 +25,7 @@ WorkerPool::~WorkerPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
+    generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -40,33 +43,43 @@ void WorkerPool::run_erased(int tasks, Thunk thunk, void* fn) {
     for (int t = 0; t < tasks; ++t) thunk(fn, t, 0);
     return;
   }
+  // The job is published by the generation's release (workers read it after acquiring the new generation)
+  // and is not touched again before every worker has released busy_.
+  thunk_ = thunk;
+  fn_ = fn;
+  tasks_ = tasks;
+  next_.store(0, std::memory_order_relaxed);
+  busy_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
   {
-    std::lock_guard<std::mutex> lock(mutex_);
-    thunk_ = thunk;
-    fn_ = fn;
-    tasks_ = tasks;
-    next_.store(0, std::memory_order_relaxed);
-    busy_ = static_cast<int>(workers_.size());
-    ++generation_;
+    std::lock_guard<std::mutex> lock(mutex_);  // a worker about to sleep cannot miss the new generation
+    generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
   drain(0);
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return busy_ == 0; });
+  while (busy_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
 }
 
 void WorkerPool::work(int thread) {
   std::uint64_t seen = 0;
   for (;;) {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
+    std::uint64_t g = generation_.load(std::memory_order_acquire);
+    const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+    while (g == seen && std::chrono::steady_clock::now() < spin_until) {
+      std::this_thread::yield();
+      g = generation_.load(std::memory_order_acquire);
     }
+    if (g == seen) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
+      g = generation_.load(std::memory_order_acquire);
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stop_) return;
+    }
+    seen = g;
     drain(thread);
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (--busy_ == 0) done_.notify_one();
+    busy_.fetch_sub(1, std::memory_order_release);
   }
 }
 

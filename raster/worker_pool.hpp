@@ -1,6 +1,8 @@
 // A fixed set of threads that run the tasks of one call at a time (internal to raster/). Tasks are claimed
 // in order from a shared counter, so the split adapts to uneven work; a task's result must not depend on
-// which thread ran it. Threads stay alive between calls: a frame costs no thread creation.
+// which thread ran it. Threads stay alive between calls: a frame costs no thread creation. After a call a
+// worker spins for a short while before it sleeps, so the few calls of one frame (and frames drawn back to
+// back) do not pay a sleep and wake-up each (tens of microseconds, a tenth of a small frame).
 #pragma once
 
 #include <atomic>
@@ -38,10 +40,10 @@ class WorkerPool {
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
-  std::condition_variable wake_, done_;
-  std::uint64_t generation_ = 0;
-  int busy_ = 0;
-  bool stop_ = false;
+  std::condition_variable wake_;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> busy_{0};
+  bool stop_ = false;  // under mutex_
   Thunk thunk_ = nullptr;
   void* fn_ = nullptr;
   int tasks_ = 0;
