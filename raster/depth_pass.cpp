@@ -33,7 +33,11 @@ std::uint64_t match64_scalar(const std::uint32_t* ids, int n, std::uint32_t id) 
   return m;
 }
 
-constexpr DepthOps kScalar = {depth_id_scalar, depth_test64_scalar, match64_scalar};
+void fill32_scalar(std::uint32_t* p, std::size_t n, std::uint32_t v) {
+  for (std::size_t i = 0; i < n; ++i) p[i] = v;
+}
+
+constexpr DepthOps kScalar = {depth_id_scalar, depth_test64_scalar, match64_scalar, fill32_scalar};
 
 #if defined(__x86_64__) || defined(__i386__)
 #define SPANSHADE_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl")))
@@ -83,7 +87,14 @@ SPANSHADE_AVX512 std::uint64_t match64_avx512(const std::uint32_t* ids, int n, s
   return m;
 }
 
-constexpr DepthOps kAvx512 = {depth_id_avx512, depth_test64_avx512, match64_avx512};
+SPANSHADE_AVX512 void fill32_avx512(std::uint32_t* p, std::size_t n, std::uint32_t v) {
+  const __m512i vv = _mm512_set1_epi32(static_cast<int>(v));
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16) _mm512_storeu_si512(p + i, vv);
+  if (i < n) _mm512_mask_storeu_epi32(p + i, static_cast<__mmask16>((1u << (n - i)) - 1), vv);
+}
+
+constexpr DepthOps kAvx512 = {depth_id_avx512, depth_test64_avx512, match64_avx512, fill32_avx512};
 
 SPANSHADE_AVX2 inline __m256 depth8(int i, float z0, float dz) {
   const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
@@ -155,7 +166,14 @@ SPANSHADE_AVX2 std::uint64_t match64_avx2(const std::uint32_t* ids, int n, std::
   return m;
 }
 
-constexpr DepthOps kAvx2 = {depth_id_avx2, depth_test64_avx2, match64_avx2};
+SPANSHADE_AVX2 void fill32_avx2(std::uint32_t* p, std::size_t n, std::uint32_t v) {
+  const __m256i vv = _mm256_set1_epi32(static_cast<int>(v));
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) _mm256_storeu_si256(reinterpret_cast<__m256i*>(p + i), vv);
+  for (; i < n; ++i) p[i] = v;
+}
+
+constexpr DepthOps kAvx2 = {depth_id_avx2, depth_test64_avx2, match64_avx2, fill32_avx2};
 #endif
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <spanshade/spanshade.h>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace spanshade::raster::detail {
@@ -20,6 +21,8 @@ struct DepthOps {
   std::uint64_t (*depth_test64)(float* depth, int n, int i0, float z0, float dz);
   // Bit k set where ids[k] == id, for k < n <= 64.
   std::uint64_t (*match64)(const std::uint32_t* ids, int n, std::uint32_t id);
+  // p[0 .. n) = v (the background colour of a band: a million pixels a frame at 1024x1024).
+  void (*fill32)(std::uint32_t* p, std::size_t n, std::uint32_t v);
 };
 
 // The loops for `isa` (scalar for scalar and sse41, or when the SIMD version is not compiled or supported).

@@ -142,7 +142,7 @@ struct FrameContext::Impl {
     std::memset(ts.depth.data(), kFarDepthByte, n * sizeof(float));
     std::memset(ts.ids.data(), 0xff, n * sizeof(std::uint32_t));  // kNoTriangle
     static_assert(detail::kNoTriangle == 0xffffffffu, "the id clear is a memset");
-    if (colour) std::fill_n(rgba.data() + at(0, r0), n, kBackground);
+    if (colour) ops->fill32(rgba.data() + at(0, r0), n, kBackground);
     if (colour && has_intensity) std::fill_n(intensity.data() + at(0, r0), n, kNoPixel);
   }
 

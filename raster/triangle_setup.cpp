@@ -169,6 +169,29 @@ bool TriangleSetup::setup(std::uint32_t t, PreparedTriangle* out) const {
     e.slope = (b->sx - a->sx) / (b->sy - a->sy);
   }
   if (!(std::isfinite(ymin) && std::isfinite(ymax))) return false;
+  out->three_corners = false;
+  if (n == 3 && out->edge_count >= 2) {
+    int l = 0;
+    for (int k = 1; k < out->edge_count; ++k) {
+      const ScreenEdge& e = out->edges[k];
+      if (e.y_bottom - e.y_top > out->edges[l].y_bottom - out->edges[l].y_top) l = k;
+    }
+    int others[2], m = 0;
+    for (int k = 0; k < out->edge_count; ++k) {
+      if (k != l) others[m++] = k;
+    }
+    out->long_edge = static_cast<std::int8_t>(l);
+    if (m == 1) {
+      out->upper_edge = out->lower_edge = static_cast<std::int8_t>(others[0]);
+      out->y_split = -INFINITY;
+    } else {
+      const bool first_on_top = out->edges[others[0]].y_top < out->edges[others[1]].y_top;
+      out->upper_edge = static_cast<std::int8_t>(first_on_top ? others[0] : others[1]);
+      out->lower_edge = static_cast<std::int8_t>(first_on_top ? others[1] : others[0]);
+      out->y_split = out->edges[out->lower_edge].y_top;
+    }
+    out->three_corners = true;
+  }
   const float first = std::ceil(ymin - 0.5f), end = std::ceil(ymax - 0.5f);
   out->y0 = first > 0.0f ? static_cast<int>(first) : 0;
   out->y1 = end < static_cast<float>(height_) ? static_cast<int>(end) : height_;

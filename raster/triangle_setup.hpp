@@ -35,6 +35,12 @@ struct PreparedTriangle {
   std::int32_t y0 = 0, y1 = 0;  // rows [y0, y1) it may cover, inside the image
   std::int32_t edge_count = 0;
   ScreenEdge edges[kMaxCorners];
+  // For a polygon of three corners, which edges cross a row, found once: the long edge (top to bottom
+  // corner) always, with the upper short edge above y_split and the lower one from there on (the same
+  // crossings the general loop over edges finds, computed by the same formula: the same bits).
+  bool three_corners = false;
+  std::int8_t long_edge = 0, upper_edge = 0, lower_edge = 0;
+  float y_split = 0.0f;
   // Depth (NDC z / 2 + 1/2, affine in screen space) at pixel centre (px, py): z_base + z_dx (px - x_base) +
   // z_dy (py - y_base).
   float x_base = 0.0f, y_base = 0.0f, z_base = 0.0f, z_dx = 0.0f, z_dy = 0.0f;
@@ -62,6 +68,17 @@ inline int ceil_clamped(float v) {
 inline bool row_span(const PreparedTriangle& t, int y, int width, int* x0, int* x1) {
   const float yc = static_cast<float>(y) + 0.5f;
   float xl = INFINITY, xr = -INFINITY;
+  if (t.three_corners) {  // rows [y0, y1) all lie within the long edge's rows
+    const ScreenEdge& l = t.edges[t.long_edge];
+    const ScreenEdge& e = t.edges[yc < t.y_split ? t.upper_edge : t.lower_edge];
+    const float xa = l.x_top + (yc - l.y_top) * l.slope, xb = e.x_top + (yc - e.y_top) * e.slope;
+    xl = xa < xb ? xa : xb;
+    xr = xa < xb ? xb : xa;
+    if (!(xl <= xr)) return false;  // NaN
+    *x0 = std::max(ceil_clamped(xl - 0.5f), 0);
+    *x1 = std::min(ceil_clamped(xr - 0.5f), width);
+    return *x1 > *x0;
+  }
   int crossings = 0;
   for (int k = 0; k < t.edge_count; ++k) {
     const ScreenEdge& e = t.edges[k];
