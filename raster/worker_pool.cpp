@@ -25,7 +25,7 @@ WorkerPool::~WorkerPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
-    generation_.fetch_add(1, std::memory_order_release);
+    call_.fetch_add(kGenerationOne, std::memory_order_release);
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -43,43 +43,53 @@ void WorkerPool::run_erased(int tasks, Thunk thunk, void* fn) {
     for (int t = 0; t < tasks; ++t) thunk(fn, t, 0);
     return;
   }
-  // The job is published by the generation's release (workers read it after acquiring the new generation)
-  // and is not touched again before every worker has released busy_.
+  // The job is published by the release store of the new call word (a worker reads it only after joining
+  // through an acquiring compare-exchange on that word) and is not touched again before no worker is joined.
   thunk_ = thunk;
   fn_ = fn;
   tasks_ = tasks;
   next_.store(0, std::memory_order_relaxed);
-  busy_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
   {
-    std::lock_guard<std::mutex> lock(mutex_);  // a worker about to sleep cannot miss the new generation
-    generation_.fetch_add(1, std::memory_order_release);
+    std::lock_guard<std::mutex> lock(mutex_);  // a worker about to sleep cannot miss the new call
+    const std::uint64_t generation = (call_.load(std::memory_order_relaxed) >> 32) + 1;
+    call_.store(generation << 32 | workers_.size(), std::memory_order_release);
   }
   wake_.notify_all();
   drain(0);
-  while (busy_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
+  // Close the call (workers that have not joined yet never will) and wait only for those that did: they are
+  // running, and finish as soon as the tasks they took are done.
+  call_.fetch_and(~kSlotMask, std::memory_order_acq_rel);
+  while ((call_.load(std::memory_order_acquire) & kJoinedMask) != 0) std::this_thread::yield();
 }
 
 void WorkerPool::work(int thread) {
-  std::uint64_t seen = 0;
+  std::uint64_t seen = 0;  // the last generation this worker looked at
   for (;;) {
-    std::uint64_t g = generation_.load(std::memory_order_acquire);
+    std::uint64_t word = call_.load(std::memory_order_acquire);
     const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
-    while (g == seen && std::chrono::steady_clock::now() < spin_until) {
+    while ((word >> 32) == seen && std::chrono::steady_clock::now() < spin_until) {
       std::this_thread::yield();
-      g = generation_.load(std::memory_order_acquire);
+      word = call_.load(std::memory_order_acquire);
     }
-    if (g == seen) {
+    if ((word >> 32) == seen) {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
-      g = generation_.load(std::memory_order_acquire);
+      wake_.wait(lock, [&] { return (call_.load(std::memory_order_acquire) >> 32) != seen; });
+      word = call_.load(std::memory_order_acquire);
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (stop_) return;
     }
-    seen = g;
-    drain(thread);
-    busy_.fetch_sub(1, std::memory_order_release);
+    seen = word >> 32;
+    // Join while the call is open: take a slot and count ourselves joined in one step.
+    while ((word >> 32) == seen && (word & kSlotMask) != 0) {
+      if (call_.compare_exchange_weak(word, word - 1 + kJoinedOne, std::memory_order_acq_rel,
+                                      std::memory_order_acquire)) {
+        drain(thread);
+        call_.fetch_sub(kJoinedOne, std::memory_order_release);
+        break;
+      }
+    }
   }
 }
 

@@ -2,7 +2,9 @@
 // in order from a shared counter, so the split adapts to uneven work; a task's result must not depend on
 // which thread ran it. Threads stay alive between calls: a frame costs no thread creation. After a call a
 // worker spins for a short while before it sleeps, so the few calls of one frame (and frames drawn back to
-// back) do not pay a sleep and wake-up each (tens of microseconds, a tenth of a small frame).
+// back) do not pay a sleep and wake-up each (tens of microseconds, a tenth of a small frame). A worker that
+// has not woken by the time the caller has run out of tasks is left out of that call (the caller never
+// waits for a thread the scheduler has not run yet, which on a busy machine can take milliseconds).
 #pragma once
 
 #include <atomic>
@@ -41,8 +43,11 @@ class WorkerPool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::atomic<std::uint64_t> generation_{0};
-  std::atomic<int> busy_{0};
+  // One word, so that joining, finishing and closing a call are single atomic steps: bits 32-63 the call's
+  // generation, bits 16-31 the workers that joined it and have not finished, bits 0-15 how many may still join.
+  static constexpr std::uint64_t kJoinedOne = std::uint64_t{1} << 16, kGenerationOne = std::uint64_t{1} << 32;
+  static constexpr std::uint64_t kSlotMask = 0xffff, kJoinedMask = 0xffff0000;
+  std::atomic<std::uint64_t> call_{0};
   bool stop_ = false;  // under mutex_
   Thunk thunk_ = nullptr;
   void* fn_ = nullptr;
