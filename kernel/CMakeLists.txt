@@ -7,6 +7,7 @@ add_library(spanshade
   src/prepare.cpp
   src/dispatch.cpp
   src/c_api.cpp
+  src/span_queue.cpp
   src/triangle_state.cpp
   src/isa_scalar.cpp)
 add_library(spanshade::spanshade ALIAS spanshade)

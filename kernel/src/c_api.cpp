@@ -2,6 +2,7 @@
 // (checked below), so they are copied with memcpy, never cast; the opaque shader holds a C++ Shader.
 #include <spanshade/spanshade_c.h>
 
+#include <spanshade/span_queue.h>
 #include <spanshade/spanshade.h>
 
 #include <cstddef>
@@ -113,6 +114,16 @@ const Shader& shader_of(const spanshade_shader& s) noexcept {
   return *std::launder(reinterpret_cast<const Shader*>(s.opaque.bytes));
 }
 
+// The opaque queue holds a SpanQueue made by placement new; C never destroys it (its destructor only
+// flushes, which the C contract leaves to spanshade_span_queue_flush).
+static_assert(sizeof(SpanQueue) <= SPANSHADE_SPAN_QUEUE_SIZE, "grow SPANSHADE_SPAN_QUEUE_SIZE (an ABI break)");
+static_assert(alignof(SpanQueue) <= alignof(spanshade_span_queue));
+
+SpanQueue& queue_of(spanshade_span_queue& q) noexcept { return *std::launder(reinterpret_cast<SpanQueue*>(q.opaque.bytes)); }
+const SpanQueue& queue_of(const spanshade_span_queue& q) noexcept {
+  return *std::launder(reinterpret_cast<const SpanQueue*>(q.opaque.bytes));
+}
+
 // An int that is not a uint8_t value must not wrap into a valid enum.
 bool is_u8(int v) noexcept { return v >= 0 && v <= 255; }
 
@@ -177,6 +188,27 @@ int spanshade_shade_triangle(const spanshade_shader* shader, const spanshade_tri
     if (s != Status::ok) return int(s);
   }
   return int(Status::ok);
+}
+
+int spanshade_span_queue_init(spanshade_span_queue* queue, const spanshade_shader* shader) {
+  if (queue == nullptr || shader == nullptr) return int(Status::null_argument);
+  SpanQueue* q = new (queue->opaque.bytes) SpanQueue(shader_of(*shader));
+  return int(q->flush());  // an empty queue's flush reports only the shader's state
+}
+
+int spanshade_span_queue_push(spanshade_span_queue* queue, const spanshade_span* span, float* intensity,
+                              uint32_t* rgba) {
+  if (queue == nullptr || span == nullptr) return int(Status::null_argument);
+  return int(queue_of(*queue).push(copy_as<Span>(*span), intensity, rgba));
+}
+
+int spanshade_span_queue_flush(spanshade_span_queue* queue) {
+  if (queue == nullptr) return int(Status::null_argument);
+  return int(queue_of(*queue).flush());
+}
+
+int32_t spanshade_span_queue_size(const spanshade_span_queue* queue) {
+  return queue == nullptr ? 0 : queue_of(*queue).size();
 }
 
 const char* spanshade_method_name(int method) {

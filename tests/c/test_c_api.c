@@ -230,6 +230,54 @@ static void test_triangle(void) {
   CHECK(spanshade_shade_triangle(&shader, &tri, NULL, 0) == SPANSHADE_STATUS_OK, "no spans");
 }
 
+/* The span queue: many spans pushed one by one (the queue flushes itself when full) give the spans' own
+ * spanshade_shade_span output bit for bit, written only at the flush; refused spans are not queued. */
+static void test_span_queue(void) {
+  enum { kSpans = 150, kMaxPixels = 24 };
+  static float single[kSpans][kMaxPixels], queued[kSpans][kMaxPixels];
+  static uint32_t rgba_single[kSpans][kMaxPixels], rgba_queued[kSpans][kMaxPixels];
+  const float na[3] = {-0.4f, 0.5f, 0.75f}, nb[3] = {0.6f, -0.3f, 0.7f};
+  spanshade_setup setup = case_setup(SPANSHADE_METHOD_ADAPTIVE, SPANSHADE_ISA_BEST, 1);
+  spanshade_shader shader, unprepared;
+  spanshade_span_queue queue;
+  spanshade_span span, bad;
+  int j, pushed_after = 0;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "prepare");
+  CHECK(spanshade_span_queue_init(&queue, &shader) == SPANSHADE_STATUS_OK, "queue init");
+  memset(queued, 0, sizeof queued);
+  for (j = 0; j < kSpans; ++j) {
+    span = spanshade_span_between(1 + j % kMaxPixels, j % 2 ? na : nb, j % 2 ? nb : na);
+    CHECK(spanshade_shade_span(&shader, &span, single[j], rgba_single[j]) == SPANSHADE_STATUS_OK, "span %d", j);
+    CHECK(spanshade_span_queue_push(&queue, &span, queued[j], rgba_queued[j]) == SPANSHADE_STATUS_OK, "push %d", j);
+    if (spanshade_span_queue_size(&queue) == 0) pushed_after = 0; else ++pushed_after;
+  }
+  CHECK(pushed_after > 0 && spanshade_span_queue_size(&queue) == pushed_after, "%d spans still queued",
+        (int)spanshade_span_queue_size(&queue));
+  CHECK(queued[kSpans - 1][0] == 0.0f, "push wrote before the flush");
+  bad = span;
+  bad.count = -2;
+  CHECK(spanshade_span_queue_push(&queue, &bad, queued[0], NULL) == SPANSHADE_STATUS_BAD_COUNT, "bad count");
+  CHECK(spanshade_span_queue_size(&queue) == pushed_after, "a refused span was queued");
+  CHECK(spanshade_span_queue_flush(&queue) == SPANSHADE_STATUS_OK, "flush");
+  CHECK(spanshade_span_queue_size(&queue) == 0, "flush empties the queue");
+  for (j = 0; j < kSpans; ++j) {
+    const size_t n = (size_t)(1 + j % kMaxPixels);
+    CHECK(memcmp(single[j], queued[j], n * sizeof(float)) == 0 &&
+              memcmp(rgba_single[j], rgba_queued[j], n * sizeof(uint32_t)) == 0,
+          "queued span %d differs from spanshade_shade_span", j);
+  }
+  CHECK(spanshade_span_queue_init(NULL, &shader) == SPANSHADE_STATUS_NULL_ARGUMENT, "null queue");
+  CHECK(spanshade_span_queue_init(&queue, NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null shader");
+  CHECK(spanshade_span_queue_push(&queue, NULL, NULL, NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null span");
+  CHECK(spanshade_span_queue_push(NULL, &span, NULL, NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null queue push");
+  CHECK(spanshade_span_queue_flush(NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null queue flush");
+  CHECK(spanshade_span_queue_size(NULL) == 0, "null queue size");
+  memset(&unprepared, 0, sizeof unprepared);
+  CHECK(spanshade_span_queue_init(&queue, &unprepared) == SPANSHADE_STATUS_BAD_SHADER, "unprepared shader");
+  CHECK(spanshade_span_queue_push(&queue, &span, queued[0], NULL) == SPANSHADE_STATUS_BAD_SHADER, "push, unprepared");
+  CHECK(spanshade_span_queue_flush(&queue) == SPANSHADE_STATUS_BAD_SHADER, "flush, unprepared");
+}
+
 static void test_errors(void) {
   spanshade_setup setup;
   spanshade_shader shader;
@@ -279,6 +327,7 @@ int main(void) {
   test_same_as_cxx();
   test_batch_and_copy();
   test_triangle();
+  test_span_queue();
   test_errors();
   if (g_failures != 0) {
     fprintf(stderr, "test_c_api: %d check(s) failed\n", g_failures);

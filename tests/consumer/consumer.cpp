@@ -1,5 +1,9 @@
-// Embedding check from C++: prepare once, shade one span, check the result is sane. Exit 0 on success.
+// Embedding check from C++: prepare once, shade one span, check the result is sane, and the same span
+// through a SpanQueue (installed header span_queue.h) gives the same pixels. Exit 0 on success.
+#include <spanshade/span_queue.h>
 #include <spanshade/spanshade.h>
+
+#include <cstring>
 
 #include <cstdio>
 
@@ -23,6 +27,15 @@ int main() {
   const float mid = intensity[32];
   if (!(mid > intensity[0] && mid > intensity[63] && mid < 1.0f)) {
     std::fprintf(stderr, "consumer_cxx: unexpected intensities %g %g %g\n", intensity[0], mid, intensity[63]);
+    return 1;
+  }
+  float queued[64] = {};
+  {
+    spanshade::SpanQueue queue(shader);
+    if (queue.push(span, queued, nullptr) != spanshade::Status::ok) return 1;
+  }  // the destructor flushes
+  if (std::memcmp(queued, intensity, sizeof queued) != 0) {
+    std::fprintf(stderr, "consumer_cxx: the queued span differs from shade_span\n");
     return 1;
   }
   std::printf("consumer_cxx: isa %s, method %s, intensity[32] %.6f, rgba[32] %08x\n",

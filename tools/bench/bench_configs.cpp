@@ -27,6 +27,14 @@ bool make_configs(const ShadingSetup& material, const std::vector<Isa>& isas, co
           c.entry = Entry::triangles;
           out->push_back(c);
         }
+        // The per-span entries at the library's default tolerance only: they are for hosts, not for the
+        // tolerance sweep, and each costs a whole extra pass over every frame.
+        if (timed_per_span(method) && (std::isnan(tol) || tol == ShadingSetup{}.tolerance_lsb)) {
+          for (Entry e : {Entry::span, Entry::queue}) {
+            c.entry = e;
+            out->push_back(c);
+          }
+        }
       }
     }
   }
@@ -43,7 +51,17 @@ std::string config_label(const Config& c) {
   return s + "/" + isa_name(c.isa) + "/" + entry_name(c.entry);
 }
 
-const char* entry_name(Entry e) { return e == Entry::spans ? "spans" : "triangles"; }
+const char* entry_name(Entry e) {
+  switch (e) {
+    case Entry::spans: return "spans";
+    case Entry::triangles: return "triangles";
+    case Entry::span: return "span";
+    case Entry::queue: return "queue";
+  }
+  return "?";
+}
+
+bool timed_per_span(Method m) { return m == Method::exact || m == Method::adaptive; }
 
 bool runs_on_triangle_planes(Method m) {
   return m == Method::exact_naive || m == Method::exact || m == Method::exact_ieee || m == Method::lyon ||

@@ -2,7 +2,9 @@
 // take a tolerance (method_uses_tolerance: only `adaptive`) every tolerance. `floor` is among them. Each
 // through both entry points: shade_spans() (the frame's runs, one batch per row) and shade_triangle() (the
 // runs grouped by triangle) for the methods that run on the triangle's planes; the others would run the very
-// same span kernels there.
+// same span kernels there. `exact` and `adaptive` (at the default tolerance) also through the per-span entries
+// a host with a per-span hook has: one shade_span() call per run ("span") and a SpanQueue fed one run at a
+// time ("queue").
 #pragma once
 
 #include <spanshade/spanshade.h>
@@ -13,8 +15,8 @@
 
 namespace spanshade::bench {
 
-enum class Entry { spans, triangles };
-const char* entry_name(Entry e);  // "spans", "triangles"
+enum class Entry { spans, triangles, span, queue };
+const char* entry_name(Entry e);  // "spans", "triangles", "span", "queue"
 
 struct Config {
   Method method;
@@ -26,6 +28,8 @@ struct Config {
 
 // Methods whose shade_triangle() runs on the triangle's planes (kRunsOnPlanes in triangle_kernel.hpp).
 bool runs_on_triangle_planes(Method m);
+// Methods timed through the per-span entries too ("span", "queue"): exact, the baseline, and adaptive.
+bool timed_per_span(Method m);
 
 // Prepares every configuration from a material setup. False with *error on the first prepare() failure.
 bool make_configs(const ShadingSetup& material, const std::vector<Isa>& isas, const std::vector<float>& tolerances,

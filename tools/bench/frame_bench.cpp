@@ -3,6 +3,7 @@
 #include <spanshade_raster/camera.hpp>
 #include <spanshade_raster/frame_context.hpp>
 #include <spanshade_raster/rasterizer.hpp>
+#include <spanshade/span_queue.h>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -125,6 +126,25 @@ void shade_batches(const Shader& shader, const Batches& b) {
   }
 }
 
+// A host's per-span hook: one call per run, in row order, straight to shade_span() ...
+void shade_each(const Shader& shader, const Batches& b) {
+  for (const SpanJob& j : b.jobs) {
+    const Status st = shade_span(shader, j.span, j.intensity, j.rgba);
+    if (st != Status::ok) throw std::runtime_error(std::string("shade_span: ") + status_message(st));
+  }
+}
+
+// ... or into a SpanQueue, flushed at the end of the frame (the destructor would do it too).
+void shade_queued(const Shader& shader, const Batches& b) {
+  SpanQueue queue(shader);
+  for (const SpanJob& j : b.jobs) {
+    const Status st = queue.push(j.span, j.intensity, j.rgba);
+    if (st != Status::ok) throw std::runtime_error(std::string("SpanQueue::push: ") + status_message(st));
+  }
+  const Status st = queue.flush();
+  if (st != Status::ok) throw std::runtime_error(std::string("SpanQueue::flush: ") + status_message(st));
+}
+
 Record base_record(const CaseInfo& info, const raster::Frame& frame, const Config& c, const char* kind) {
   Record r;
   r.kind = kind;
@@ -166,10 +186,11 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
   Batches batches = make_batches(frame, framebuffer.data());
   const TriangleBatches triangles = make_triangle_batches(frame, batches);
   const auto shade = [&](const Config& c, const Batches& rows, const TriangleBatches& tris) {
-    if (c.entry == Entry::spans) {
-      shade_batches(c.shader, rows);
-    } else {
-      shade_triangles(c.shader, frame, tris);
+    switch (c.entry) {
+      case Entry::spans: shade_batches(c.shader, rows); break;
+      case Entry::triangles: shade_triangles(c.shader, frame, tris); break;
+      case Entry::span: shade_each(c.shader, rows); break;
+      case Entry::queue: shade_queued(c.shader, rows); break;
     }
   };
 
@@ -198,7 +219,7 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
   for (const Config& c : configs) {
     shade(c, checked, checked_tris);
     // The triangle entry's pixels follow the plane triangle's field; its slerp reference is not computed.
-    const bool spans = c.entry == Entry::spans;
+    const bool spans = c.entry != Entry::triangles;
     const std::vector<double>& reference = spans ? phong : phong_tri;
     const bool vs_slerp_too = spans && slerp_based(c.method);
     ErrorStats vs_phong, vs_slerp;

@@ -31,8 +31,9 @@ struct CaseOptions {
   std::function<void(const std::string&)> progress;  // optional status line
 };
 
-// Shades the frame's depth-visible runs with every configuration, one shade_spans() batch per row (as
-// raster::shade_frame does), rgba into a frame buffer. First, untimed, each configuration's intensity is
+// Shades the frame's depth-visible runs with every configuration through its entry: one shade_spans() batch
+// per row (as raster::shade_frame does), shade_triangle() per triangle, shade_span() per run, or a SpanQueue
+// fed run by run; rgba into a frame buffer. First, untimed, each configuration's intensity is
 // compared per pixel with float64 standard Phong (and slerp for slerp-based methods); then all
 // configurations are timed in interleaved, shuffled rounds. One "shade" record per configuration.
 std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& frame, const std::vector<Config>& configs,

@@ -12,15 +12,23 @@ MATERIALS = ["diffuse", "specular"]
 # The library entry point a record was timed through: shade_spans() (one batch per row) or shade_triangle()
 # (the same runs grouped by triangle; only some methods, kind "shade" only).
 ENTRIES = ["spans", "triangles"]
+# The per-span entries of a host that calls a hook once per run (kind "shade", exact and adaptive only): one
+# shade_span() call per run, or a SpanQueue fed one run at a time. Only hosts_section.py reads them: load()
+# leaves them out unless asked, so the sections above compare the batched entries as they always did.
+HOST_ENTRIES = ["span", "queue"]
+HOST_METHODS = ["exact", "adaptive"]
 REQUIRED_FIELDS = ["mesh", "triangles", "view", "material", "width", "height", "method", "isa", "entry", "tolerance_lsb",
                    "spans", "pixels", "mean_span_px", "ns_per_pixel_median", "ns_per_pixel_min",
                    "ns_per_pixel_max", "speedup_vs_exact", "speedup_vs_exact_naive", "max_err_lsb", "p999_err_lsb"]
 
 
-def load(path):
+def load(path, host_entries=False):
     with open(path) as f:
         doc = json.load(f)
-    return doc.get("metadata", {}), doc.get("records", [])
+    records = doc.get("records", [])
+    if not host_entries:
+        records = [r for r in records if entry_of(r) not in HOST_ENTRIES]
+    return doc.get("metadata", {}), records
 
 
 def method_label(r):

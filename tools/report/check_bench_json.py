@@ -3,8 +3,9 @@
 
   check_bench_json.py --bench BENCH.json [--micro MICRO.json]
 
-bench: metadata present; records present; every required field in every record; "entry" is "spans" or
-"triangles", and "triangles" only on "shade" records of the methods shade_triangle() serves; every method of
+bench: metadata present; records present; every required field in every record; "entry" is "spans",
+"triangles", "span" or "queue", "triangles" only on "shade" records of the methods shade_triangle() serves, "span"
+and "queue" only on "shade" records of exact and adaptive, and when present, both for both on every frame; every method of
 the metadata's method list present for every ISA listed, as a "shade" record, and `adaptive` at every
 listed tolerance; "frame" records for every method on every thread count of metadata.frame_threads (older
 runs: exact-naive, exact and adaptive); when the run has triangle-entry
@@ -75,13 +76,27 @@ def check_entries(path, records):
     problems = []
     for i, r in enumerate(records):
         entry = r["entry"]
-        if entry not in bd.ENTRIES:
+        if entry not in bd.ENTRIES + bd.HOST_ENTRIES:
             problems.append(f"{path}: record {i} ({r['method']}/{r['isa']}): entry = {entry!r}, "
-                            f"expected one of {', '.join(bd.ENTRIES)}")
+                            f"expected one of {', '.join(bd.ENTRIES + bd.HOST_ENTRIES)}")
+        elif entry in bd.HOST_ENTRIES and (r.get("kind") != "shade" or r["method"] not in bd.HOST_METHODS):
+            problems.append(f"{path}: record {i}: a {entry}-entry record of kind {r.get('kind')!r}, "
+                            f"method {r['method']} (expected kind shade and one of {', '.join(bd.HOST_METHODS)})")
         elif entry == "triangles" and r.get("kind") == "shade" and r["method"] not in TRIANGLE_METHODS:
             # (Whole frames go through shade_triangle() for every method, as the rasterizer does.)
             problems.append(f"{path}: record {i}: a triangles-entry shade record of method {r['method']} "
                             f"(expected one of {', '.join(sorted(TRIANGLE_METHODS))})")
+    if any(r["entry"] in bd.HOST_ENTRIES for r in records):
+        host = {}
+        for r in records:
+            if r.get("kind") == "shade" and r["method"] in bd.HOST_METHODS:
+                host.setdefault(bd.frame_key(r), set()).add((r["method"], r["entry"]))
+        for k in sorted({bd.frame_key(r) for r in records if r.get("kind") == "shade"}, key=str):
+            missing = [f"{m} through {e}" for m in bd.HOST_METHODS for e in bd.HOST_ENTRIES + ["spans"]
+                       if (m, e) not in host.get(k, set())]
+            if missing:
+                _, mesh, view, material, w, h, isa = k
+                problems.append(f"{path}: {mesh} view {view} {w}x{h} {material} {isa}: no {', '.join(missing)}")
     if not any(r["entry"] == "triangles" for r in records):
         return problems  # a run through shade_spans() only: nothing to pair
     exact = {}

@@ -7,7 +7,8 @@
 Every number in the document is computed from the JSON files (or copied from their metadata); the only
 constants are the paper's claim (20-30 %, 300-1500 triangles) and the project's thresholds used to
 classify results, which are stated where they are used. The sections live in claim_sections.py,
-goal_section.py, frame_section.py, hires_section.py, stability_section.py and micro_table.py; the rest are here.
+goal_section.py, frame_section.py, hires_section.py, hosts_section.py, stability_section.py and micro_table.py; the
+rest are here.
 """
 import argparse
 import os
@@ -18,6 +19,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_data as bd  # noqa: E402
 import frame_section  # noqa: E402
 import hires_section  # noqa: E402
+import hosts_section  # noqa: E402
 import micro_table  # noqa: E402
 import stability_section  # noqa: E402
 from claim_sections import PRIMARY_TOLERANCE, section_claim_meshes, section_verdict  # noqa: E402
@@ -196,6 +198,7 @@ def main():
     lines += hires_section.section(a.hires)
     lines += section_directions()
     lines += section_all_methods(records)
+    lines += hosts_section.section(bd.load(a.bench, host_entries=True)[1])
     lines += section_plots(os.path.abspath(a.images), out_dir)
     lines += section_micro(a.micro)
     if a.stability:

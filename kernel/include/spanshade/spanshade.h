@@ -256,7 +256,8 @@ struct SpanJob {
 // Shades n spans with one shader: the same output, bit for bit, as n calls of shade_span(), and the
 // entry point to use when a rasterizer can hand over a batch (a row, a triangle, a tile): per-span work
 // is shared across the batch. Stops at the first span that fails (those before it are shaded) and
-// returns its status; n <= 0 does nothing.
+// returns its status; n <= 0 does nothing. A host that shades from a per-span hook, one run at a time, gets
+// the same batches through a SpanQueue (spanshade/span_queue.h), one per thread.
 SPANSHADE_API Status shade_spans(const Shader& shader, const SpanJob* jobs, std::int32_t n) noexcept;
 
 // ---- triangles ---------------------------------------------------------------------------------------------

@@ -166,6 +166,39 @@ typedef struct spanshade_span_job {
  * and returns its status; n <= 0 does nothing. */
 SPANSHADE_API int spanshade_shade_spans(const spanshade_shader* shader, const spanshade_span_job* jobs, int32_t n);
 
+/* ---- span queue: mirrors spanshade::SpanQueue (spanshade/span_queue.h), for hosts that shade from a
+ *      per-span hook. Each push() queues one span; the queue shades its spans in batches through
+ *      spanshade_shade_spans when full and on spanshade_span_queue_flush. Pixels are written then, not by
+ *      push: output pointers must stay valid until the flush, and C has no destructor, so flush before
+ *      reading the pixels and before dropping the queue. One queue per thread (it is not synchronized);
+ *      the shader may be shared, must stay where it is (the queue points to it) and must outlive the queue.
+ *      Errors: validate first, write nothing; a refused span is not queued, and every queued span was
+ *      checked, so a flush cannot fail. A queue points into itself: never memcpy it, init another. ---- */
+#define SPANSHADE_SPAN_QUEUE_SIZE 8192
+typedef struct spanshade_span_queue {
+  union {
+    uint64_t align_;
+    unsigned char bytes[SPANSHADE_SPAN_QUEUE_SIZE];
+  } opaque;
+} spanshade_span_queue;
+
+/* Makes *queue an empty queue shading with *shader. OK; NULL_ARGUMENT if either is null (queue untouched);
+ * BAD_SHADER if the shader is not prepared (the queue is then initialized but refuses every push). */
+SPANSHADE_API int spanshade_span_queue_init(spanshade_span_queue* queue, const spanshade_shader* shader);
+
+/* Queues one span (pixel i to intensity[i] and rgba[i], either may be null) and shades the queue when it is
+ * full. OK, BAD_COUNT (count < 0 or > SPANSHADE_MAX_SPAN_PIXELS), BAD_SHADER, or NULL_ARGUMENT (queue or span
+ * null); a refused span is not queued. count 0 queues nothing. */
+SPANSHADE_API int spanshade_span_queue_push(spanshade_span_queue* queue, const spanshade_span* span,
+                                            float* intensity, uint32_t* rgba);
+
+/* Shades every queued span now, in push order, and empties the queue. OK, BAD_SHADER (a queue on an
+ * unprepared shader) or NULL_ARGUMENT. */
+SPANSHADE_API int spanshade_span_queue_flush(spanshade_span_queue* queue);
+
+/* Spans queued and not yet shaded (0 for a null queue). */
+SPANSHADE_API int32_t spanshade_span_queue_size(const spanshade_span_queue* queue);
+
 /* ---- triangles: mirrors spanshade::Triangle / TriangleSpan / shade_triangle (see spanshade.h) ---- */
 typedef struct spanshade_triangle {
   float x[3], y[3];     /* screen positions in pixels, pixel centres at integer + 0.5 */
