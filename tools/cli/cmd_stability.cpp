@@ -1,7 +1,9 @@
 // spanshade stability: the stiff and extreme input families (tools/stability/families.*) shaded by every
 // method, max error against float64 standard Phong and a NaN / [0, 1] check (table 1); and the float32
 // drift of the sphere-angle recurrence and of the linear normal against span length (table 2,
-// tools/stability/drift.*), beside the independent check's figures docs/MATH.md §7.3-§7.4 quotes, where the sweeps overlap.
+// tools/stability/drift.*), beside the independent check's figures docs/MATH.md §7.3-§7.4 quotes, where the sweeps
+// overlap; and every method's max error by the decade of the normals' magnitude and by the pixels' condition
+// number (tables 3 and 4, tools/stability/sweeps.*).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +16,7 @@
 #include "families.hpp"
 #include "json_writer.hpp"
 #include "reference.hpp"
+#include "sweeps.hpp"
 
 namespace spanshade::cli {
 namespace {
@@ -162,9 +165,59 @@ void print_table2(const std::vector<DriftRow>& rows, int trials) {
   }
 }
 
-// Both tables as records; the MATH.md figures as separate, labelled fields (null where they do not overlap).
+// Tables 3 and 4: one row per decade, one column per shading method.
+void print_sweep(const char* title, const char* row_label, const std::vector<stability::SweepRow>& rows, bool kappa) {
+  std::printf("\n%s\n\n%-10s %8s", title, row_label, "pixels");
+  for (int mi = 0; mi < kShadingMethodCount; ++mi) std::printf(" %11s", method_name(static_cast<Method>(mi)));
+  std::printf(" %5s\n", "bad");
+  for (const stability::SweepRow& r : rows) {
+    char label[32];
+    if (kappa) {
+      std::snprintf(label, sizeof label, r.decade == stability::kKappaDecades - 1 ? ">= 1e%d" : "1e%d", r.decade);
+    } else {
+      std::snprintf(label, sizeof label, "1e%d", r.decade);
+    }
+    long long bad = 0;
+    std::printf("%-10s %8lld", label, r.cells[0].pixels);
+    for (const stability::SweepCell& c : r.cells) {
+      if (c.pixels == 0) {
+        std::printf(" %11s", "-");
+      } else {
+        std::printf(" %11.4g", c.max_lsb);
+      }
+      bad += c.bad;
+    }
+    std::printf(" %5lld\n", bad);
+  }
+}
+
+void write_sweep(bench::JsonWriter& w, const char* key, const char* field, const std::vector<stability::SweepRow>& rows) {
+  w.key(key);
+  w.begin_array();
+  for (const stability::SweepRow& r : rows) {
+    for (int mi = 0; mi < kShadingMethodCount; ++mi) {
+      const stability::SweepCell& c = r.cells[static_cast<std::size_t>(mi)];
+      w.begin_object();
+      w.key(field);
+      w.value(r.decade);
+      w.key("method");
+      w.value(method_name(static_cast<Method>(mi)));
+      w.key("max_err_lsb");
+      w.value(c.max_lsb);
+      w.key("pixels");
+      w.value(c.pixels);
+      w.key("nan_or_out_of_range");
+      w.value(c.bad);
+      w.end_object();
+    }
+  }
+  w.end_array();
+}
+
+// Every table as records; the MATH.md figures as separate, labelled fields (null where they do not overlap).
 void write_json(std::FILE* f, Isa isa, bool quick, int trials, const std::vector<FamilyResult>& results,
-                const std::vector<DriftRow>& rows) {
+                const std::vector<DriftRow>& rows, const std::vector<stability::SweepRow>& magnitude,
+                const std::vector<stability::SweepRow>& conditioning) {
   bench::JsonWriter w(f);
   auto num_or_null = [&w](const double* v) { v ? w.value(*v) : w.null(); };
   w.begin_object();
@@ -257,6 +310,8 @@ void write_json(std::FILE* f, Isa isa, bool quick, int trials, const std::vector
     }
   }
   w.end_array();
+  write_sweep(w, "by_magnitude", "decade", magnitude);
+  write_sweep(w, "by_conditioning", "kappa_decade", conditioning);
   w.end_object();
 }
 
@@ -268,7 +323,10 @@ int run(const Args& args) {
         "  table 1: every method's max error (LSB) against float64 standard Phong on the stiff and extreme input\n"
         "           families, and a count of NaN / out-of-[0, 1] outputs (there should be none);\n"
         "  table 2: float32 drift against span length of the sphere-angle recurrence (naive and stable form,\n"
-        "           against float64 slerp) and of the linear normal (N += dN and N0 + i dN, against float64 lerp).\n"
+        "           against float64 slerp) and of the linear normal (N += dN and N0 + i dN, against float64 lerp);\n"
+        "  table 3: every method's max error (LSB) by the decade of the normals' magnitude, 1e-45 .. 1e38;\n"
+        "  table 4: every method's max error (LSB) by the decade of the pixel's condition number\n"
+        "           kappa = (|n0| + i |dn|) / |P_i|, 1 .. >= 1e7.\n"
         "  --isa I      scalar sse41 avx2 avx512 best (table 1; default best)\n"
         "  --quick      a smaller sweep (CI)\n"
         "  --json FILE  both tables as records\n");
@@ -314,8 +372,21 @@ int run(const Args& args) {
   }
   print_table2(rows, trials);
 
+  const std::vector<stability::SweepRow> magnitude = stability::magnitude_sweep(isa, quick);
+  const std::vector<stability::SweepRow> conditioning = stability::conditioning_sweep(isa, quick);
+  print_sweep("Table 3: max error (LSB) against float64 standard Phong by the decade of the span's largest normal "
+              "component (benign spans, psi <= 60 deg, 1-300 px; adaptive at 0.5 LSB)", "magnitude", magnitude, false);
+  print_sweep("Table 4: max error (LSB) against float64 standard Phong by the decade of the pixel's condition number "
+              "kappa = (|n0| + i |dn|) / |P_i| (spans ending, starting or passing near zero, and benign ones)",
+              "kappa", conditioning, true);
+  for (const auto* sweep : {&magnitude, &conditioning}) {
+    for (const stability::SweepRow& r : *sweep) {
+      for (const stability::SweepCell& c : r.cells) violations += c.bad;
+    }
+  }
+
   if (json) {
-    write_json(json, isa, quick, trials, results, rows);
+    write_json(json, isa, quick, trials, results, rows, magnitude, conditioning);
     const bool ok = std::fclose(json) == 0;
     if (!ok) return fail(kName, "error writing '" + *opt.value("--json") + "'");
   }

@@ -8,7 +8,10 @@
 - no NaN or out-of-[0, 1] output anywhere (nan_or_out_of_range == 0);
 - the drift sweep covers l in {16, 64, 256, 1024, 4096, 8192, 65535} x psi in {1, 10, 60} deg for both
   recurrence forms and both linear forms;
-- the stable recurrence stays below 1e-5 rad and direct evaluation N0 + i dN below 1e-6 everywhere.
+- the stable recurrence stays below 1e-5 rad and direct evaluation N0 + i dN below 1e-6 everywhere;
+- the magnitude table (by_magnitude) has every decade -45..38 and the conditioning table (by_conditioning) every
+  kappa decade 0..7, each for every method, with pixels, finite errors and no NaN / out-of-[0, 1] output; the
+  exact methods stay below EXACT_MAX_LSB in both (float32 rounding at any magnitude and conditioning).
 Exits 1 with one line per problem.
 """
 import json
@@ -20,13 +23,19 @@ METHODS = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "
 FAMILIES = [
     "psi 0 (identical ends)", "psi 179-179.99 (nearly antipodal)", "antipodal (Na + Nb = 0)",
     "psi 95-178 (> 90 deg)", "zero-length normals", "denormal normals (2^-140, 1e-41)",
-    "huge normals (2^100, 1e30)", "NaN components", "Inf components (and overflowing end)",
+    "huge normals (2^100, 1e30)", "NaN components", "Inf components", "overflowing end (n0 + m dn beyond float)",
     "non-unit ends (ratio 1000, 4, edge-interpolated)", "length 0, 1, 2, 3", "length 2^k - 1, 2^k, 2^k + 1",
     "length 8192, 65535", "tolerance 0", "tolerance 1e-6", "tolerance 1e6", "exponent 0", "exponent 1",
     "exponent 1000", "exponent 2.5 (non-integer)", "light parallel to the surface",
 ]
 LENGTHS = [16, 64, 256, 1024, 4096, 8192, 65535]
 PSIS = [1.0, 10.0, 60.0]
+MAGNITUDE_DECADES = list(range(-45, 39))
+KAPPA_DECADES = list(range(0, 8))
+EXACT_METHODS = ["exact-naive", "exact", "exact-ieee"]
+# spanshade.h's derived exact bound (Sum kd + n Sum ks) 4e-5 + 1e-6 at the sweeps' materials (kd 0.9 diffuse;
+# kd 0.5, ks 0.4, n = 32 specular): 255 * ((0.5 + 32 * 0.4) * 4e-5 + 1e-6) = 0.136 LSB.
+EXACT_MAX_LSB = 0.14
 STABLE_MAX_RAD = 1e-5
 DIRECT_MAX_ERR = 1e-6
 
@@ -80,6 +89,23 @@ def check(doc):
             if form == limit_form and finite(r.get(field)) and not r[field] < limit:
                 if length not in LENGTHS or psi not in PSIS:
                     problems.append(f"{table} l = {length}, psi = {psi:g}, {form}: {field} {r[field]:.3g} >= {limit:g}")
+    for key, field, decades in (("by_magnitude", "decade", MAGNITUDE_DECADES),
+                                ("by_conditioning", "kappa_decade", KAPPA_DECADES)):
+        recs = {(r.get(field), r.get("method")): r for r in doc.get(key, [])}
+        for d in decades:
+            for m in METHODS:
+                r = recs.get((d, m))
+                if r is None:
+                    problems.append(f"{key}: no record for {field} {d}, {m}")
+                    continue
+                if not (isinstance(r.get("pixels"), int) and r["pixels"] > 0):
+                    problems.append(f"{key} {field} {d} / {m}: no pixels")
+                if not finite(r.get("max_err_lsb")):
+                    problems.append(f"{key} {field} {d} / {m}: max_err_lsb {r.get('max_err_lsb')} not finite")
+                elif m in EXACT_METHODS and not r["max_err_lsb"] < EXACT_MAX_LSB:
+                    problems.append(f"{key} {field} {d} / {m}: {r['max_err_lsb']:.3g} LSB >= {EXACT_MAX_LSB}")
+                if r.get("nan_or_out_of_range") != 0:
+                    problems.append(f"{key} {field} {d} / {m}: {r.get('nan_or_out_of_range')} NaN or out-of-[0, 1]")
     return problems
 
 

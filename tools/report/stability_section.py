@@ -59,6 +59,23 @@ def _drift_tables(doc):
     return a, b
 
 
+def _sweep_table(doc, key, field, label):
+    """Tables 3 and 4 of `spanshade stability`: one row per decade, one column per method (max error, LSB)."""
+    methods = doc["methods"]
+    recs = {(r[field], r["method"]): r for r in doc.get(key, [])}
+    decades = sorted({r[field] for r in doc.get(key, [])})
+    lines = [f"| {label} | pixels | " + " | ".join(f"`{m}`" for m in methods) + " |",
+             "|---|---|" + "---|" * len(methods)]
+    last = decades[-1] if decades else None
+    for d in decades:
+        row_recs = [recs.get((d, m)) for m in methods]
+        pixels = row_recs[0]["pixels"] if row_recs[0] else 0
+        name = (f">= 1e{d}" if key == "by_conditioning" and d == last else f"1e{d}")
+        cells = [("-" if r and r["pixels"] == 0 else _g(r["max_err_lsb"])) if r else "missing" for r in row_recs]
+        lines.append(f"| {name} | {pixels} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def section(path):
     doc = load(path)
     table1, total_bad = _error_table(doc)
@@ -85,5 +102,15 @@ def section(path):
               "component error over pixels 0..l; docs/MATH.md §7.3's figures are per segment of S = l px and state no psi). "
               f"Largest: repeated addition {_g(max(acc))}, direct evaluation {_g(max(direct))}.", ""]
     lines += table2b
+    if doc.get("by_magnitude"):
+        lines += ["", "**Max error (LSB) by the magnitude of the normals** (the decade of each span's largest end "
+                  "component; benign random spans, psi up to 60 deg, 1-300 px, diffuse and specular n = 32; adaptive "
+                  "at 0.5 LSB). Every shading method normalizes, so the magnitude should change nothing.", ""]
+        lines += _sweep_table(doc, "by_magnitude", "decade", "magnitude")
+    if doc.get("by_conditioning"):
+        lines += ["", "**Max error (LSB) by the pixel's condition number** kappa = (\\|n0\\| + i \\|dn\\|) / "
+                  "\\|P_i\\| (spans that end, start or pass near zero, and benign ones; each pixel in the decade of "
+                  "its kappa). The exact methods take a recentred path on such spans, so kappa should not show.", ""]
+        lines += _sweep_table(doc, "by_conditioning", "kappa_decade", "kappa")
     lines.append("")
     return lines

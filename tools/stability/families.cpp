@@ -112,8 +112,8 @@ std::vector<Family> build_families(bool quick) {
     if (psi == 179.0) {
       family("psi 179-179.99 (nearly antipodal)",
              "angular, bisection: exact fallback when |Na + Nb| < 1e-3 (psi > 179.94 deg); adaptive: exact fallback "
-             "(bisects only psi <= 45 deg); exact, exact-ieee: float32 bound stated only below ~150 deg (spanshade.h), "
-             "|P|^2 as a quadratic in i cancels near P = 0; gouraud, lyon: their own formulas");
+             "(bisects only psi <= 45 deg); exact family: the careful path (recentred on the shortest pixel), float32 "
+             "rounding at any conditioning; gouraud: its own formula; lyon: exact there");
     }
     add_cases(fams.back(), trials, rng, [psi](std::mt19937& r) { return make_span(r, 257, psi, 1.0, 1.0); });
   }
@@ -131,8 +131,8 @@ std::vector<Family> build_families(bool quick) {
   for (double psi : {95.0, 120.0, 150.0, 178.0}) {
     if (psi == 95.0) {
       family("psi 95-178 (> 90 deg)",
-             "adaptive: exact per pixel (it bisects only psi <= 45 deg); exact's float32 bound is stated below ~150 "
-             "deg; angular, bisection follow slerp (docs/MATH.md §3.2 gap against Phong)");
+             "adaptive: exact per pixel (it bisects only psi <= 45 deg); exact family: float32 rounding (the careful path "
+             "beyond ~150 deg); angular, bisection follow slerp (docs/MATH.md §3.2 gap against Phong)");
     }
     add_cases(fams.back(), trials, rng, [psi](std::mt19937& r) { return make_span(r, 500, psi, 1.0, 0.95); });
   }
@@ -178,7 +178,7 @@ std::vector<Family> build_families(bool quick) {
   }
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   for (const bool is_nan : {true, false}) {
-    Family& f = family(is_nan ? "NaN components" : "Inf components (and overflowing end)",
+    Family& f = family(is_nan ? "NaN components" : "Inf components",
                        "ambient only on every pixel (spanshade.h); the reference is ambient only");
     f.ambient_reference = true;
     for (const float bad : is_nan ? std::vector<float>{nan} : std::vector<float>{inf, -inf}) {
@@ -194,15 +194,25 @@ std::vector<Family> build_families(bool quick) {
         });
       }
     }
-    if (!is_nan) {
-      add_cases(f, 1, rng, [](std::mt19937&) {
-        Span s;  // n0 + 2 dn = 9e38: overflows float
-        s.count = 3;
-        s.n0[2] = 3e38f;
-        s.dn[2] = 3e38f;
-        return s;
-      });
-    }
+  }
+  {
+    Family& f = family("overflowing end (n0 + m dn beyond float)",
+                       "finite inputs: the span is rescaled by a power of two and shaded as Phong (issue 14 item 3)");
+    add_cases(f, 1, rng, [](std::mt19937&) {
+      Span s;  // n0 + 2 dn = 9e38: overflows float
+      s.count = 3;
+      s.n0[2] = 3e38f;
+      s.dn[2] = 3e38f;
+      return s;
+    });
+    add_cases(f, 1, rng, [](std::mt19937&) {
+      Span s;  // every pixel representable, 2 dn = -6e38 is not
+      s.count = 3;
+      s.n0[0] = 3e38f;
+      s.n0[2] = 1e38f;
+      s.dn[0] = -3e38f;
+      return s;
+    });
   }
   {
     Family& f = family("non-unit ends (ratio 1000, 4, edge-interpolated)",
