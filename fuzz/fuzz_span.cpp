@@ -5,12 +5,16 @@
 //   - write exactly `count` entries (canaries on both sides; ASan catches reads),
 //   - give intensities in [0, 1], never NaN, and rgba = round(255 * clamp(I * colour)) +-1 with alpha 255,
 //   - give the same bits through shade_spans() as through shade_span(),
-//   - for exact-ieee, give the same bits on every supported ISA,
-//   - on well-conditioned spans with exponent 0 or in [1, 64]: stay within the method's bound of float64 Phong
-//     (exact family 1e-5; adaptive tolerance + 1e-5).
+//   - for exact-ieee, give the same bits on every supported ISA; for every other method, rgba within 1 code on
+//     every supported ISA (adaptive: within 2 tolerance + 1, each ISA being within the tolerance of Phong),
+//   - under FTZ+DAZ (prepare() and the kernels), the same result: rgba within 1 code, intensity within 1e-6 (+
+//     2 tolerance for adaptive, whose tier choice may flip at a bound's edge),
+//   - at any conditioning and exponent: stay within spanshade.h's bound of float64 Phong (exact family
+//     (Sum kd + n Sum ks) 4e-5 + 1e-6; adaptive the tolerance plus that).
 // Any violation aborts with a message naming the check. Build: scripts/fuzz.sh (clang, -DSPANSHADE_FUZZ=ON).
 #include <fuzzer/FuzzedDataProvider.h>
 #include <spanshade/spanshade.h>
+#include <xmmintrin.h>
 
 #include <cmath>
 #include <cstdint>
@@ -177,46 +181,29 @@ void check_pixels(const spanshade::ShadingSetup& s, const float* intensity, cons
     if (!(v >= 0.0f && v <= 1.0f)) fail("intensity in [0, 1]", std::isnan(v) ? "NaN" : "out of range");
     if ((rgba[i] >> 24) != 0xFFu) fail("rgba", "alpha is not 255");
     for (int c = 0; c < 3; ++c) {
+      // round(255 clamp(I c, 0, 1)) of the unclamped I: exactly known from v = min(I, 1) where v < 1; at v = 1
+      // (I >= 1) the channel is at least that of I = 1.
       const int got = static_cast<int>((rgba[i] >> (8 * c)) & 0xFFu);
       const int want = spanshade::reference::to_lsb(v, s.material.colour[c]);
-      if (std::abs(got - want) > 1) fail("rgba", "channel differs from round(255 * I * colour) by more than 1");
+      if (v < 1.0f ? std::abs(got - want) > 1 : got < want - 1) {
+        fail("rgba", "channel differs from round(255 * clamp(I * colour, 0, 1)) by more than 1");
+      }
     }
   }
-}
-
-// Every pixel's normal is at least a quarter of the length its inputs suggest: no cancellation, so float32
-// rounding of n0 + i*dn cannot move the direction by more than a few ulp.
-bool well_conditioned(const spanshade::Span& span) {
-  for (int k = 0; k < 3; ++k) {
-    if (!std::isfinite(span.n0[k]) || !std::isfinite(span.dn[k])) return false;
-    if (!std::isfinite(span.n0[k] + static_cast<float>(span.count) * span.dn[k])) return false;
-  }
-  const double n0 = std::hypot(span.n0[0], span.n0[1], span.n0[2]);
-  const double dn = std::hypot(span.dn[0], span.dn[1], span.dn[2]);
-  if (!(n0 > 1e-30 && n0 < 1e30) || !(dn < 1e30)) return false;
-  const double last = std::hypot(span.n0[0] + double(span.count - 1) * span.dn[0],
-                                 span.n0[1] + double(span.count - 1) * span.dn[1],
-                                 span.n0[2] + double(span.count - 1) * span.dn[2]);
-  for (int i = 0; i < span.count; ++i) {
-    const double p = std::hypot(span.n0[0] + double(i) * span.dn[0], span.n0[1] + double(i) * span.dn[1],
-                                span.n0[2] + double(i) * span.dn[2]);
-    if (!(p >= 0.25 * (n0 + double(i) * dn))) return false;
-    // The kernels scale a span by one power of two, so |P|^2 of a pixel 2^-64 below the span's largest
-    // normal underflows in float32 and shades as a zero normal: a dynamic-range limit, not checked here.
-    if (!(p >= 1e-6 * std::fmax(n0, last))) return false;
-  }
-  return true;
 }
 
 void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& shader, const spanshade::Span& span,
                     const float* intensity) {
   const bool exact_family = s.method == Method::exact || s.method == Method::exact_ieee || s.method == Method::exact_naive;
-  if (!(exact_family || s.method == Method::adaptive) || s.material.exponent > 64.0f) return;
-  // 0 < n < 1: cos^n has infinite slope at N.H = 0 (a step as n -> 0), so a float32 N.H that rounds to 0
-  // moves the result by up to ks. No absolute bound can hold there (found: n = 1e-30, ks = 7e19).
-  if (s.material.specular > 0.0f && s.material.exponent > 0.0f && s.material.exponent < 1.0f) return;
-  if (!well_conditioned(span)) return;
-  const double bound = 1e-5 + (s.method == Method::adaptive ? s.tolerance_lsb / 255.0 : 0.0);
+  if (!(exact_family || s.method == Method::adaptive)) return;
+  // spanshade.h's bound, at any conditioning: (Sum kd + n Sum ks) 4e-5 + 1e-6 (prepare()'s own kd, ks).
+  double kd = 0.0, ks = 0.0;
+  for (int l = 0; l < shader.prepared.light_count; ++l) {
+    kd += shader.prepared.lights[l].kd;
+    ks += shader.prepared.specular ? shader.prepared.lights[l].ks : 0.0;
+  }
+  const double n = shader.prepared.specular ? shader.prepared.exponent : 0.0;
+  const double bound = (kd + n * ks) * 4e-5 + 1e-6 + (s.method == Method::adaptive ? s.tolerance_lsb / 255.0 : 0.0);
   // The kernels are judged with prepare()'s unit vectors: when L is nearly -V the half vector is ill-conditioned
   // and prepare() (float sum) and the reference (double sum) legitimately pick different ones.
   spanshade::reference::Lighting lit = spanshade::reference::lighting_from(s);
@@ -310,21 +297,43 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!batch[k].same_bits(outs[k])) fail("shade_spans", "differs from shade_span");
   }
 
-  // exact-ieee: the same bits on every supported ISA.
-  if (setup.method == Method::exact_ieee) {
-    for (Isa isa : isas) {
+  // Every supported ISA, and FTZ+DAZ: exact-ieee the same bits across ISAs; every method's rgba within 1 code
+  // (adaptive: within 2 tolerance + 1) across ISAs and with FTZ+DAZ.
+  const int codes = setup.method == Method::adaptive ? 1 + static_cast<int>(std::ceil(2.0 * setup.tolerance_lsb)) : 1;
+  const double slack = 1e-6 + (setup.method == Method::adaptive ? 2.0 * setup.tolerance_lsb / 255.0 : 0.0);
+  for (Isa isa : isas) {
+    for (const bool ftz : {false, true}) {
+      if (!ftz && isa == shader.prepared.isa) continue;
       spanshade::ShadingSetup other = setup;
       other.isa = isa;
+      const unsigned saved = _mm_getcsr();
+      if (ftz) _mm_setcsr(saved | 0x8040u);
       spanshade::Shader other_shader;
-      if (spanshade::prepare(other, &other_shader) != spanshade::Status::ok) fail("exact-ieee", "prepare on another ISA");
+      const spanshade::Status st = spanshade::prepare(other, &other_shader);
+      std::vector<Buffers> other_outs;
+      for (std::size_t k = 0; k < spans.size() && st == spanshade::Status::ok; ++k) {
+        other_outs.emplace_back(spans[k].count);
+        spanshade::shade_span(other_shader, spans[k], other_outs.back().i_out(), other_outs.back().rgba_out());
+      }
+      _mm_setcsr(saved);
+      if (st != spanshade::Status::ok) fail("prepare on another ISA or under FTZ/DAZ", spanshade::status_message(st));
       for (std::size_t k = 0; k < spans.size(); ++k) {
-        Buffers b(spans[k].count);
-        spanshade::shade_span(other_shader, spans[k], b.i_out(), b.rgba_out());
-        if (!b.same_bits(outs[k])) {
-          char detail[120];
-          std::snprintf(detail, sizeof detail, "%s differs from %s", spanshade::isa_name(isa),
-                        spanshade::isa_name(shader.prepared.isa));
-          fail("exact-ieee bit-identical across ISAs", detail);
+        g_span = &spans[k];
+        char detail[160];
+        std::snprintf(detail, sizeof detail, "%s%s against %s", spanshade::isa_name(isa), ftz ? " with FTZ/DAZ" : "",
+                      spanshade::isa_name(shader.prepared.isa));
+        const Buffers& a = outs[k];
+        const Buffers& b = other_outs[k];
+        if (setup.method == Method::exact_ieee && !ftz && !b.same_bits(a)) fail("exact-ieee bit-identical across ISAs", detail);
+        for (int i = 0; i < spans[k].count; ++i) {
+          const std::size_t at = static_cast<std::size_t>(kCanary + i);
+          for (int c = 0; c < 3; ++c) {
+            const int ca = static_cast<int>((a.rgba[at] >> (8 * c)) & 0xFFu), cb = static_cast<int>((b.rgba[at] >> (8 * c)) & 0xFFu);
+            if (std::abs(ca - cb) > codes) fail(ftz ? "FTZ/DAZ changes rgba" : "rgba across ISAs", detail);
+          }
+          if (ftz && isa == shader.prepared.isa && !(std::abs(a.intensity[at] - b.intensity[at]) <= slack)) {
+            fail("FTZ/DAZ changes the intensity", detail);
+          }
         }
       }
     }
