@@ -80,9 +80,30 @@ inline double direct_float_error(Method m, const Terms& t, double k) {
   }
 }
 
+// The conditioning the exact methods' rounding sees. Their dot form runs only on spans whose |P|^2 stays above
+// 1/16 of the larger end's, where kappa_i <= (2 |n0| + |P(m)|) / min |P| <= 12; every other span takes the
+// careful path (kernel/src/method_careful.hpp), recentred on its shortest pixel, whose components carry ~5u |P|
+// whatever the span's kappa (as the naive form at kappa 1.5). So kappa enters the exact bound capped at 12.
+inline constexpr double kKappaCap = 12.0;
+
+// True if the kernels may shade the span on the careful path: |P|^2 over the span dips below 1/16 of its larger
+// end (with a margin to 1/12 for float rounding of that test).
+inline bool may_take_careful_path(const Span& s) {
+  const auto q = [&](double i) {
+    double sum = 0.0;
+    for (int c = 0; c < 3; ++c) sum += (double(s.n0[c]) + i * s.dn[c]) * (double(s.n0[c]) + i * s.dn[c]);
+    return sum;
+  };
+  const int m = s.count > 0 ? s.count - 1 : 0;
+  double lo = std::min(q(0), q(m));
+  const double hi = std::max(q(0), q(m));
+  for (int i = 0; i <= m; ++i) lo = std::min(lo, q(i));
+  return lo < hi / 12.0;
+}
+
 // exact-naive, exact, exact-ieee at pixel i against float64 standard Phong: float rounding only.
 inline double exact_bound(Method m, const Terms& t, const Span& s, int i) {
-  return intensity_error(t, direct_float_error(m, t, kappa(s, i)));
+  return intensity_error(t, direct_float_error(m, t, std::min(kappa(s, i), kKappaCap)));
 }
 
 // lyon at pixel i (docs/MATH.md §5.6): the direction is standard Phong's, the length is g(s) = sqrt(s)(15 - 10s + 3s^2)/8

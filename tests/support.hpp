@@ -257,10 +257,12 @@ inline ::testing::AssertionResult outputs_sane(const Shaded& out, const ShadingS
     const std::uint32_t px = out.rgba[i];
     if ((px >> 24) != 255u) return ::testing::AssertionFailure() << "pixel " << i << ": alpha " << (px >> 24);
     for (int c = 0; c < 3; ++c) {
+      // round(255 clamp(I c, 0, 1)) for the unclamped I: v = min(I, 1) gives it exactly where v < 1; where v = 1,
+      // I >= 1 and the channel is at least 255 c (a highlight on a coloured material whitens).
       const double want = 255.0 * double(setup.material.colour[c]) * double(v);
       const double got = double((px >> (8 * c)) & 0xFFu);
       // float rounding of v * (255 c) before it is rounded to an integer (rgba_of): a few ulps of 255.
-      if (std::fabs(got - want) > 0.5 + 1e-4) {
+      if (v == 1.0f ? got < want - 0.5 - 1e-4 : std::fabs(got - want) > 0.5 + 1e-4) {
         return ::testing::AssertionFailure() << "pixel " << i << " channel " << c << ": " << got << " for 255*c*I = "
                                              << want;
       }

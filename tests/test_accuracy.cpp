@@ -146,6 +146,16 @@ TEST_P(Accuracy, SlerpMethodsFollowSlerpAndStayWithinTheGap) {
       const Arc arc = arc_of(c.sc.span);
       for (Method m : {Method::angular, Method::bisection}) {
         const Shaded out = shade_with(c, m, isa(), k % 16);
+        // Spans that come near zero (or whose end lengths differ more than 4x) have no arc worth following: the
+        // slerp methods shade them on the careful exact path (method_slerp.hpp unit_ends), within exact's bound.
+        if (may_take_careful_path(c.sc.span)) {
+          bool exact_everywhere = true;
+          for (int i = 0; i < c.sc.span.count; ++i) {
+            exact_everywhere = exact_everywhere && std::fabs(out.intensity[std::size_t(i)] - c.phong[std::size_t(i)]) <=
+                                                       exact_bound(Method::exact_naive, c.terms, c.sc.span, i);
+          }
+          if (exact_everywhere) continue;
+        }
         const int levels = bisection_levels(arc);
         const double e = slerp_float_error(m, arc, levels);
         // bisection interpolates linearly between its level-J nodes (J = ceil(log2 m), docs/MATH.md §5.8): residual

@@ -134,7 +134,8 @@ TEST_P(Buffers, PrefixOfASpanShadesIdentically) {
         for (int trial = 0; trial < 6; ++trial) {
           Span prefix = c.span;
           prefix.count = trial == 0 ? std::min(1, c.span.count) : len(rng);
-          if ((m == Method::exact || m == Method::exact_ieee) && (careful_path(c.span) || careful_path(prefix))) continue;
+          // exact-naive too: it takes the careful path there, recentred on the span's own shortest pixel.
+          if (m != Method::floor && (careful_path(c.span) || careful_path(prefix))) continue;
           const Shaded part = shade_checked(shader, prefix, trial, label_of(isa(), m));
           for (int i = 0; i < prefix.count; ++i) {
             ASSERT_EQ(std::memcmp(&part.intensity[std::size_t(i)], &full.intensity[std::size_t(i)], sizeof(float)), 0)

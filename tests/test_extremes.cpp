@@ -193,7 +193,8 @@ TEST_P(Extremes, DenormalAndHugeNormals) {
   }
 }
 
-// NaN or Inf in any component of n0 or dn, or an end that overflows (n0 + m dn = Inf): ambient only, every pixel.
+// NaN or Inf in any component of n0 or dn: ambient only, every pixel. An end that overflows float (n0 + m dn =
+// Inf) from finite inputs is not bad input: the span is rescaled and shades like its direction (+z here).
 TEST_P(Extremes, NanAndInfComponents) {
   const ShadingSetup setup = lit_setup(32.0);
   const float bad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
@@ -216,8 +217,18 @@ TEST_P(Extremes, NanAndInfComponents) {
   over.count = 3;
   over.n0[2] = 3e38f;
   over.dn[2] = 3e38f;
-  for (const Shaded& out : shade_all(setup, over, "overflowing end")) {
-    for (float v : out.intensity) EXPECT_EQ(v, 0.1f) << isa_name(isa()) << ": n0 + m dn overflows";
+  Span up;  // the same directions and length ratios at unit scale
+  up.count = 3;
+  up.n0[2] = 1.0f;
+  up.dn[2] = 1.0f;
+  const auto outs = shade_all(setup, over, "overflowing end");
+  const auto plain = shade_all(setup, up, "+z");
+  for (std::size_t m = 0; m < outs.size(); ++m) {
+    if (kAllMethods[m] == Method::floor) continue;  // unnormalized: scales with the normal
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(outs[m].intensity[std::size_t(i)], plain[m].intensity[std::size_t(i)], 1e-5)
+          << label_of(isa(), kAllMethods[m], "n0 + m dn overflows, pixel " + std::to_string(i));
+    }
   }
 }
 

@@ -163,6 +163,10 @@ class TriangleRun {
   std::vector<Shaded> shade_checked(const Shader& shader, const Triangle& tri, const std::string& label) {
     const Status st = shade(shader, tri);
     EXPECT_EQ(st, Status::ok) << label << ": " << status_message(st);
+    return collect(label);
+  }
+  // The outputs of the last shade(), after checking every canary.
+  std::vector<Shaded> collect(const std::string& label) const {
     std::vector<Shaded> result(runs_.size());
     for (std::size_t k = 0; k < runs_.size(); ++k) {
       std::string where;

@@ -36,25 +36,36 @@ Lighting lighting_from(const ShadingSetup& setup) {
   return lit;
 }
 
-double shade_unit(const Lighting& lit, const glm::dvec3& n) {
+double shade_unit(const Lighting& lit, const glm::dvec3& n) { return std::clamp(shade_unit_unclamped(lit, n), 0.0, 1.0); }
+
+double shade_unit_unclamped(const Lighting& lit, const glm::dvec3& n) {
+  // A zero normal has no direction: ambient only (spanshade.h), even with exponent 0 (0^0 = 1 lights nothing).
+  if (n == glm::dvec3(0.0)) return lit.ambient;
   double sum = lit.ambient;
   for (int l = 0; l < lit.light_count; ++l) {
     sum += lit.kd[l] * std::max(glm::dot(n, lit.l[l]), 0.0);
     if (lit.ks[l] > 0.0) sum += lit.ks[l] * std::pow(std::clamp(glm::dot(n, lit.h[l]), 0.0, 1.0), lit.exponent);
   }
-  return std::clamp(sum, 0.0, 1.0);
+  return sum;
 }
 
 double phong_pixel(const Lighting& lit, const Span& span, int i) {
+  return std::clamp(phong_pixel_unclamped(lit, span, i), 0.0, 1.0);
+}
+
+double phong_pixel_unclamped(const Lighting& lit, const Span& span, int i) {
   const glm::dvec3 n0 = to_d(span.n0), dn = to_d(span.dn);
   const glm::dvec3 nm = n0 + double(span.count - 1) * dn;
-  if (!finite(n0) || !finite(dn) || !finite(nm)) return shade_unit(lit, glm::dvec3(0.0));
+  if (!finite(n0) || !finite(dn) || !finite(nm)) return shade_unit_unclamped(lit, glm::dvec3(0.0));
   // Scale first so that huge or tiny normals neither overflow nor underflow in double.
   const double big = std::max({std::abs(n0.x), std::abs(n0.y), std::abs(n0.z), std::abs(nm.x), std::abs(nm.y),
                                std::abs(nm.z)});
-  if (!(big > 0.0)) return shade_unit(lit, glm::dvec3(0.0));
+  if (!(big > 0.0)) return shade_unit_unclamped(lit, glm::dvec3(0.0));
   const glm::dvec3 p = (n0 + double(i) * dn) / big;
-  return shade_unit(lit, unit_or_zero(p));
+  // The kernels' careful path shades a normal shorter than 2^-90 of the span's largest end component (2^e,
+  // e = floor(log2 big)) as zero (spanshade.h, Span).
+  if (glm::length(p) * big < std::ldexp(1.0, std::ilogb(big) - 90)) return shade_unit_unclamped(lit, glm::dvec3(0.0));
+  return shade_unit_unclamped(lit, unit_or_zero(p));
 }
 
 void phong_span(const Lighting& lit, const Span& span, double* out) {

@@ -21,17 +21,21 @@ struct Lighting {
 };
 Lighting lighting_from(const ShadingSetup& setup);
 
-// Intensity of a unit normal (zero vector: ambient only), clamped to [0, 1].
+// Intensity of a unit normal (zero vector: ambient only), clamped to [0, 1]; and before the clamp (the I of
+// spanshade.h's rgba formula).
 double shade_unit(const Lighting& lit, const glm::dvec3& n);
+double shade_unit_unclamped(const Lighting& lit, const glm::dvec3& n);
 
-// Standard Phong at pixel i of the span; non-finite inputs give ambient only, as in the kernels.
+// Standard Phong at pixel i of the span; non-finite inputs give ambient only, as in the kernels. Clamped to
+// [0, 1] (the intensity output), or not (the I the rgba channels are computed from).
 double phong_pixel(const Lighting& lit, const Span& span, int i);
+double phong_pixel_unclamped(const Lighting& lit, const Span& span, int i);
 // Phong for every pixel of the span (out: span.count values).
 void phong_span(const Lighting& lit, const Span& span, double* out);
 // Slerp between the unit ends, t = i / (count - 1) (out: span.count values).
 void slerp_span(const Lighting& lit, const Span& span, double* out);
 
-// 8-bit channel value as the kernels pack it: round(255 * clamp(i * c)).
+// 8-bit channel value of spanshade.h's formula: round(255 * clamp(I * c, 0, 1)) for the unclamped intensity I.
 int to_lsb(double intensity, double colour);
 
 }  // namespace spanshade::reference

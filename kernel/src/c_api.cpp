@@ -15,6 +15,7 @@ namespace {
 
 // ---- the mirrors: same values, same sizes, same offsets ----
 static_assert(SPANSHADE_MAX_LIGHTS == kMaxLights && SPANSHADE_MAX_EXPONENT == kMaxExponent &&
+              SPANSHADE_MAX_COEFFICIENT == kMaxCoefficient &&
               SPANSHADE_MAX_SPAN_PIXELS == kMaxSpanPixels && SPANSHADE_METHOD_COUNT == kMethodCount &&
               SPANSHADE_ISA_COUNT == kIsaCount);
 static_assert(SPANSHADE_METHOD_EXACT_NAIVE == int(Method::exact_naive) && SPANSHADE_METHOD_EXACT == int(Method::exact) &&

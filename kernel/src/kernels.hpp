@@ -21,6 +21,7 @@ using detail::kSpecular;
 
 #include "span_setup.hpp"
 #include "shade_tail.hpp"
+#include "method_careful.hpp"
 #include "method_direct.hpp"
 #include "method_gouraud.hpp"
 #include "method_slerp.hpp"

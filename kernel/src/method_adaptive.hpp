@@ -60,8 +60,16 @@ template <class Arch, Variant V>
 inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   using F = typename Lanes<Arch>::F;
   const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f), half = broadcast<F>(0.5f);
-  const F q0 = vload_lanes<Arch>(&s.q0[v]), q1 = vload_lanes<Arch>(&s.q1[v]), q2 = vload_lanes<Arch>(&s.q2[v]);
-  const F qm = vload_lanes<Arch>(&s.qm[v]), mf = vload_lanes<Arch>(&s.mf[v]);
+  // The bounds below take fourth powers of the normals (q1^2, q2^2, |n0 x dn|^2) and compare with fixed floors,
+  // so they are computed on the span scaled by an exact power of two per lane (pow2_scale_for: |P|^2 into
+  // [2^-8, 2^8); 1 at unit scale). Unscaled, spans the setup does not rescale (largest component in
+  // [2^-40, 2^40]) left float range here: at |n| ~ 2^-30 the cross product's floor hid the span's curvature
+  // and adaptive erred by 20 LSB (issue 14 item 1; FuzzRegressions-style test in test_contracts.cpp).
+  const F shrink = pow2_scale_for(vmax(vload_lanes<Arch>(&s.q0[v]), vload_lanes<Arch>(&s.qm[v])));
+  const F shrink2 = shrink * shrink;  // the same for |P|^2
+  const F q0 = vload_lanes<Arch>(&s.q0[v]) * shrink2, q1 = vload_lanes<Arch>(&s.q1[v]) * shrink2;
+  const F q2 = vload_lanes<Arch>(&s.q2[v]) * shrink2, qm = vload_lanes<Arch>(&s.qm[v]) * shrink2;
+  const F mf = vload_lanes<Arch>(&s.mf[v]);
   // Range of |P|^2 over the span: the ends, or the vertex of the convex quadratic when it lies inside.
   // Estimates with one Newton step (rcp, rsqrt: ~2e-7 relative) instead of IEEE sqrt and division: this runs
   // for every span, and the bounds below keep a margin of 1e-6 for them.
@@ -80,8 +88,8 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   // dot form 4 q0 q2 - q1^2 would cancel exactly where it matters).
   F n0[3], dn[3];
   for (int c = 0; c < 3; ++c) {
-    n0[c] = vload_lanes<Arch>(&s.n0[c][v]);
-    dn[c] = vload_lanes<Arch>(&s.dn[c][v]);
+    n0[c] = vload_lanes<Arch>(&s.n0[c][v]) * shrink;
+    dn[c] = vload_lanes<Arch>(&s.dn[c][v]) * shrink;
   }
   const F cx = n0[1] * dn[2] - n0[2] * dn[1], cy = n0[2] * dn[0] - n0[0] * dn[2], cz = n0[0] * dn[1] - n0[1] * dn[0];
   const F cross2 = vmax(cx * cx + cy * cy + cz * cz, broadcast<F>(1e-30f));
@@ -109,38 +117,31 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     const F arc = vmax(e * r0, (e + mf * f) * rm) + arc_rise + broadcast<F>(1e-6f);
     return vmin(one, vmax(zero, vmin(arc, linear)));  // min's second operand on NaN: a node's NaN keeps the first
   };
-  // Value-aware bounds: kd (N.L)+ <= max(0, a, a + m b) / rmin over the span (a + i b is linear); N.H by top_of.
-  F lit = zero, spec_weight[kMaxLights];
+  // Tier 0's error for a relative length error within +-e0: diffuse lit e0, with kd (N.L)+ <= max(0, a, a + m b)
+  // / rmin over the span (a + i b is linear); specular, for N.H = x <= top and y in [x (1 - e0), x (1 + e0)]
+  // clamped to [0, 1]: |y^n - x^n| <= min(1, top (1 + e0))^n min(1, n e0) (n >= 1; 0 for n = 0). Written as one
+  // power, never as top^n ((1 + e0)^n - 1): at n = 4096 top^n underflows to 0 while the growth is huge, and
+  // 0 * huge let a span take tier 0 next to a highlight (issue 14 item 2: 95 LSB).
+  const F e0_eff = vmin(e0, one);
+  F tier0_error = zero;
   for (int l = 0; l < light_count<V>(p); ++l) {
-    const F a = vload_lanes<Arch>(&s.a[l][v]), b = vload_lanes<Arch>(&s.b[l][v]);
-    lit = lit + vmax(zero, vmax(a, a + mf * b)) * inv_rmin;
+    const F a = vload_lanes<Arch>(&s.a[l][v]) * shrink, b = vload_lanes<Arch>(&s.b[l][v]) * shrink;
+    tier0_error = tier0_error + vmax(zero, vmax(a, a + mf * b)) * inv_rmin * e0_eff;
     if constexpr (kSpecular<V>) {
-      const F e = vload_lanes<Arch>(&s.e[l][v]), f = vload_lanes<Arch>(&s.f[l][v]);
-      const F top = top_of(e, f);
-      const F topn = kIntExponent<V> ? pow_int(top, p.int_exponent) : pow_general(top, p.exponent);
-      spec_weight[l] = broadcast<F>(p.lights[l].ks) * topn;
+      const F e = vload_lanes<Arch>(&s.e[l][v]) * shrink, f = vload_lanes<Arch>(&s.f[l][v]) * shrink;
+      const F reach = vmin(one, top_of(e, f) * (one + e0_eff));
+      const F reach_n = kIntExponent<V> ? pow_int(reach, p.int_exponent) : pow_general(reach, p.exponent);
+      const F growth = vmin(one, broadcast<F>(p.exponent) * e0_eff);
+      tier0_error = tier0_error + broadcast<F>(p.lights[l].ks) * reach_n * growth;
     }
   }
-  // Error of a relative length error within +-err: diffuse lit * err; specular ks top^n ((1 + err)^n - 1),
-  // bounded by n err (1 + 2 (n - 1) err) while (n - 1) err <= 1/2.
   const F budget = broadcast<F>(p.budget);
-  const auto error = [&](F err) {
-    F total = lit * err;
-    if constexpr (kSpecular<V>) {
-      const float n = p.exponent;
-      const F nm1e = broadcast<F>(n > 1.0f ? n - 1.0f : 0.0f) * err;
-      F growth = broadcast<F>(n) * err * (one + broadcast<F>(2.0f) * nm1e);
-      growth = vselect(nm1e <= half, growth, broadcast<F>(1e30f));
-      for (int l = 0; l < light_count<V>(p); ++l) total = total + spec_weight[l] * growth;
-    }
-    return total;
-  };
   F fit_error = zero;
   for (int l = 0; l < light_count<V>(p); ++l) {
     fit_error = fit_error + broadcast<F>(p.lights[l].kd) * amplitude(p.lights[l].l) * delta;
     if constexpr (kSpecular<V>) {
       // ks |x^n - y^n| <= ks n max(x, y)^(n - 1) |x - y| for x, y in [0, 1], n >= 1.
-      const F e = vload_lanes<Arch>(&s.e[l][v]), f = vload_lanes<Arch>(&s.f[l][v]);
+      const F e = vload_lanes<Arch>(&s.e[l][v]) * shrink, f = vload_lanes<Arch>(&s.f[l][v]) * shrink;
       const F top = vmin(one, top_of(e, f) + delta);
       const float n = p.exponent;
       const F slope = n >= 1.0f ? broadcast<F>(n) * (kIntExponent<V> ? pow_int(top, p.int_exponent - 1)
@@ -150,7 +151,7 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     }
   }
   vstore(&s.fit_error[v], fit_error);
-  const F tier = vselect(error(e0) <= budget, zero, vselect(fit_error <= budget, one, broadcast<F>(2.0f)));
+  const F tier = vselect(tier0_error <= budget, zero, vselect(fit_error <= budget, one, broadcast<F>(2.0f)));
   const auto flat = tier == zero, fitted = tier == one;
   // Tier 0 folds its constant into the dot products (a2 = e2 = 0): tiers 0 and 1 then run one loop,
   // d(i) = a + i (b + i a2), so a batch mixing them needs no branch per span, and a batch of tier 0 alone
@@ -160,12 +161,13 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   // c2 = 2 (v0 + vm - 2 vh) / m^2, c1 = (vm - v0) / m - c2 m.
   const F inv_m = vselect(mf > zero, vrcp_nr(vmax(mf, one)), zero);
   const auto fit = [&](float* row0, float* row1, float* row2) SPANSHADE_LAMBDA_INLINE {
-    const F a = vload_lanes<Arch>(row0 + v), b = vload_lanes<Arch>(row1 + v);
+    const F a_raw = vload_lanes<Arch>(row0 + v), b_raw = vload_lanes<Arch>(row1 + v);  // tier 2 keeps these
+    const F a = a_raw * shrink, b = b_raw * shrink;
     const F v0 = a * r0, vh = (a + hm * b) * rh, vm = (a + mf * b) * rm;
     const F c2 = broadcast<F>(2.0f) * (v0 + vm - broadcast<F>(2.0f) * vh) * inv_m * inv_m;
     const F c1 = (vm - v0) * inv_m - c2 * mf;
-    vstore(row0 + v, vselect(flat, a * scale, vselect(fitted, v0, a)));
-    vstore(row1 + v, vselect(flat, b * scale, vselect(fitted, c1, b)));
+    vstore(row0 + v, vselect(flat, a * scale, vselect(fitted, v0, a_raw)));
+    vstore(row1 + v, vselect(flat, b * scale, vselect(fitted, c1, b_raw)));
     vstore(row2 + v, vselect(fitted, c2, zero));
   };
   for (int l = 0; l < light_count<V>(p); ++l) {

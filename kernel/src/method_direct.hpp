@@ -86,9 +86,9 @@ SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const
     // r > 0, so max(a + i b, 0) r = max((a + i b) r, 0): one multiply for all lights.
     const F lit = madd(diffuse, r, broadcast<F>(p.ambient));
     if constexpr (kSpecular<V>) {
-      return vmin(lit + spec, broadcast<F>(1.0f));
+      return lit + spec;
     } else {
-      return vmin(lit, broadcast<F>(1.0f));
+      return lit;
     }
   }
 }
@@ -107,27 +107,28 @@ SPANSHADE_INLINE void dot_form_loop(const Prepared& p, const SpanArgs& args, con
   for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return dot_form_pixel<Arch, V, Mode>(p, c, idx); });
 }
 
-// Forward declaration: the careful path below is the naive vector form.
-template <class Arch, Variant V, class S>
-SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args, const S& s) noexcept;
-
 template <class Arch, Variant V, bool Ieee, class S>
 SPANSHADE_INLINE void shade_exact(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
   constexpr RFrom mode = Ieee ? RFrom::ieee : RFrom::rsqrt_nr;
   if (s.near_zero()) {
     // Ends far apart or a normal passing near zero: the dot form's |P|^2 = q0 + i (q1 + i q2) cancels there
-    // (0.9 LSB at 179.5 deg, hundreds near 180), so take |P|^2 from P's components instead. Rare on meshes;
-    // IEEE sqrt and division only, so exact-ieee stays bit-identical across ISAs.
-    shade_exact_naive<Arch, V>(p, args, s);
+    // (0.9 LSB at 179.5 deg, hundreds near 180), and so does P = n0 + i dn itself: the careful path.
+    shade_exact_careful<Arch, V>(p, args, s);
   } else {
     dot_form_loop<Arch, V, mode>(p, args, s);
   }
 }
 
-// The paper's baseline: per pixel P = n0 + i dn, |P| by one sqrt, N = P/|P| by three divisions.
+// The paper's baseline: per pixel P = n0 + i dn, |P| by one sqrt, N = P/|P| by three divisions (spans that
+// come near zero length take the careful path, as every exact method does: the baseline's own form loses
+// the direction there).
 template <class Arch, Variant V, class S>
 SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
+  if (s.near_zero()) {
+    shade_exact_careful<Arch, V>(p, args, s);
+    return;
+  }
   for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     const F px = broadcast<F>(s.n0(0)) + idx * broadcast<F>(s.dn(0));
     const F py = broadcast<F>(s.n0(1)) + idx * broadcast<F>(s.dn(1));
@@ -159,9 +160,15 @@ SPANSHADE_INLINE void shade_floor(const Prepared& p, const SpanArgs& args, const
 // (docs/MATH.md §5.6). The direction is exactly standard Phong's; only the length is approximate. The span is
 // first scaled by c = (|P(0)| |P(m)|)^(-1/2), which changes no direction and makes the end lengths
 // reciprocal, so the series is expanded where it is most accurate. 15 - 10 s + 3 s^2 > 0 for every s.
+// Spans that come near zero length take the careful exact path: the series diverges there (|P|^2 far from the
+// ends' geometric mean), and FMA against separate roundings split the ISAs by 37 codes (issue 14 item 9).
 template <class Arch, Variant V, class S>
 SPANSHADE_INLINE void shade_lyon(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
+  if (s.near_zero()) {
+    shade_exact_careful<Arch, V>(p, args, s);
+    return;
+  }
   const float c2 = 1.0f / (std::sqrt(s.q0()) * std::sqrt(s.qm()));  // c^2 = 1 / (|P(0)| |P(m)|)
   const float c = std::sqrt(c2);
   const F sq0 = broadcast<F>(c2 * s.q0()), sq1 = broadcast<F>(c2 * s.q1()), sq2 = broadcast<F>(c2 * s.q2());

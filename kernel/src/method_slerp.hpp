@@ -18,6 +18,10 @@ struct UnitEnds {
   float chord2;   // |Nb - Na|^2 = 2 (1 - cos psi)
 };
 inline bool unit_ends(const Prepared& p, const SpanSetup& s, UnitEnds& u) noexcept {
+  // A span that comes near zero length (or whose end lengths differ by more than 4x) has no arc worth following:
+  // the slerp/Phong gap is large there, and an end far below the span's largest normal has float squares near
+  // the denormals, so its arc would depend on the caller's FTZ/DAZ. The careful exact path takes it.
+  if (s.near_zero()) return false;
   float n0[3], nm[3];
   s.first_normal(n0);
   s.last_normal(nm);

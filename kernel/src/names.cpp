@@ -60,7 +60,9 @@ const char* status_message(Status s) noexcept {
     case Status::env_isa_not_supported: return "SPANSHADE_ISA names an ISA this CPU or operating system does not support";
     case Status::bad_tolerance: return "tolerance_lsb must be finite and >= 0";
     case Status::bad_exponent: return "exponent must be 0 or a finite number in [1, 4096]";
-    case Status::bad_coefficient: return "ambient, diffuse, specular and light intensity must be finite and >= 0, colour in [0, 1]";
+    case Status::bad_coefficient:
+      return "ambient, diffuse, specular and light intensity must be finite and >= 0, colour in [0, 1], and ambient, "
+             "diffuse * intensity and specular * intensity at most kMaxCoefficient (2^64)";
     case Status::bad_light_count: return "light_count must be in [1, kMaxLights]";
     case Status::bad_light_direction: return "light, view and half vectors must be finite and non-zero";
     case Status::unsupported_light: return "point lights are not implemented by this version";

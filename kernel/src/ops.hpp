@@ -135,6 +135,27 @@ inline FB<A> vrsqrt_nr(FB<A> q) noexcept {
 template <class F>
 inline F broadcast(float v) noexcept { return F(v); }
 
+// A power of two 2^-k per lane, k a multiple of 8 chosen from q's exponent, so that q 2^-2k lies in [2^-8, 2^8)
+// (q > 0 finite; 2^64 for q = 0, 2^-64 for Inf/NaN). Exact scaling on the bits: 1 for q in [2^-8, 2^8).
+inline float pow2_scale_for(float q) noexcept {
+  std::int32_t bits;
+  std::memcpy(&bits, &q, sizeof bits);
+  const std::int32_t e = ((bits >> 23) & 0xFF) - 127;
+  const std::int32_t half = (((e + 136) >> 4) - 8) << 3;  // e + 136 >= 9: no negative shift
+  const std::int32_t out = (127 - half) << 23;
+  float r;
+  std::memcpy(&r, &out, sizeof r);
+  return r;
+}
+#if SPANSHADE_ISA_SIMD
+template <class A>
+inline FB<A> pow2_scale_for(FB<A> q) noexcept {
+  const IB<A> e = ((xsimd::bitwise_cast<IB<A>>(q) >> 23) & IB<A>(0xFF)) - IB<A>(127);
+  const IB<A> half = (((e + IB<A>(136)) >> 4) - IB<A>(8)) << 3;
+  return xsimd::bitwise_cast<FB<A>>((IB<A>(127) - half) << 23);
+}
+#endif
+
 // Lane k holds base + k: the pixel indices of one vector.
 alignas(64) inline constexpr float kLaneIndex[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
 

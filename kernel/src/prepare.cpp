@@ -1,6 +1,7 @@
 // prepare(): validate the shading setup once per draw call and derive everything the kernels need,
 // so that no parameter is checked per span or per pixel. Also the per-span entry point.
 #include <cmath>
+#include <cstring>
 
 #include "dispatch.hpp"
 
@@ -9,16 +10,31 @@ namespace {
 
 constexpr std::uint32_t kShaderMagic = 0x5350534Eu;  // "SPSN": set only by a successful prepare()
 
-bool finite_nonneg(float x) noexcept { return std::isfinite(x) && x >= 0.0f; }
+double normal_or_zero(float x) noexcept;
+bool finite_nonneg(float x) noexcept { return std::isfinite(x) && normal_or_zero(x) >= 0.0; }
 
-// Unit vector in double; false for zero, NaN or Inf.
+// Values below the normal float range count as 0: they cannot change an 8-bit output, and flushing them here
+// (not by the caller's FTZ/DAZ, which would act on some operations only) keeps results the same either way.
+float flush_tiny(double x) noexcept { return std::fabs(x) < 0x1p-126 ? 0.0f : static_cast<float>(x); }
+
+// x, or 0 if x is a denormal: decided on the bits, so the caller's DAZ (which would read it as 0 in arithmetic
+// only) cannot make prepare() accept or refuse a direction differently.
+double normal_or_zero(float x) noexcept {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  return (bits & 0x7F800000u) == 0 ? 0.0 : double{x};
+}
+
+// Unit vector in double; false for zero, NaN or Inf (denormal components count as 0).
 bool unit3(const float* v, double* out) noexcept {
+  double d[3];
   for (int k = 0; k < 3; ++k) {
     if (!std::isfinite(v[k])) return false;
+    d[k] = normal_or_zero(v[k]);
   }
-  const double len = std::sqrt(double{v[0]} * v[0] + double{v[1]} * v[1] + double{v[2]} * v[2]);
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   if (!(len > 0.0) || !std::isfinite(len)) return false;
-  for (int k = 0; k < 3; ++k) out[k] = v[k] / len;
+  for (int k = 0; k < 3; ++k) out[k] = d[k] / len;
   return true;
 }
 
@@ -48,7 +64,7 @@ void prepare_adaptive(const ShadingSetup& setup, detail::Prepared& p) noexcept {
   p.gap_max = 0.0f;
   p.budget = 0.0f;
   for (float& e : p.stop_e0) e = -1.0f;  // never stop: exact
-  const double budget = 0.98 * setup.tolerance_lsb / 255.0;
+  const double budget = 0.98 * p.tolerance_lsb / 255.0;
   if (setup.method != Method::adaptive || !(budget > 0.0)) return;
   p.budget = static_cast<float>(budget);
   double kd = 0.0, ks = 0.0;
@@ -94,14 +110,19 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   if (static_cast<unsigned>(setup.method) >= static_cast<unsigned>(kMethodCount)) return Status::bad_method;
   Isa isa = Isa::scalar;
   if (const Status s = resolve_isa(setup.isa, &isa); s != Status::ok) return s;
-  const Material& mat = setup.material;
-  if (!std::isfinite(setup.tolerance_lsb) || setup.tolerance_lsb < 0.0f) return Status::bad_tolerance;
+  // Denormal inputs count as 0 here, decided on their bits (normal_or_zero), so the caller's DAZ cannot change
+  // what prepare() accepts.
+  Material mat = setup.material;
+  const float tolerance = static_cast<float>(normal_or_zero(setup.tolerance_lsb));
+  if (!std::isfinite(tolerance) || tolerance < 0.0f) return Status::bad_tolerance;
+  mat.exponent = static_cast<float>(normal_or_zero(mat.exponent));
   // 0 < n < 1: cos^n has an infinite slope at N.H = 0, so no float32 kernel can bound its error there.
   const bool fractional_below_one = mat.exponent > 0.0f && mat.exponent < 1.0f;
   if (!std::isfinite(mat.exponent) || mat.exponent < 0.0f || mat.exponent > kMaxExponent || fractional_below_one) {
     return Status::bad_exponent;
   }
-  if (!finite_nonneg(mat.ambient) || !finite_nonneg(mat.diffuse) || !finite_nonneg(mat.specular)) {
+  if (!finite_nonneg(mat.ambient) || !finite_nonneg(mat.diffuse) || !finite_nonneg(mat.specular) ||
+      mat.ambient > kMaxCoefficient) {
     return Status::bad_coefficient;
   }
   for (float c : mat.colour) {
@@ -138,21 +159,25 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
     }
     detail::PreparedLight& pl = p.lights[l];
     for (int k = 0; k < 3; ++k) {
-      pl.l[k] = static_cast<float>(L[k]);
-      pl.h[k] = static_cast<float>(H[k]);
+      pl.l[k] = flush_tiny(L[k]);
+      pl.h[k] = flush_tiny(H[k]);
     }
-    pl.kd = mat.diffuse * light.intensity;
-    pl.ks = mat.specular * light.intensity;
-    if (!std::isfinite(pl.kd) || !std::isfinite(pl.ks)) return Status::bad_coefficient;
+    // Products beyond kMaxCoefficient are refused: the kernels' sums of kd (L.P) over a span's normals would
+    // overflow float (issue 14 item 6: intensity FLT_MAX shaded 1 where N.L < 0).
+    const double intensity = normal_or_zero(light.intensity);
+    const double kd = normal_or_zero(mat.diffuse) * intensity, ks = normal_or_zero(mat.specular) * intensity;
+    if (!(kd <= kMaxCoefficient) || !(ks <= kMaxCoefficient)) return Status::bad_coefficient;
+    pl.kd = flush_tiny(kd);
+    pl.ks = flush_tiny(ks);
     if (pl.ks > 0.0f) p.specular = true;
   }
   for (int l = setup.light_count; l < kMaxLights; ++l) p.lights[l] = detail::PreparedLight{};
-  p.ambient = mat.ambient;
-  for (int k = 0; k < 3; ++k) p.colour[k] = mat.colour[k];
+  p.ambient = flush_tiny(mat.ambient);
+  for (int k = 0; k < 3; ++k) p.colour[k] = flush_tiny(mat.colour[k]);
   p.exponent = mat.exponent;
   const bool integral = std::floor(mat.exponent) == mat.exponent;
   p.int_exponent = integral ? static_cast<std::int32_t>(mat.exponent) : -1;
-  p.tolerance_lsb = setup.tolerance_lsb;
+  p.tolerance_lsb = tolerance;
   p.method = setup.method;
   p.isa = isa;
   prepare_adaptive(setup, p);
@@ -163,8 +188,11 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   const detail::Variant variant = static_cast<detail::Variant>(
       static_cast<int>(material) + (p.light_count == 1 ? detail::kOneLightVariants : 0));
   const detail::KernelTable* table = detail::table_for(isa);
-  out->fn = table->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
-  out->triangle_fn = table->triangle_fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
+  // adaptive with no budget (tolerance 0, or one that rounds to 0 in float) is exact: it takes exact's kernels,
+  // so "tolerance 0 shades like exact" holds bit for bit (a tier-0 bound of 0 could otherwise still pass).
+  const Method kernel = setup.method == Method::adaptive && !(p.budget > 0.0f) ? Method::exact : setup.method;
+  out->fn = table->fns[static_cast<int>(kernel)][static_cast<int>(variant)];
+  out->triangle_fn = table->triangle_fns[static_cast<int>(kernel)][static_cast<int>(variant)];
   out->magic = kShaderMagic;
   return Status::ok;
 }
@@ -172,10 +200,19 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
 Span span_between(std::int32_t count, const float na[3], const float nb[3]) noexcept {
   Span s;
   s.count = count;
-  const float inv = count > 1 ? 1.0f / static_cast<float>(count - 1) : 0.0f;
+  // In double: nb - na of floats near FLT_MAX overflows float (issue 14 item 3: dn.x = -inf), and one rounding
+  // of the step is more accurate than three. If the step itself is beyond float range (count 2, ends of opposite
+  // sign near FLT_MAX), both normals are halved: the same directions, which is all that shading uses.
+  const double steps = count > 1 ? double(count - 1) : 0.0;
+  double dn[3];
+  int halve = 0;
   for (int k = 0; k < 3; ++k) {
-    s.n0[k] = na[k];
-    s.dn[k] = (nb[k] - na[k]) * inv;
+    dn[k] = steps > 0.0 ? (double(nb[k]) - double(na[k])) / steps : 0.0;
+    if (std::fabs(dn[k]) > 0x1.fffffep127 && std::isfinite(dn[k])) halve = 1;
+  }
+  for (int k = 0; k < 3; ++k) {
+    s.n0[k] = static_cast<float>(std::ldexp(double(na[k]), -halve));
+    s.dn[k] = static_cast<float>(std::ldexp(dn[k], -halve));
   }
   return s;
 }

@@ -1,5 +1,6 @@
 // The end of every method's per-pixel work: clamp the dot products, raise the specular one to the
-// exponent, sum the lights, clamp, and write the caller's outputs. Written once over lane type F.
+// exponent, sum the lights, and write the caller's outputs (the clamps of spanshade.h's formula: the
+// intensity to [0, 1], each rgba channel after its colour). Written once over lane type F.
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
 // The number of lights: a constant for the one-light variants, so their light loops unroll away.
@@ -45,34 +46,39 @@ SPANSHADE_INLINE F specular_term(const Prepared& p, F s, float ks) noexcept {
   }
 }
 
-// Packed 8-bit RGBA of an intensity vector. Each channel x = I c 255 lies in [0, 255] (intensity and colour
-// lie in [0, 1]), so x + 2^23 rounds it to an integer (to nearest, ties to even, in the default rounding mode)
-// and leaves that integer in the low mantissa bits, under the exponent bits 0x4B000000: no float-to-int
-// conversion, one operation per channel fewer than truncating x + 0.5 (the pixels' output is a large share of
-// every method's time). vpack_rgba's shifts push g's and b's exponent bits out of the word; alpha covers r's.
+// Packed 8-bit RGBA of an unclamped intensity vector I >= 0: round(255 clamp(I c, 0, 1)) per channel, the clamp
+// after the colour (spanshade.h), so a highlight on a coloured material whitens (clamping I first capped G at
+// 128 for c = 0.5, I = 1.3: issue 16 item 1). Each clamped channel x = min(I c 255, 255) lies in [0, 255], so
+// x + 2^23 rounds it to an integer (to nearest, ties to even, in the default rounding mode) and leaves that
+// integer in the low mantissa bits, under the exponent bits 0x4B000000: no float-to-int conversion.
+// vpack_rgba's shifts push g's and b's exponent bits out of the word; alpha covers r's.
 template <class Arch>
 SPANSHADE_INLINE auto rgba_of(const Prepared& p, typename Lanes<Arch>::F intensity) noexcept {
   using F = typename Lanes<Arch>::F;
   const F round_to_integer = broadcast<F>(8388608.0f);  // 2^23
-  const auto r = vbits(intensity * broadcast<F>(p.colour[0] * 255.0f) + round_to_integer);
-  const auto g = vbits(intensity * broadcast<F>(p.colour[1] * 255.0f) + round_to_integer);
-  const auto b = vbits(intensity * broadcast<F>(p.colour[2] * 255.0f) + round_to_integer);
+  const F full = broadcast<F>(255.0f);
+  const auto r = vbits(vmin(intensity * broadcast<F>(p.colour[0] * 255.0f), full) + round_to_integer);
+  const auto g = vbits(vmin(intensity * broadcast<F>(p.colour[1] * 255.0f), full) + round_to_integer);
+  const auto b = vbits(vmin(intensity * broadcast<F>(p.colour[2] * 255.0f), full) + round_to_integer);
   return vpack_rgba(r, g, b);
 }
 
-// Writes lanes [0, valid) of the intensity vector to pixels [base, base + valid) of the outputs.
+// Writes lanes [0, valid) of the (unclamped, >= 0) intensity vector to pixels [base, base + valid) of the outputs:
+// min(I, 1) as the intensity, rgba_of(I) as the packed colour.
 // Full vectors store directly; a partial one goes through a masked store (AVX2, AVX-512) or a stack
 // buffer (SSE4.1), so a pixel's value is the same arithmetic whether it sits in the body or the tail,
 // and nothing past `count` is touched.
 template <class Arch>
 SPANSHADE_INLINE void emit(const Prepared& p, const SpanArgs& args, std::int32_t base, std::int32_t valid,
                  typename Lanes<Arch>::F intensity) noexcept {
+  using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   if (args.intensity) {
+    const F clamped = vmin(intensity, broadcast<F>(1.0f));
     if (valid == W) {
-      vstore(args.intensity + base, intensity);
+      vstore(args.intensity + base, clamped);
     } else {
-      store_first<Arch>(args.intensity + base, intensity, valid);
+      store_first<Arch>(args.intensity + base, clamped, valid);
     }
   }
   if (args.rgba) {
@@ -85,7 +91,7 @@ SPANSHADE_INLINE void emit(const Prepared& p, const SpanArgs& args, std::int32_t
   }
 }
 
-// Intensity from unit-normal dot products (r = 1) given per light: d = kd L.N, s = H.N.
+// Unclamped intensity from unit-normal dot products (r = 1) given per light: d = kd L.N, s = H.N.
 // Used by the methods whose normals are already unit (or deliberately not normalized).
 template <class Arch, Variant V, class DotFn>
 SPANSHADE_INLINE typename Lanes<Arch>::F shade_unit(const Prepared& p, DotFn&& dots) noexcept {
@@ -97,7 +103,7 @@ SPANSHADE_INLINE typename Lanes<Arch>::F shade_unit(const Prepared& p, DotFn&& d
     sum = sum + vmax(d, broadcast<F>(0.0f));
     if constexpr (kSpecular<V>) sum = sum + specular_term<V>(p, s, p.lights[l].ks);
   }
-  return vmin(sum, broadcast<F>(1.0f));
+  return sum;
 }
 
 // Shades every pixel of the span with ambient only (bad input, see Span in spanshade.h).
@@ -105,7 +111,7 @@ template <class Arch>
 SPANSHADE_INLINE void shade_ambient(const Prepared& p, const SpanArgs& args) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
-  const F value = vmin(broadcast<F>(p.ambient), broadcast<F>(1.0f));
+  const F value = broadcast<F>(p.ambient);
   for (std::int32_t base = 0; base < args.count; base += W) {
     emit<Arch>(p, args, base, args.count - base < W ? args.count - base : W, value);
   }

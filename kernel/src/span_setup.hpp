@@ -71,15 +71,19 @@ inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const F zero = broadcast<F>(0.0f);
   F n0[3], dn[3], nm[3];
   const F mf = vload_lanes<Arch>(&s.mf[v]);
+  // x - x == 0 only for finite x: one test catches NaN and Inf in the inputs. A one-pixel span never uses its
+  // step (a finite but huge dn made |dn|^2 = Inf and i * Inf = NaN at i = 0), so its step is zeroed here.
+  F probe = zero;
+  const auto stepping = mf > zero;
   for (int c = 0; c < 3; ++c) {
     n0[c] = vload_lanes<Arch>(&s.n0[c][v]);
     dn[c] = vload_lanes<Arch>(&s.dn[c][v]);
+    probe = probe + (n0[c] - n0[c]) + (dn[c] - dn[c]);
+    dn[c] = vselect(stepping, dn[c], zero);
+    vstore(&s.dn[c][v], dn[c]);
     nm[c] = n0[c] + mf * dn[c];
     vstore(&s.nm[c][v], nm[c]);
   }
-  // x - x == 0 only for finite x: one test catches NaN and Inf anywhere.
-  F probe = zero;
-  for (int c = 0; c < 3; ++c) probe = probe + (n0[c] - n0[c]) + (dn[c] - dn[c]) + (nm[c] - nm[c]);
   F big = zero;
   for (int c = 0; c < 3; ++c) big = vmax(big, vmax(vabs(n0[c]), vabs(nm[c])));
   const auto dot = [](const F* x, const F* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
@@ -100,19 +104,25 @@ inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   // |P|^2 is convex in i; its minimum over [0, m] is at an end unless the vertex -q1 / (2 q2) lies inside,
   // where it is q0 - q1^2 / (4 q2). Below 1/16 of the larger end (ends more than ~150 deg apart, or a normal
   // passing near zero), q0 + i (q1 + i q2) cancels by more than 64x, so such spans take the careful path
-  // (|P|^2 from the components of P; see shade_exact). Tested without division: q2 > 0 scales both sides.
+  // (|P|^2 from the components of P; see shade_exact). Tested without division: q2 > 0 scales both sides. The
+  // vertex test multiplies squares, so it runs on q scaled by an exact power of two (pow2_scale_for): unscaled,
+  // 4 q2 q0 underflowed or overflowed for spans this setup does not rescale (|n| ~ 2^-41 or 2^36), and the
+  // choice of path, hence the bits, depended on the span's magnitude (test_magnitude_sweep.cpp).
   const F floor_q = broadcast<F>(0.0625f) * vmax(q0, qm);
-  const F four_q2 = broadcast<F>(4.0f) * q2;
   const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
-  const auto dips = vertex_inside & !(four_q2 * q0 - q1 * q1 > four_q2 * floor_q);
+  const F shrink = pow2_scale_for(vmax(q0, qm)), shrink2 = shrink * shrink;
+  const F q0n = q0 * shrink2, q1n = q1 * shrink2, four_q2n = broadcast<F>(4.0f) * q2 * shrink2;
+  const auto dips = vertex_inside & !(four_q2n * q0n - q1n * q1n > four_q2n * (floor_q * shrink2));
   const auto near_zero = (!(vmin(q0, qm) > floor_q)) | dips;
-  const auto ambient = (!(probe == zero)) | (!(big > zero));
+  const auto ambient = (!(probe == zero)) | (!(big > zero)) | (!(big <= broadcast<F>(0x1.fffffep127f)));
   const F state = vselect(ambient, broadcast<F>(float(kSpanAmbient)),
                           vselect(near_zero, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk))));
   store_codes<Arch>(&s.state[v], state);
   // Finite lanes outside the safe range, including those that read as all-zero: under the caller's DAZ a
-  // denormal input reads as zero, so only a look at its bits (in setup_batch) can tell.
-  const auto tiny = big < broadcast<F>(0x1p-40f), huge = big > broadcast<F>(0x1p40f);
+  // denormal input reads as zero, so only a look at its bits (in setup_batch) can tell. An end n0 + m dn that
+  // overflows (big = Inf) is huge too: every pixel's normal may still be representable (issue 14 item 3), and
+  // the rescale brings the whole span into range.
+  const auto tiny = big < broadcast<F>(0x1p-40f), huge = !(big <= broadcast<F>(0x1p40f));
   return (probe == zero) & (tiny | huge);
 }
 

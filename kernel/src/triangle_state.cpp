@@ -84,7 +84,11 @@ void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3&
   const double rmin = hull_min - slack * rmax;
   const double rtop = rmax * (1.0 + slack);
   if (!(rmin > 0.25 * rtop)) return;
-  double lit = 0.0, spec_weight[kMaxLights] = {};
+  // Tier 0: r = s = 2 / (rmin + rmax), so s |P| - 1 lies within +-e0 = (rmax - rmin) / (rmax + rmin). The error
+  // bound is classify_lanes' (method_adaptive.hpp): diffuse lit e0, specular min(1, top (1 + e0))^n min(1, n e0),
+  // one power so that no underflowing top^n can cancel a huge growth at large n.
+  const double e0 = std::min(1.0, (rtop - rmin) / (rtop + rmin) + 1e-6);
+  double error = 0.0;
   for (int l = 0; l < p.light_count; ++l) {
     const PreparedLight& L = p.lights[l];
     const dvec3 ld(L.l[0], L.l[1], L.l[2]), hd(L.h[0], L.h[1], L.h[2]);
@@ -93,25 +97,14 @@ void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3&
       top_d = std::max(top_d, dot(ld, n[v]) + slack * rmax);
       top_s = std::max(top_s, dot(hd, n[v]) + slack * rmax);
     }
-    lit += double(L.kd) * top_d / rmin;
+    error += double(L.kd) * top_d / rmin * e0;
     if (p.specular) {
-      const double top = std::min(1.0, top_s / rmin);
-      spec_weight[l] = double(L.ks) * (p.exponent == 0.0f ? 1.0 : power(top, p));
+      const double reach = std::min(1.0, std::min(1.0, top_s / rmin) * (1.0 + e0));
+      const double growth = std::min(1.0, double(p.exponent) * e0);
+      error += double(L.ks) * (p.exponent == 0.0f ? 1.0 : power(reach, p)) * growth;
     }
   }
-  const auto error = [&](double err) {
-    double total = lit * err;
-    if (p.specular) {
-      const double e = p.exponent;
-      const double nm1e = (e > 1.0 ? e - 1.0 : 0.0) * err;
-      const double growth = nm1e <= 0.5 ? e * err * (1.0 + 2.0 * nm1e) : 1e30;
-      for (int l = 0; l < p.light_count; ++l) total += spec_weight[l] * growth;
-    }
-    return total;
-  };
-  // Tier 0: r = s = 2 / (rmin + rmax), so s |P| - 1 lies within +-(rmax - rmin) / (rmax + rmin).
-  const double e0 = (rtop - rmin) / (rtop + rmin) + 1e-6;
-  if (error(e0) <= double(p.budget)) {
+  if (error <= double(p.budget)) {
     out->tier = 0;
     const double s = 2.0 / (rmin + rtop);
     for (int l = 0; l < p.light_count; ++l) {
@@ -167,8 +160,10 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
     n[v] = dvec3(t.normal[v][0], t.normal[v][1], t.normal[v][2]);
     big = std::max({big, std::fabs(n[v].x), std::fabs(n[v].y), std::fabs(n[v].z)});
   }
-  // A common power of two changes no direction; it keeps float squares in range on the fast path.
-  if (big > 0.0 && (big < 0x1p-20 || big > 0x1p20)) {
+  // A common power of two changes no direction; it keeps float squares in range on the fast path, and the
+  // fourth powers of adaptive's per-span bound (triangle_fit_batch: |N x gx|^2, q2^2) well above its floors
+  // (at 2^-20 they reached them, as classify_lanes' did for spans: issue 14 item 1).
+  if (big > 0.0 && (big < 0x1p-4 || big > 0x1p4)) {
     int e = 0;
     std::frexp(big, &e);
     for (int v = 0; v < 3; ++v) n[v] = std::ldexp(1.0, -e) * n[v];
@@ -234,7 +229,7 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
   if (!(terms <= 4.0 * rmax)) return;
   out->path = TrianglePath::planes;
   classify(p, n, gx, gy, nb, hull_min, rmax, out);
-  if (p.method == Method::adaptive && out->tier != 0) set_arc_planes(p, nb, gx, gy, out);  // tier 1's bound
+  if (p.method == Method::adaptive && p.budget > 0.0f && out->tier != 0) set_arc_planes(p, nb, gx, gy, out);  // tier 1's bound
 }
 
 }  // namespace spanshade::detail

@@ -24,8 +24,11 @@
 //
 // Floating-point state: the kernels neither read nor change MXCSR's control bits; the caller's rounding mode
 // must be round-to-nearest (the default). Spans of tiny, denormal or huge normals are rescaled per span on
-// their bits (see Span), so results are the same with or without the caller's FTZ/DAZ. (MXCSR's sticky
-// exception flags are set by the arithmetic, as by any float code.)
+// their bits (see Span), spans that come near zero length keep every |P|^2 in the normal range (the careful
+// path), and prepare() flushes coefficients and direction components below 2^-126 to 0 itself, so the caller's
+// FTZ/DAZ change no 8-bit output: only terms below 2^-126 that FTZ/DAZ flush can differ (tested bit for bit
+// over the magnitude sweep, every method and ISA). (MXCSR's sticky exception flags are set by the arithmetic,
+// as by any float code.)
 #ifndef SPANSHADE_SPANSHADE_H
 #define SPANSHADE_SPANSHADE_H
 
@@ -50,8 +53,12 @@ enum class Method : std::uint8_t {
                 //   against it. ISAs differ by <= 1 LSB.
   exact_ieee,   // "exact-ieee": the same arithmetic with IEEE sqrt and division only, no FMA:
                 //   bit-identical output on every ISA and every x86 vendor.
-  gouraud,      // "gouraud": shade both span ends exactly, interpolate the intensity. Error sin(psi/2)/2 diffuse.
+  gouraud,      // "gouraud": shade both span ends exactly, interpolate the intensity. Diffuse error, unit ends psi
+                //   apart: <= kd max(sin(psi/2)/2, 1 - cos(psi/2)) per light (the terminator; beyond ~106 deg the
+                //   interpolated normal's shortfall 1 - |P| dominates; docs/MATH.md §5.5). Highlights inside a
+                //   span are lost.
   lyon,         // "lyon": 3-term Taylor series of 1/sqrt(P.P) (docs/MATH.md §5.6); direction exact, length approximate.
+                //   Spans that come near zero length (the series diverges there) are shaded as exact.
   angular,      // "angular": sphere-angle (Chebyshev) recurrence between the unit ends, stable form (ref. [6]):
                 //   slerp, so it carries the slerp-vs-Phong gap of docs/MATH.md §3.2.
   bisection,    // "bisection": recursive bisection z <- sqrt(2+z) down to pixel level (ref. [5]): slerp.
@@ -106,7 +113,9 @@ enum class Status : std::uint8_t {
   env_isa_not_supported,// SPANSHADE_ISA names an ISA this CPU or OS lacks
   bad_tolerance,        // tolerance_lsb NaN, negative or infinite
   bad_exponent,         // exponent NaN, negative, in (0, 1), infinite or > kMaxExponent
-  bad_coefficient,      // ambient/diffuse/specular/colour/light intensity NaN, infinite or negative
+  bad_coefficient,      // ambient/diffuse/specular/colour/light intensity NaN, infinite or negative; a colour
+                        //   channel above 1; ambient, diffuse * intensity or specular * intensity above
+                        //   kMaxCoefficient
   bad_light_count,      // light_count < 1 or > kMaxLights
   bad_light_direction,  // a light or view direction is zero, NaN or infinite
   unsupported_light,    // light kind not implemented by this version
@@ -120,6 +129,9 @@ SPANSHADE_API const char* status_message(Status s) noexcept;
 // ---- shading setup -----------------------------------------------------------------------------------------
 inline constexpr int kMaxLights = 4;
 inline constexpr float kMaxExponent = 4096.0f;
+// Largest ambient, diffuse * intensity and specular * intensity prepare() accepts (2^64): beyond it the
+// kernels' float sums over a span could overflow. (Any value above 1 - ambient already saturates where lit.)
+inline constexpr float kMaxCoefficient = 0x1p64f;
 inline constexpr std::int32_t kMaxSpanPixels = 1 << 20;
 
 enum class LightKind : std::uint8_t {
@@ -150,7 +162,7 @@ struct Material {
   float specular = 0.0f;   // 0 selects the diffuse-only kernels (the specular term is left out entirely)
   float exponent = 32.0f;  // Blinn-Phong exponent n: 0 or [1, kMaxExponent]; integers use repeated squaring.
                            //   (0 < n < 1 is refused: cos^n has an infinite slope at N.H = 0, no error bound.)
-  float colour[3] = {1.0f, 1.0f, 1.0f};
+  float colour[3] = {1.0f, 1.0f, 1.0f};  // r, g, b in [0, 1] (above 1: bad_coefficient); scales the rgba output only
 };
 
 struct ShadingSetup {
@@ -223,26 +235,34 @@ SPANSHADE_API Status prepare(const ShadingSetup& setup, Shader* out) noexcept;
 // One span of `count` pixels. Pixel i has the unnormalized interpolated normal n0 + i*dn (the normal at the
 // first pixel centre and its per-pixel step; edge-interpolated normals, affine in screen x).
 // Inputs that are NaN/Inf in any component shade the whole span with ambient only; a normal of zero length
-// at a pixel shades that pixel with ambient only. Normals of any finite magnitude are accepted (each span is
-// rescaled by a power of two, which changes nothing but the range).
+// at a pixel shades that pixel with ambient only (whatever the exponent: 0^0 = 1 lights nothing there), as does
+// a normal shorter than 2^-90 of the span's longest end component. Normals of any finite magnitude are accepted,
+// and an end n0 + (count-1) dn beyond float range too (each span is rescaled by a power of two, which changes
+// nothing but the range).
 struct Span {
   std::int32_t count = 0;
   float n0[3] = {0.0f, 0.0f, 1.0f};
   float dn[3] = {0.0f, 0.0f, 0.0f};
 };
-// The span whose first pixel has normal na and whose last pixel (count-1) has normal nb.
+// The span whose first pixel has normal na and whose last pixel (count-1) has normal nb (dn computed in double,
+// one rounding; if it is beyond float range, both normals are halved: the same directions).
 SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const float nb[3]) noexcept;
 
 // Shades one span. intensity (count floats) and rgba (count uint32) are caller-owned; either may be null.
 // Writes exactly `count` entries of each non-null output and nothing else. count == 0 writes nothing.
 // Returns bad_count for count < 0 or > kMaxSpanPixels, bad_shader for an unprepared Shader (nothing written).
 // Numerical contract, per method, against float64 normalize(n0 + i*dn) (standard Phong):
-//   exact-naive, exact, exact-ieee: float32 rounding, <= 2e-6 + 1e-7 n absolute on the intensity for specular
-//   exponent n (n = 0 diffuse only; measured 2.6e-6 at n = 32) on spans whose ends are less than ~150 deg apart;
-//   exact-ieee bit-identical on all ISAs for diffuse and integer exponents (non-integer exponents use each ISA's
-//   exp/log: 1 ulp apart); every method within 1 LSB in rgba between ISAs;
-//   adaptive: <= tolerance_lsb (and for tolerance 0, as exact);
-//   gouraud, lyon, angular, bisection: as docs/MATH.md §5 derives, within 1 LSB between ISAs.
+//   exact-naive, exact, exact-ieee: float32 rounding on every pixel of every span, whatever its conditioning
+//   kappa_i = (|n0| + i |dn|) / |P_i| (the dot form runs only where kappa <= 12; spans that come near zero length
+//   or whose ends are far apart take a careful path recentred on their shortest pixel, docs/MATH.md §5.1):
+//   derived bound (Sum kd + n Sum ks) 4e-5 + 1e-6 for exponent n (tests/bounds.hpp; the measured errors, far
+//   smaller, are in `spanshade stability`'s tables by magnitude and by conditioning); exact-ieee bit-identical
+//   on all ISAs for diffuse and integer exponents (non-integer exponents use each ISA's exp/log: 1 ulp apart);
+//   adaptive: <= tolerance_lsb, at every exponent up to kMaxExponent; tolerance 0 runs exact's kernels (bit
+//   for bit exact); between ISAs within 2 tolerance_lsb + 1 LSB in rgba (each ISA within the tolerance of
+//   Phong; their tier choices may differ);
+//   every other method within 1 LSB in rgba between ISAs; gouraud, lyon, angular, bisection: as docs/MATH.md
+//   §5 derives.
 SPANSHADE_API Status shade_span(const Shader& shader, const Span& span, float* intensity,
                                 std::uint32_t* rgba) noexcept;
 

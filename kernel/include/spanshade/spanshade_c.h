@@ -34,9 +34,11 @@
 extern "C" {
 #endif
 
-/* ---- constants (equal to the C++ kMaxLights, kMaxExponent, kMaxSpanPixels, kMethodCount, kIsaCount) ---- */
+/* ---- constants (equal to the C++ kMaxLights, kMaxExponent, kMaxCoefficient, kMaxSpanPixels, kMethodCount,
+ *      kIsaCount) ---- */
 #define SPANSHADE_MAX_LIGHTS 4
 #define SPANSHADE_MAX_EXPONENT 4096.0f
+#define SPANSHADE_MAX_COEFFICIENT 0x1p64f /* largest ambient, diffuse * intensity, specular * intensity */
 #define SPANSHADE_MAX_SPAN_PIXELS (1 << 20)
 #define SPANSHADE_METHOD_COUNT 9
 #define SPANSHADE_ISA_COUNT 4
@@ -94,7 +96,7 @@ typedef struct spanshade_material {
   float diffuse;
   float specular; /* 0 selects the diffuse-only kernels */
   float exponent; /* Blinn-Phong exponent in [0, SPANSHADE_MAX_EXPONENT] */
-  float colour[3];
+  float colour[3]; /* r, g, b in [0, 1] */
 } spanshade_material;
 
 typedef struct spanshade_light {

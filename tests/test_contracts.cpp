@@ -1,0 +1,346 @@
+// The contracts an outside check broke (issue 14), one test per item, built from the issue's reproductions
+// (values copied exactly, as %a). Each fails without its fix. Every supported ISA is forced in turn.
+#include <xmmintrin.h>
+
+#include "bounds.hpp"
+#include "support.hpp"
+
+namespace spanshade::test {
+namespace {
+
+std::vector<Isa> supported_isas() {
+  std::vector<Isa> out;
+  for (Isa isa : kAllIsas) {
+    if (isa_supported(isa)) out.push_back(isa);
+  }
+  return out;
+}
+
+constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,     Method::exact_ieee, Method::gouraud,
+                                      Method::lyon,        Method::angular,   Method::bisection,  Method::adaptive};
+
+Span span_of(int count, const float (&n0)[3], const float (&dn)[3]) {
+  Span s;
+  s.count = count;
+  for (int c = 0; c < 3; ++c) {
+    s.n0[c] = n0[c];
+    s.dn[c] = dn[c];
+  }
+  return s;
+}
+
+// float64 Phong with prepare()'s own unit vectors (judges the kernels, not the rounding of L + V).
+reference::Lighting lighting_of(const ShadingSetup& setup) {
+  Shader shader = must_prepare(setup);
+  reference::Lighting lit = reference::lighting_from(setup);
+  for (int l = 0; l < lit.light_count; ++l) {
+    const auto& pl = shader.prepared.lights[l];
+    lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
+    lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
+  }
+  return lit;
+}
+
+// With ftz, prepare() and shade_span() both run under FTZ+DAZ (the caller's MXCSR is restored after).
+Shaded shade_with(ShadingSetup setup, Method m, Isa isa, const Span& span, bool ftz = false) {
+  setup.method = m;
+  setup.isa = isa;
+  const unsigned saved = _mm_getcsr();
+  if (ftz) _mm_setcsr(saved | 0x8040u);
+  Shader shader;
+  const Status prepared = prepare(setup, &shader);
+  EXPECT_EQ(prepared, Status::ok) << status_message(prepared);
+  Guarded g(span.count, 0);
+  const Status st = shade_span(shader, span, g.intensity(), g.rgba());
+  _mm_setcsr(saved);
+  EXPECT_EQ(st, Status::ok);
+  Shaded out;
+  out.intensity.assign(g.intensity(), g.intensity() + span.count);
+  out.rgba.assign(g.rgba(), g.rgba() + span.count);
+  return out;
+}
+
+// Every pixel within `bound` of float64 Phong.
+void expect_phong(const ShadingSetup& setup, Method m, Isa isa, const Span& span, double bound, const std::string& what,
+                  bool ftz = false) {
+  const reference::Lighting lit = lighting_of(setup);
+  const Shaded out = shade_with(setup, m, isa, span, ftz);
+  for (int i = 0; i < span.count; ++i) {
+    const double want = reference::phong_pixel(lit, span, i);
+    EXPECT_NEAR(out.intensity[std::size_t(i)], want, bound)
+        << what << ": " << label_of(isa, m, std::string("pixel ") + std::to_string(i) + (ftz ? ", FTZ/DAZ" : ""));
+  }
+}
+
+// Item 1: adaptive at small normal magnitudes (area-weighted normals of small triangles): 20.7 LSB at pixel 4.
+TEST(Contracts, AdaptiveWithinToleranceAtSmallMagnitudes) {
+  const Span span = span_of(21, {0x1p-30f, 0.0f, 0.0f}, {-0x1.99999ap-35f, 0.0f, 0x1.99999ap-35f});
+  for (Isa isa : supported_isas()) {
+    for (float tol : {0.25f, 0.5f, 1.0f, 2.0f}) {
+      ShadingSetup setup;
+      setup.tolerance_lsb = tol;
+      expect_phong(setup, Method::adaptive, isa, span, tol / 255.0 + 1e-5, "tolerance " + std::to_string(tol));
+      // The same shape at every magnitude the issue names (2^-40..2^-21, 2^35..2^37) and between.
+      for (int k = -45; k <= 40; ++k) {
+        Span s = span;
+        for (int c = 0; c < 3; ++c) {
+          s.n0[c] = std::ldexp(span.n0[c], k + 30);
+          s.dn[c] = std::ldexp(span.dn[c], k + 30);
+        }
+        expect_phong(setup, Method::adaptive, isa, s, tol / 255.0 + 1e-5, "scaled to 2^" + std::to_string(k));
+      }
+    }
+  }
+}
+
+ShadingSetup ghost_setup() {
+  ShadingSetup setup;
+  setup.material.ambient = 0.1f;
+  setup.material.diffuse = 0x1.fbabecp-6f;
+  setup.material.specular = 0x1.0fcaep-1f;
+  setup.material.exponent = 4096.0f;
+  const float light[3] = {-0x1.ffe41ap-1f, 0x1.8fd576p-7f, 0x1.10928ep-6f};
+  const float viewer[3] = {0x1.5ae384p-4f, -0x1.faebdcp-3f, -0x1.ee2b54p-1f};
+  for (int c = 0; c < 3; ++c) {
+    setup.lights[0].direction[c] = light[c];
+    setup.viewer.direction[c] = viewer[c];
+  }
+  setup.lights[0].intensity = 0x1.6849bcp-1f;
+  setup.tolerance_lsb = 1.0f;
+  return setup;
+}
+
+// Item 2: a ghost highlight at exponent 4096 (pixels 49-51: 0.4926 against 0.1176, 95.6 LSB).
+TEST(Contracts, AdaptiveNoGhostHighlightAtLargeExponents) {
+  const Span span = span_of(52, {-0x1.ebfb6cp-2f, 0x1.70b414p-3f, -0x1.902532p-2f},
+                            {-0x1.6cb8bap-9f, -0x1.83aae4p-10f, -0x1.98d8cap-11f});
+  for (Isa isa : supported_isas()) {
+    for (float n : {2048.0f, 3000.5f, 4096.0f}) {
+      ShadingSetup setup = ghost_setup();
+      setup.material.exponent = n;
+      expect_phong(setup, Method::adaptive, isa, span, 1.0 / 255.0 + 1e-5, "exponent " + std::to_string(n));
+    }
+  }
+}
+
+// Item 2, second part: tolerance 0 shades like exact, bit for bit (it had given 0.1813 against exact's 0.1 at
+// exponent 4096 with two lights and a half-vector viewer).
+TEST(Contracts, AdaptiveAtToleranceZeroIsExact) {
+  std::mt19937 rng(14002);
+  for (Isa isa : supported_isas()) {
+    for (int k = 0; k < scaled(200); ++k) {
+      const SpanCase c = random_span(rng, 64);
+      ShadingSetup setup = random_setup(rng, c.span, k % 2 ? 4096.0 : 2048.0, Method::exact, isa);
+      setup.light_count = 2;  // the second light: the first's, turned a little (half-vector viewer)
+      for (int d = 0; d < 3; ++d) {
+        setup.lights[1].direction[d] = setup.lights[0].direction[d] + (d == 0 ? 0.2f : 0.0f);
+        setup.half_vectors[1][d] = setup.half_vectors[0][d] + (d == 1 ? 0.05f : 0.0f);
+      }
+      setup.tolerance_lsb = 0.0f;
+      const Shaded exact = shade_with(setup, Method::exact, isa, c.span);
+      const Shaded adaptive = shade_with(setup, Method::adaptive, isa, c.span);
+      ASSERT_EQ(std::memcmp(exact.intensity.data(), adaptive.intensity.data(), sizeof(float) * exact.intensity.size()), 0)
+          << label_of(isa, Method::adaptive, "tolerance 0, span " + std::to_string(k));
+    }
+  }
+}
+
+// Item 3: a span whose end n0 + m dn (and m dn) overflows float, though every pixel's normal is representable,
+// was shaded ambient only (0.1 0.1 0.1 against 0.3846 1.0 0.3846); span_between gave dn.x = -inf.
+TEST(Contracts, OverflowingEndsShadeRight) {
+  const Span span = span_of(3, {3e38f, 0.0f, 1e38f}, {-3e38f, 0.0f, 0.0f});
+  const float na[3] = {3e38f, 0.0f, 1.0f}, nb[3] = {-3e38f, 0.0f, 1.0f};
+  const Span between = span_between(3, na, nb);
+  for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(between.dn[c])) << "span_between dn[" << c << "]";
+  EXPECT_EQ(between.dn[0], -3e38f);
+  const float wide_a[3] = {-3e38f, 0.0f, 1e38f}, wide_b[3] = {3e38f, 0.0f, 1e38f};
+  const Span halved = span_between(2, wide_a, wide_b);  // the step 6e38 is beyond float: both halved
+  for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(halved.dn[c])) << "span_between(2) dn[" << c << "]";
+  const ShadingSetup setup;
+  const reference::Lighting lit = lighting_of(setup);
+  EXPECT_NEAR(reference::phong_pixel(lit, span, 0), 0.38460, 1e-4);
+  EXPECT_NEAR(reference::phong_pixel(lit, span, 1), 1.0, 1e-6);
+  for (Isa isa : supported_isas()) {
+    for (Method m : kShadingMethods) {
+      for (const Span& s : {span, between, halved}) {
+        const Shaded out = shade_with(setup, m, isa, s);
+        for (int i = 0; i < s.count; ++i) {
+          // gouraud interpolates the ends' intensities, lyon's series errs inside the span (|P| 1/3 of the ends'):
+          // their own models; both are exact at the ends.
+          if ((m == Method::gouraud || m == Method::lyon) && i != 0 && i != s.count - 1) continue;
+          EXPECT_NEAR(out.intensity[std::size_t(i)], reference::phong_pixel(lit, s, i), 1e-5)
+              << label_of(isa, m, "pixel " + std::to_string(i));
+        }
+      }
+    }
+  }
+}
+
+// Item 4: under FTZ+DAZ pixel 0 (|P|^2 denormal: 2^-25 below the span's largest normal) was 0.1, not 0.995766.
+TEST(Contracts, FtzDazChangeNothingOnTinyNormals) {
+  const Span span = span_of(44, {-0x1.308bf6p-67f, -0x1.a45c1p-70f, 0x1.8cd866p-64f},
+                            {0x1.72142p-44f, 0x1.18f566p-73f, 0x1.937e62p-82f});
+  const ShadingSetup setup;
+  for (Isa isa : supported_isas()) {
+    for (Method m : kShadingMethods) {
+      const Shaded plain = shade_with(setup, m, isa, span, false);
+      const Shaded flushed = shade_with(setup, m, isa, span, true);
+      EXPECT_EQ(plain.rgba, flushed.rgba) << label_of(isa, m, "FTZ/DAZ changed the 8-bit output");
+      for (int i = 0; i < span.count; ++i) {
+        EXPECT_NEAR(plain.intensity[std::size_t(i)], flushed.intensity[std::size_t(i)], 1e-30)
+            << label_of(isa, m, "pixel " + std::to_string(i));
+      }
+      if (m == Method::gouraud || m == Method::lyon) continue;  // their own model errors
+      expect_phong(setup, m, isa, span, 2e-5, "tiny normals", false);
+      expect_phong(setup, m, isa, span, 2e-5, "tiny normals", true);
+    }
+  }
+  // Denormal coefficients and direction components are flushed by prepare(), not by the caller's MXCSR.
+  ShadingSetup tiny = setup;
+  tiny.material.ambient = 0x1p-140f;
+  tiny.material.diffuse = 0x1p-130f;
+  tiny.material.specular = 0x1p-127f;
+  tiny.lights[0].direction[0] = 0x1p-149f;
+  for (Isa isa : supported_isas()) {
+    for (Method m : kShadingMethods) {
+      const Shaded plain = shade_with(tiny, m, isa, span, false);
+      const Shaded flushed = shade_with(tiny, m, isa, span, true);
+      EXPECT_EQ(std::memcmp(plain.intensity.data(), flushed.intensity.data(), sizeof(float) * plain.intensity.size()), 0)
+          << label_of(isa, m, "denormal coefficients");
+      EXPECT_EQ(plain.rgba, flushed.rgba) << label_of(isa, m, "denormal coefficients");
+    }
+  }
+}
+
+// Item 5: a zero-length pixel with exponent 0 (0^0 = 1) shaded ambient + ks = 0.6, not ambient 0.1; gouraud
+// interpolated across it (0.418).
+TEST(Contracts, ZeroLengthPixelIsAmbientEvenAtExponentZero) {
+  ShadingSetup setup;
+  setup.material.specular = 0.5f;
+  setup.material.exponent = 0.0f;
+  const Span span = span_of(3, {1.0f, 0.0f, 1.0f}, {-1.0f, 0.0f, -1.0f});
+  const reference::Lighting lit = lighting_of(setup);
+  EXPECT_EQ(reference::phong_pixel(lit, span, 1), 0.1f);
+  for (Isa isa : supported_isas()) {
+    for (Method m : kShadingMethods) {
+      const Shaded out = shade_with(setup, m, isa, span);
+      EXPECT_EQ(out.intensity[1], 0.1f) << label_of(isa, m, "zero normal at pixel 1");
+    }
+    const Span antipodal = span_of(5, {0.0f, 0.6f, 0.8f}, {0.0f, -0.3f, -0.4f});  // zero at pixel 2
+    const Shaded g = shade_with(setup, Method::gouraud, isa, antipodal);
+    EXPECT_EQ(g.intensity[2], 0.1f) << label_of(isa, Method::gouraud, "zero normal at pixel 2");
+  }
+}
+
+// Item 6: coefficients prepare() accepted overflowed the dot-form kernels (float64 1 1 1 1 0 0; exact scalar
+// 1 1 1 0 0 0, avx2 1 1 1 1 1 1). Products above kMaxCoefficient are now refused; up to it they shade right.
+TEST(Contracts, HugeCoefficientsRefusedOrShadedRight) {
+  ShadingSetup setup;
+  setup.material.ambient = 0.0f;
+  setup.material.diffuse = 0.9f;
+  setup.lights[0].intensity = 3.40282347e38f;
+  const float light[3] = {0x1.064d4p-3f, -0x1.b6f1a6p-1f, 0x1.fe9396p-2f};
+  for (int c = 0; c < 3; ++c) setup.lights[0].direction[c] = light[c];
+  Shader shader;
+  for (Method m : kShadingMethods) {
+    setup.method = m;
+    EXPECT_EQ(prepare(setup, &shader), Status::bad_coefficient) << method_name(m);
+  }
+  ShadingSetup big = setup;
+  big.material.diffuse = 1.0f;
+  big.lights[0].intensity = kMaxCoefficient;
+  ShadingSetup ambient = setup;
+  ambient.lights[0].intensity = 1.0f;
+  ambient.material.ambient = kMaxCoefficient * 2.0f;
+  EXPECT_EQ(prepare(ambient, &shader), Status::bad_coefficient);
+  const Span span = span_of(6, {0x1.54ce5ap+0f, -0x1.2457fcp+0f, 0x1.00e6eep+0f},
+                            {-0x1.0cc85ep-2f, 0x1.8b7edap-2f, -0x1.902adp-3f});
+  const float want[6] = {1, 1, 1, 1, 0, 0};
+  for (Isa isa : supported_isas()) {
+    for (Method m : kShadingMethods) {
+      // gouraud interpolates between the ends (1 and 0); angular and bisection follow slerp, whose N.L near the
+      // terminator (pixel 3) has another sign than Phong's.
+      if (m == Method::gouraud || m == Method::angular || m == Method::bisection) continue;
+      big.method = m;
+      big.isa = isa;
+      if (prepare(big, &shader) != Status::ok) {
+        ADD_FAILURE() << label_of(isa, m, "kMaxCoefficient refused");
+        continue;
+      }
+      const Shaded out = shade_with(big, m, isa, span);
+      for (int i = 0; i < 6; ++i) EXPECT_EQ(out.intensity[std::size_t(i)], want[i]) << label_of(isa, m, "pixel " + std::to_string(i));
+    }
+  }
+}
+
+// Item 7: ill-conditioned pixels (|P_i| << |n0| + i |dn|, kappa 2e6 at pixel 3): 0.736396 against 0.755071
+// (4.8 LSB) for every exact method and adaptive. The exact bound now holds at any conditioning.
+TEST(Contracts, IllConditionedPixelsAreExact) {
+  ShadingSetup setup;
+  setup.lights[0].direction[0] = -1.0f;
+  setup.lights[0].direction[1] = 1.0f;
+  setup.lights[0].direction[2] = 0.0f;
+  const Span span = span_of(4, {1.0f, 1e-6f, 0.0f}, {-0x1.555556p-2f, 0.0f, 0.0f});
+  const reference::Lighting lit = lighting_of(setup);
+  const Terms t = terms_of(lit);
+  EXPECT_NEAR(reference::phong_pixel(lit, span, 3), 0.755071, 1e-6);
+  EXPECT_GT(kappa(span, 3), 1e6);
+  for (Isa isa : supported_isas()) {
+    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive, Method::lyon}) {
+      const Shaded out = shade_with(setup, m, isa, span);
+      for (int i = 0; i < span.count; ++i) {
+        EXPECT_NEAR(out.intensity[std::size_t(i)], reference::phong_pixel(lit, span, i),
+                    exact_bound(Method::exact_naive, t, span, i))
+            << label_of(isa, m, "pixel " + std::to_string(i) + ", kappa " + std::to_string(kappa(span, i)));
+      }
+    }
+  }
+}
+
+// Item 8: gouraud's documented bound was sin(psi/2)/2; above psi ~ 106 deg the shortfall 1 - cos(psi/2) of the
+// interpolated normal's length dominates (psi 140 deg, unit ends at +-70 deg about L: 151 LSB against 108).
+TEST(Contracts, GouraudBoundIncludesTheLengthTerm) {
+  ShadingSetup setup;  // ambient 0.1, diffuse 0.9, L = +z
+  const double psi = 140.0 * M_PI / 180.0;
+  const float na[3] = {float(std::sin(psi / 2)), 0.0f, float(std::cos(psi / 2))};
+  const float nb[3] = {-na[0], 0.0f, na[2]};
+  const Span span = span_between(257, na, nb);
+  const reference::Lighting lit = lighting_of(setup);
+  const double kd = 0.9, documented = kd * std::max(std::sin(psi / 2) / 2, 1.0 - std::cos(psi / 2));
+  for (Isa isa : supported_isas()) {
+    const Shaded out = shade_with(setup, Method::gouraud, isa, span);
+    double worst = 0.0;
+    for (int i = 0; i < span.count; ++i) {
+      worst = std::max(worst, std::fabs(out.intensity[std::size_t(i)] - reference::phong_pixel(lit, span, i)));
+    }
+    EXPECT_LE(worst, documented + 1e-5) << isa_name(isa);
+    EXPECT_GT(worst, kd * std::sin(psi / 2) / 2) << isa_name(isa) << ": the old formula is exceeded here";
+  }
+}
+
+// Item 9: lyon differed across ISAs by up to 37 codes at the last pixel of spans that end near a zero normal.
+TEST(Contracts, LyonAgreesAcrossIsasNearZero) {
+  std::mt19937 rng(14009);
+  const std::vector<Isa> isas = supported_isas();
+  for (int k = 0; k < scaled(300); ++k) {
+    const glm::dvec3 a = random_unit(rng), w = random_unit(rng);
+    const double eps = std::pow(10.0, -1.0 - 6.0 * (k % 7) / 6.0);
+    const float na[3] = {float(a.x), float(a.y), float(a.z)};
+    const float nb[3] = {float(eps * w.x), float(eps * w.y), float(eps * w.z)};
+    const Span span = span_between(2 + int(rng() % 60), na, nb);
+    ShadingSetup setup = random_setup(rng, span, k % 3 ? 32.0 : -1.0, Method::lyon, Isa::scalar);
+    const Shaded base = shade_with(setup, Method::lyon, Isa::scalar, span);
+    for (Isa isa : isas) {
+      const Shaded got = shade_with(setup, Method::lyon, isa, span);
+      for (int i = 0; i < span.count; ++i) {
+        for (int ch = 0; ch < 3; ++ch) {
+          const int ca = int((base.rgba[std::size_t(i)] >> (8 * ch)) & 0xFFu), cb = int((got.rgba[std::size_t(i)] >> (8 * ch)) & 0xFFu);
+          ASSERT_LE(std::abs(ca - cb), 1) << label_of(isa, Method::lyon, "span " + std::to_string(k) + ", pixel " + std::to_string(i));
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace spanshade::test
