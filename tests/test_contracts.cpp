@@ -2,6 +2,8 @@
 // (values copied exactly, as %a). Each fails without its fix. Every supported ISA is forced in turn.
 #include <xmmintrin.h>
 
+#include <limits>
+
 #include "bounds.hpp"
 #include "support.hpp"
 
@@ -338,6 +340,39 @@ TEST(Contracts, LyonAgreesAcrossIsasNearZero) {
           ASSERT_LE(std::abs(ca - cb), 1) << label_of(isa, Method::lyon, "span " + std::to_string(k) + ", pixel " + std::to_string(i));
         }
       }
+    }
+  }
+}
+
+// Found by fuzz_span with this harness: a one-pixel span with an infinite step is ambient only through
+// shade_span(); through shade_spans() it was lit when another span of its batch needed the rescale (the setup's
+// second pass saw the step it had zeroed). shade_spans() must equal shade_span() bit for bit.
+TEST(Contracts, OnePixelSpanWithInfiniteStepInARescaledBatch) {
+  Span bad;
+  bad.count = 1;
+  const float n0[3] = {0x1.e0a0ep-1f, 0x1.3ef698p+0f, -0x1.3d0068p-1f};
+  const float dn[3] = {-std::numeric_limits<float>::infinity(), 0x1.a91608p+0f, 0x1.2eb674p+0f};
+  for (int c = 0; c < 3; ++c) {
+    bad.n0[c] = n0[c];
+    bad.dn[c] = dn[c];
+  }
+  Span huge;  // needs the rescale
+  huge.count = 5;
+  huge.n0[2] = 1e30f;
+  huge.dn[0] = 1e28f;
+  for (Isa isa : supported_isas()) {
+    for (Method m : kShadingMethods) {
+      ShadingSetup setup;
+      setup.method = m;
+      setup.isa = isa;
+      const Shader shader = must_prepare(setup);
+      float alone = -1.0f, batched = -2.0f;
+      std::vector<float> other(5);
+      ASSERT_EQ(shade_span(shader, bad, &alone, nullptr), Status::ok);
+      const SpanJob jobs[2] = {{huge, other.data(), nullptr}, {bad, &batched, nullptr}};
+      ASSERT_EQ(shade_spans(shader, jobs, 2), Status::ok);
+      EXPECT_EQ(alone, 0.1f) << label_of(isa, m, "NaN/Inf input: ambient only");
+      EXPECT_EQ(batched, alone) << label_of(isa, m, "shade_spans != shade_span");
     }
   }
 }

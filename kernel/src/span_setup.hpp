@@ -72,7 +72,10 @@ inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   F n0[3], dn[3], nm[3];
   const F mf = vload_lanes<Arch>(&s.mf[v]);
   // x - x == 0 only for finite x: one test catches NaN and Inf in the inputs. A one-pixel span never uses its
-  // step (a finite but huge dn made |dn|^2 = Inf and i * Inf = NaN at i = 0), so its step is zeroed here.
+  // step (a finite but huge dn made |dn|^2 = Inf and i * Inf = NaN at i = 0), so its step is zeroed here, in
+  // these lanes only: the batch keeps the input, so that a second pass (the rescale) still sees a NaN/Inf step
+  // (storing the zero made such a span lit in a batch that rescaled another span: shade_spans != shade_span,
+  // found by fuzz_span).
   F probe = zero;
   const auto stepping = mf > zero;
   for (int c = 0; c < 3; ++c) {
@@ -80,7 +83,6 @@ inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     dn[c] = vload_lanes<Arch>(&s.dn[c][v]);
     probe = probe + (n0[c] - n0[c]) + (dn[c] - dn[c]);
     dn[c] = vselect(stepping, dn[c], zero);
-    vstore(&s.dn[c][v], dn[c]);
     nm[c] = n0[c] + mf * dn[c];
     vstore(&s.nm[c][v], nm[c]);
   }
