@@ -5,7 +5,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 add_executable(fuzz_span fuzz_span.cpp)
-target_link_libraries(fuzz_span PRIVATE spanshade spanshade_reference spanshade_warnings)
+target_link_libraries(fuzz_span PRIVATE spanshade spanshade_internal spanshade_reference spanshade_warnings)
 target_link_options(fuzz_span PRIVATE -fsanitize=fuzzer)
 
 # Mesh loading, when the rasterizer library (raster/, assimp) is part of the build.

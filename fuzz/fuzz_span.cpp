@@ -11,6 +11,7 @@
 // Any violation aborts with a message naming the check. Build: scripts/fuzz.sh (clang, -DSPANSHADE_FUZZ=ON).
 #include <fuzzer/FuzzedDataProvider.h>
 #include <spanshade/spanshade.h>
+#include <shader_state.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -221,7 +222,7 @@ void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& s
   // and prepare() (float sum) and the reference (double sum) legitimately pick different ones.
   spanshade::reference::Lighting lit = spanshade::reference::lighting_from(s);
   for (int l = 0; l < lit.light_count; ++l) {
-    const spanshade::detail::PreparedLight& pl = shader.prepared.lights[l];
+    const spanshade::detail::PreparedLight& pl = spanshade::detail::state_of(shader).prepared.lights[l];
     lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
     lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
   }
@@ -323,7 +324,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (!b.same_bits(outs[k])) {
           char detail[120];
           std::snprintf(detail, sizeof detail, "%s differs from %s", spanshade::isa_name(isa),
-                        spanshade::isa_name(shader.prepared.isa));
+                        spanshade::isa_name(spanshade::shader_isa(shader)));
           fail("exact-ieee bit-identical across ISAs", detail);
         }
       }

@@ -11,6 +11,11 @@ add_library(spanshade
   src/triangle_state.cpp
   src/isa_scalar.cpp)
 add_library(spanshade::spanshade ALIAS spanshade)
+# The kernel's internal headers (kernel/src/shader_state.hpp: what a Shader holds), for this project's own
+# tests and tools only; never installed or exported.
+add_library(spanshade_internal INTERFACE)
+target_include_directories(spanshade_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(spanshade_internal INTERFACE spanshade)
 
 set(_isa_flags_sse41 "-msse4.1")
 set(_isa_flags_avx2 "-mavx2;-mfma")

@@ -8,7 +8,7 @@ file(GLOB SPANSHADE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/t
 add_executable(spanshade_tests ${SPANSHADE_TEST_SOURCES})
 target_include_directories(spanshade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spanshade_tests PRIVATE
-  spanshade spanshade_reference $<TARGET_NAME_IF_EXISTS:spanshade_raster>
+  spanshade spanshade_internal spanshade_reference $<TARGET_NAME_IF_EXISTS:spanshade_raster>
   GTest::gtest GTest::gtest_main spanshade_warnings)
 target_compile_definitions(spanshade_tests PRIVATE
   SPANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

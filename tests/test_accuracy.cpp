@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <map>
 
+#include <shader_state.hpp>
+
 #include "bounds.hpp"
 #include "support.hpp"
 
@@ -200,7 +202,7 @@ class AdaptiveCheck {
       }
       if (!(4.0 * to_slerp < to_phong)) continue;
       // The stop level from the method's own d_max (which must fit the tolerance).
-      const double d_max = shader.prepared.d_max;
+      const double d_max = detail::state_of(shader).prepared.d_max;
       EXPECT_LE(residual_error(c.terms, d_max), tol / 255.0) << label << ": d_max " << d_max << " exceeds the budget";
       int j = 0;
       while (j < 13 && 1.0 - std::cos(arc.psi / std::ldexp(1.0, j + 1)) > d_max * (1.0 + 1e-5)) ++j;

@@ -149,7 +149,7 @@ TEST_P(Buffers, PrefixOfASpanShadesIdentically) {
   }
 }
 
-// shade_spans() gives the same bits as one shade_span() per job, and stops at the first bad job.
+// shade_spans() gives the same bits as one shade_span() per job, and a bad job anywhere shades no job.
 TEST_P(Buffers, BatchEqualsSingleCalls) {
   std::mt19937 rng(2005);
   for (Method m : kAllMethods) {
@@ -179,16 +179,16 @@ TEST_P(Buffers, BatchEqualsSingleCalls) {
       EXPECT_EQ(std::memcmp(batch_out[k].rgba(), single_out[k].rgba(), sizeof(std::uint32_t) * std::size_t(count)), 0)
           << label_of(isa(), m, "job " + std::to_string(k));
     }
-    // A bad count in the middle: earlier jobs shaded, the bad one and later ones untouched.
-    std::vector<Guarded> out2;
-    std::vector<SpanJob> jobs2;
-    for (std::size_t k = 0; k < 5; ++k) out2.emplace_back(spans[k].span.count, int(k));
-    for (std::size_t k = 0; k < 5; ++k) jobs2.push_back(SpanJob{spans[k].span, out2[k].intensity(), out2[k].rgba()});
-    jobs2[2].span.count = -3;
-    EXPECT_EQ(shade_spans(shader, jobs2.data(), 5), Status::bad_count) << label_of(isa(), m);
-    EXPECT_TRUE(out2[2].untouched() && out2[3].untouched() && out2[4].untouched()) << label_of(isa(), m);
-    if (spans[0].span.count > 0) {
-      EXPECT_FALSE(out2[0].untouched()) << label_of(isa(), m);
+    // A bad count anywhere (first, middle, last; negative or too large): every job untouched.
+    for (const auto& [at, bad] : {std::pair{0, -1}, std::pair{2, -3}, std::pair{4, kMaxSpanPixels + 1}}) {
+      std::vector<Guarded> out2;
+      std::vector<SpanJob> jobs2;
+      for (std::size_t k = 0; k < 5; ++k) out2.emplace_back(spans[k].span.count, int(k));
+      for (std::size_t k = 0; k < 5; ++k) jobs2.push_back(SpanJob{spans[k].span, out2[k].intensity(), out2[k].rgba()});
+      jobs2[std::size_t(at)].span.count = bad;
+      const std::string label = label_of(isa(), m, "count " + std::to_string(bad) + " at job " + std::to_string(at));
+      EXPECT_EQ(shade_spans(shader, jobs2.data(), 5), Status::bad_count) << label;
+      for (std::size_t k = 0; k < 5; ++k) EXPECT_TRUE(out2[k].untouched()) << label << ": job " << k << " written";
     }
   }
 }

@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include <shader_state.hpp>
+
 #include "support.hpp"
 
 namespace spanshade::test {
@@ -26,6 +28,27 @@ Isa isa_named(const std::string& name) {
   return isa;
 }
 
+// The accessors say what prepare() chose, and an unprepared or failed Shader is recognisably so.
+TEST(Dispatch, ShaderAccessors) {
+  Shader blank;
+  EXPECT_FALSE(shader_prepared(blank));
+  EXPECT_EQ(shader_isa(blank), Isa::best);
+  EXPECT_EQ(shader_method(blank), Method::exact);
+  ShadingSetup setup;
+  setup.method = Method::lyon;
+  Shader shader;
+  ASSERT_EQ(prepare(setup, &shader), Status::ok);
+  EXPECT_TRUE(shader_prepared(shader));
+  EXPECT_EQ(shader_method(shader), Method::lyon);
+  EXPECT_EQ(shader_isa(shader), default_isa());
+  const Shader copy = shader;  // copies as bytes
+  EXPECT_TRUE(shader_prepared(copy));
+  setup.material.exponent = -1.0f;
+  EXPECT_EQ(prepare(setup, &shader), Status::bad_exponent);
+  EXPECT_FALSE(shader_prepared(shader));
+  EXPECT_EQ(shader_isa(shader), Isa::best);
+}
+
 TEST(Dispatch, ForcedIsaIsUsed) {
   std::set<detail::SpanFn> kernels;
   for (Isa isa : kAllIsas) {
@@ -34,8 +57,9 @@ TEST(Dispatch, ForcedIsaIsUsed) {
     setup.isa = isa;
     Shader shader;
     ASSERT_EQ(prepare(setup, &shader), Status::ok) << isa_name(isa);
-    EXPECT_EQ(shader.prepared.isa, isa) << isa_name(isa);
-    kernels.insert(shader.fn);
+    EXPECT_EQ(shader_isa(shader), isa) << isa_name(isa);
+    EXPECT_EQ(shader_method(shader), setup.method) << isa_name(isa);
+    kernels.insert(detail::state_of(shader).fn);
   }
   // One distinct kernel per ISA: forcing really changes the code that runs.
   int supported = 0;
@@ -123,7 +147,7 @@ TEST(DispatchChild, Check) {
     EXPECT_EQ(default_isa_status(), Status::ok);
     EXPECT_EQ(default_isa(), want);
     ASSERT_EQ(prepare(setup, &shader), Status::ok);
-    EXPECT_EQ(shader.prepared.isa, want);
+    EXPECT_EQ(shader_isa(shader), want);
   } else {
     const auto want = static_cast<Status>(std::stoi(e.substr(7)));
     EXPECT_EQ(default_isa_status(), want) << status_message(default_isa_status());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <reference.hpp>
 #include <spanshade/spanshade.h>
+#include <shader_state.hpp>
 
 #include <cmath>
 #include <string>
@@ -35,7 +36,7 @@ std::vector<float> shade(spanshade::ShadingSetup setup, Method m, Isa isa, const
 spanshade::reference::Lighting lighting_of(const spanshade::ShadingSetup& setup, const spanshade::Shader& shader) {
   spanshade::reference::Lighting lit = spanshade::reference::lighting_from(setup);
   for (int l = 0; l < lit.light_count; ++l) {
-    const auto& pl = shader.prepared.lights[l];
+    const auto& pl = spanshade::detail::state_of(shader).prepared.lights[l];
     lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
     lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
   }
@@ -179,7 +180,7 @@ TEST(FuzzRegressions, NearlyOppositeLightAndViewer) {
       spanshade::Shader shader;
       const std::vector<float> out = shade(setup, m, isa, span, &shader);
       for (int l = 0; l < setup.light_count; ++l) {
-        const float* h = shader.prepared.lights[l].h;
+        const float* h = spanshade::detail::state_of(shader).prepared.lights[l].h;
         const double len = std::sqrt(double{h[0]} * h[0] + double{h[1]} * h[1] + double{h[2]} * h[2]);
         EXPECT_TRUE(len == 0.0 || std::fabs(len - 1.0) < 1e-6) << label << ": |H| of light " << l << " is " << len;
       }

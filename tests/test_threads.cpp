@@ -80,7 +80,7 @@ TEST(Threads, ConcurrentPrepareAgrees) {
   for (int t = 0; t < kThreads; ++t) {
     ASSERT_EQ(status[t], spanshade::default_isa_status()) << "thread " << t;
     if (status[t] != spanshade::Status::ok) continue;
-    EXPECT_EQ(shaders[t].prepared.isa, spanshade::default_isa()) << "thread " << t;
+    EXPECT_EQ(shader_isa(shaders[t]), spanshade::default_isa()) << "thread " << t;
     EXPECT_TRUE(shade_all(shaders[t], spans, 0) == first) << "shader prepared on thread " << t;
   }
 }

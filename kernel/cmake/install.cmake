@@ -29,7 +29,23 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/spanshadeConfig.cmake ${CMAKE_CURRENT_
   DESTINATION ${SPANSHADE_CMAKE_DIR})
 
 # pkg-config: prefix is found from the .pc file's own place, so the installed tree can be moved.
-# A static libspanshade is C++ inside: C programs linking it need the C++ runtime (Libs.private).
+# A static libspanshade is C++ inside: a C program linking it needs the C++ runtime, and plain
+# `pkg-config --libs` must be enough (most build systems never pass --static), so those libraries are in Libs:
+# the C++ compiler's implicit link libraries that the C compiler does not link anyway (-lstdc++ -lm with gcc).
+# A shared libspanshade records its own dependencies: Libs names the library alone.
+set(SPANSHADE_PC_RUNTIME_LIBS "")
+if(NOT BUILD_SHARED_LIBS)
+  set(_runtime ${CMAKE_CXX_IMPLICIT_LINK_LIBRARIES})
+  if(CMAKE_C_COMPILER_LOADED)
+    list(REMOVE_ITEM _runtime ${CMAKE_C_IMPLICIT_LINK_LIBRARIES})
+  endif()
+  list(REMOVE_DUPLICATES _runtime)
+  foreach(lib IN LISTS _runtime)
+    if(lib MATCHES "^[A-Za-z0-9_+.-]+$")  # names only; full paths are the toolchain's own business
+      string(APPEND SPANSHADE_PC_RUNTIME_LIBS " -l${lib}")
+    endif()
+  endforeach()
+endif()
 file(RELATIVE_PATH SPANSHADE_PC_TO_PREFIX ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 string(REGEX REPLACE "/$" "" SPANSHADE_PC_TO_PREFIX "${SPANSHADE_PC_TO_PREFIX}")
 configure_file(${CMAKE_CURRENT_LIST_DIR}/spanshade.pc.in ${CMAKE_CURRENT_BINARY_DIR}/spanshade.pc @ONLY)

@@ -96,9 +96,10 @@ SPANSHADE_SAME_FIELD(spanshade_triangle_span, TriangleSpan, intensity);
 SPANSHADE_SAME_FIELD(spanshade_triangle_span, TriangleSpan, rgba);
 #undef SPANSHADE_SAME_FIELD
 
-// The opaque handle must hold a Shader; memcpy'ing the handle must copy a valid Shader.
-static_assert(sizeof(Shader) <= SPANSHADE_SHADER_SIZE, "grow SPANSHADE_SHADER_SIZE (an ABI break)");
-static_assert(alignof(Shader) <= alignof(spanshade_shader));
+// The opaque handle is a Shader: the same size and alignment, so memcpy'ing the handle copies a valid Shader.
+static_assert(sizeof(Shader) == SPANSHADE_SHADER_SIZE && kShaderSize == SPANSHADE_SHADER_SIZE,
+              "spanshade_shader and Shader must have the same size (an ABI break)");
+static_assert(alignof(Shader) == alignof(spanshade_shader));
 static_assert(std::is_trivially_copyable_v<Shader> && std::is_trivially_copyable_v<ShadingSetup> &&
               std::is_trivially_copyable_v<Span> && std::is_trivially_copyable_v<SpanJob>);
 
@@ -145,6 +146,16 @@ int spanshade_prepare(const spanshade_setup* setup, spanshade_shader* shader) {
   return int(prepare(copy_as<ShadingSetup>(*setup), out));
 }
 
+int spanshade_shader_prepared(const spanshade_shader* shader) {
+  return shader != nullptr && shader_prepared(shader_of(*shader)) ? 1 : 0;
+}
+int spanshade_shader_isa(const spanshade_shader* shader) {
+  return int(shader != nullptr ? shader_isa(shader_of(*shader)) : Isa::best);
+}
+int spanshade_shader_method(const spanshade_shader* shader) {
+  return int(shader != nullptr ? shader_method(shader_of(*shader)) : Method::exact);
+}
+
 spanshade_span spanshade_span_between(int32_t count, const float na[3], const float nb[3]) {
   return copy_as<spanshade_span>(span_between(count, na, nb));
 }
@@ -158,6 +169,11 @@ int spanshade_shade_span(const spanshade_shader* shader, const spanshade_span* s
 int spanshade_shade_spans(const spanshade_shader* shader, const spanshade_span_job* jobs, int32_t n) {
   if (n <= 0) return int(Status::ok);
   if (shader == nullptr || jobs == nullptr) return int(Status::null_argument);
+  if (!shader_prepared(shader_of(*shader))) return int(Status::bad_shader);
+  // Counts first (the C++ call validates each chunk; the C contract is all or nothing for the whole call).
+  for (int32_t k = 0; k < n; ++k) {
+    if (jobs[k].span.count < 0 || jobs[k].span.count > kMaxSpanPixels) return int(Status::bad_count);
+  }
   // Batches go through shade_spans() (which shares per-span work) via a small stack copy.
   constexpr int32_t kChunk = 64;
   SpanJob chunk[kChunk];
@@ -174,6 +190,7 @@ int spanshade_shade_triangle(const spanshade_shader* shader, const spanshade_tri
                              const spanshade_triangle_span* spans, int32_t n) {
   if (n <= 0) return int(Status::ok);
   if (shader == nullptr || triangle == nullptr || spans == nullptr) return int(Status::null_argument);
+  if (!shader_prepared(shader_of(*shader))) return int(Status::bad_shader);
   // Counts first (the C++ call validates each chunk; the C contract is all or nothing for the whole call).
   for (int32_t k = 0; k < n; ++k) {
     if (spans[k].count < 0 || spans[k].count > kMaxSpanPixels) return int(Status::bad_count);

@@ -3,7 +3,7 @@
 // nothing in it can be compiled with one ISA's flags and run on another.
 #pragma once
 
-#include <spanshade/spanshade.h>
+#include "shader_state.hpp"
 
 namespace spanshade::detail {
 

@@ -7,8 +7,6 @@
 namespace spanshade {
 namespace {
 
-constexpr std::uint32_t kShaderMagic = 0x5350534Eu;  // "SPSN": set only by a successful prepare()
-
 bool finite_nonneg(float x) noexcept { return std::isfinite(x) && x >= 0.0f; }
 
 // Unit vector in double; false for zero, NaN or Inf.
@@ -90,7 +88,7 @@ Status resolve_isa(Isa requested, Isa* out) noexcept {
 
 Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   if (out == nullptr) return Status::null_argument;
-  *out = Shader{};
+  detail::ShaderState& state = detail::reset_state(*out);
   if (static_cast<unsigned>(setup.method) >= static_cast<unsigned>(kMethodCount)) return Status::bad_method;
   Isa isa = Isa::scalar;
   if (const Status s = resolve_isa(setup.isa, &isa); s != Status::ok) return s;
@@ -117,7 +115,7 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
     return Status::bad_light_direction;
   }
 
-  detail::Prepared& p = out->prepared;
+  detail::Prepared& p = state.prepared;
   p.light_count = setup.light_count;
   p.specular = false;
   for (int l = 0; l < setup.light_count; ++l) {
@@ -152,7 +150,6 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   p.exponent = mat.exponent;
   const bool integral = std::floor(mat.exponent) == mat.exponent;
   p.int_exponent = integral ? static_cast<std::int32_t>(mat.exponent) : -1;
-  p.tolerance_lsb = setup.tolerance_lsb;
   p.method = setup.method;
   p.isa = isa;
   prepare_adaptive(setup, p);
@@ -163,10 +160,18 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   const detail::Variant variant = static_cast<detail::Variant>(
       static_cast<int>(material) + (p.light_count == 1 ? detail::kOneLightVariants : 0));
   const detail::KernelTable* table = detail::table_for(isa);
-  out->fn = table->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
-  out->triangle_fn = table->triangle_fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
-  out->magic = kShaderMagic;
+  state.fn = table->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
+  state.triangle_fn = table->triangle_fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
+  state.magic = detail::kShaderMagic;
   return Status::ok;
+}
+
+bool shader_prepared(const Shader& shader) noexcept { return detail::is_prepared(shader); }
+Isa shader_isa(const Shader& shader) noexcept {
+  return detail::is_prepared(shader) ? detail::state_of(shader).prepared.isa : Isa::best;
+}
+Method shader_method(const Shader& shader) noexcept {
+  return detail::is_prepared(shader) ? detail::state_of(shader).prepared.method : Method::exact;
 }
 
 Span span_between(std::int32_t count, const float na[3], const float nb[3]) noexcept {
@@ -181,34 +186,38 @@ Span span_between(std::int32_t count, const float na[3], const float nb[3]) noex
 }
 
 Status shade_span(const Shader& shader, const Span& span, float* intensity, std::uint32_t* rgba) noexcept {
-  if (shader.magic != kShaderMagic || shader.fn == nullptr) return Status::bad_shader;
+  if (!detail::is_prepared(shader)) return Status::bad_shader;
   if (span.count < 0 || span.count > kMaxSpanPixels) return Status::bad_count;
   if (span.count == 0) return Status::ok;
   const SpanJob job{span, intensity, rgba};
-  shader.fn(shader.prepared, &job, 1);
+  const detail::ShaderState& state = detail::state_of(shader);
+  state.fn(state.prepared, &job, 1);
   return Status::ok;
 }
 
 Status shade_spans(const Shader& shader, const SpanJob* jobs, std::int32_t n) noexcept {
-  if (shader.magic != kShaderMagic || shader.fn == nullptr) return Status::bad_shader;
+  if (!detail::is_prepared(shader)) return Status::bad_shader;
   if (n <= 0) return Status::ok;
   if (jobs == nullptr) return Status::null_argument;
-  // Validate first, then shade the valid prefix in one call, so the kernels see only valid counts.
-  std::int32_t valid = 0;
-  while (valid < n && jobs[valid].span.count >= 0 && jobs[valid].span.count <= kMaxSpanPixels) ++valid;
-  shader.fn(shader.prepared, jobs, valid);
-  return valid == n ? Status::ok : Status::bad_count;
+  // Every count first (the failure rule of every entry point: a bad job shades no job).
+  for (std::int32_t k = 0; k < n; ++k) {
+    if (jobs[k].span.count < 0 || jobs[k].span.count > kMaxSpanPixels) return Status::bad_count;
+  }
+  const detail::ShaderState& state = detail::state_of(shader);
+  state.fn(state.prepared, jobs, n);
+  return Status::ok;
 }
 
 Status shade_triangle(const Shader& shader, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept {
-  if (shader.magic != kShaderMagic || shader.triangle_fn == nullptr) return Status::bad_shader;
+  if (!detail::is_prepared(shader)) return Status::bad_shader;
   if (n <= 0) return Status::ok;
   if (spans == nullptr) return Status::null_argument;
   // Every count first: the triangle's setup is shared by its spans, so a bad one shades none of them.
   for (std::int32_t k = 0; k < n; ++k) {
     if (spans[k].count < 0 || spans[k].count > kMaxSpanPixels) return Status::bad_count;
   }
-  shader.triangle_fn(shader.prepared, tri, spans, n);
+  const detail::ShaderState& state = detail::state_of(shader);
+  state.triangle_fn(state.prepared, tri, spans, n);
   return Status::ok;
 }
 

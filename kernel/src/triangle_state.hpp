@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include <spanshade/spanshade.h>
+#include "shader_state.hpp"
 
 namespace spanshade::detail {
 

@@ -288,6 +288,10 @@ static void test_errors(void) {
   span.count = 4;
   span.n0[2] = 1.0f;
   CHECK(spanshade_prepare(NULL, &shader) == SPANSHADE_STATUS_NULL_ARGUMENT, "null setup");
+  CHECK(spanshade_shader_prepared(&shader) == 0 && spanshade_shader_isa(&shader) == SPANSHADE_ISA_BEST &&
+            spanshade_shader_method(&shader) == SPANSHADE_METHOD_EXACT,
+        "accessors of an unprepared shader");
+  CHECK(spanshade_shader_prepared(NULL) == 0, "accessors of a null shader");
   CHECK(spanshade_shade_span(&shader, &span, out, NULL) == SPANSHADE_STATUS_BAD_SHADER, "after a failed prepare");
   CHECK(spanshade_prepare(&setup, NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null shader");
   memset(&shader, 0, sizeof shader);
@@ -310,6 +314,13 @@ static void test_errors(void) {
   CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_UNSUPPORTED_VIEWER, "local viewer");
 
   spanshade_setup_init(&setup);
+  setup.method = SPANSHADE_METHOD_ADAPTIVE;
+  setup.isa = SPANSHADE_ISA_SCALAR;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK && spanshade_shader_prepared(&shader) == 1 &&
+            spanshade_shader_isa(&shader) == SPANSHADE_ISA_SCALAR &&
+            spanshade_shader_method(&shader) == SPANSHADE_METHOD_ADAPTIVE,
+        "accessors of a prepared shader");
+  spanshade_setup_init(&setup);
   CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "defaults prepare");
   span.count = -1;
   CHECK(spanshade_shade_span(&shader, &span, out, NULL) == SPANSHADE_STATUS_BAD_COUNT, "negative count");
@@ -318,6 +329,22 @@ static void test_errors(void) {
   CHECK(spanshade_shade_span(&shader, NULL, out, NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null span");
   CHECK(spanshade_shade_span(NULL, &span, out, NULL) == SPANSHADE_STATUS_NULL_ARGUMENT, "null shader");
   CHECK(spanshade_shade_spans(&shader, NULL, 2) == SPANSHADE_STATUS_NULL_ARGUMENT, "null jobs");
+  {
+    /* A bad count in any job shades no job, also past the C wrapper's chunks of 64. */
+    static spanshade_span_job jobs[70];
+    static float outs[70][4];
+    int j;
+    for (j = 0; j < 70; ++j) {
+      memset(&jobs[j], 0, sizeof jobs[j]);
+      jobs[j].span.count = 4;
+      jobs[j].span.n0[2] = 1.0f;
+      jobs[j].intensity = outs[j];
+      outs[j][0] = -1.0f;
+    }
+    jobs[66].span.count = -2;
+    CHECK(spanshade_shade_spans(&shader, jobs, 70) == SPANSHADE_STATUS_BAD_COUNT, "bad count in job 66");
+    for (j = 0; j < 70; ++j) CHECK(outs[j][0] == -1.0f, "job %d written although job 66 is bad", j);
+  }
   CHECK(spanshade_shade_spans(&shader, NULL, 0) == SPANSHADE_STATUS_OK, "no jobs");
 }
 

@@ -61,7 +61,7 @@ consume_package() {
   echo "  $out"
 }
 
-# pkg-config compile + link + run, C and C++; a static library needs --static (the C++ runtime).
+# pkg-config compile + link + run, C and C++, with plain --libs (what build systems pass) and with --static.
 consume_pkgconfig() {
   local name=$1 static=$2 flags
   export PKG_CONFIG_PATH="$work/$name-moved/lib/pkgconfig"
@@ -78,6 +78,7 @@ consume_pkgconfig() {
 t0=$SECONDS
 install_library static
 consume_package static
+consume_pkgconfig static ""
 consume_pkgconfig static --static
 
 install_library shared -DBUILD_SHARED_LIBS=ON

@@ -136,7 +136,7 @@ int run(const Args& args) {
     std::printf("mesh: %s (%zu vertices, %zu degenerate triangles dropped)\n", mesh.name.c_str(),
                 mesh.positions.size(), mesh.dropped_degenerate);
     std::printf("setup: method %s, isa %s, material %s, view %lld, %lldx%lld, %lld thread%s\n",
-                method_name(setup.method), isa_name(shader.prepared.isa), material.c_str(), view, width, height,
+                method_name(setup.method), isa_name(shader_isa(shader)), material.c_str(), view, width, height,
                 threads, threads == 1 ? "" : "s");
     std::printf("raster: %s pass, back faces %s, %u triangles drawn, %u culled or outside, %llu pixels shaded\n",
                 raster::shading_pass_name(render_options.pass), scene.cull_back_faces ? "culled (closed mesh)" : "two-sided (open mesh)",

@@ -18,6 +18,11 @@
 //   round is to nearest, ties to even, in the default floating-point rounding mode.
 //   Specular is not gated by N.L (pure Phong term); 0^0 = 1.
 //
+// Failures: every entry point validates all of its arguments before it writes anything. A call that
+// returns anything but Status::ok has written no output at all (prepare(): the Shader is left unprepared,
+// and shading with it returns bad_shader). Invalid *values* in otherwise valid spans (NaN or Inf normals,
+// normals of zero length) are not failures: they have a defined result (see Span).
+//
 // Threads: prepare() and shade_span() touch no global mutable state except the process-wide default ISA,
 // which is chosen once (CPU features + SPANSHADE_ISA) under a thread-safe static. A Shader is immutable;
 // share it freely between threads. shade_span() never allocates and never writes outside [0, count).
@@ -26,6 +31,10 @@
 // must be round-to-nearest (the default). Spans of tiny, denormal or huge normals are rescaled per span on
 // their bits (see Span), so results are the same with or without the caller's FTZ/DAZ. (MXCSR's sticky
 // exception flags are set by the arithmetic, as by any float code.)
+// ABI and versions: the library is 0.x; a minor version may change the API and the ABI (find_package asks
+// for the same minor version). Within one minor version, only additions: new enumerators at the end, new
+// functions. Struct layouts of the input types (ShadingSetup and its members, Span, SpanJob, Triangle,
+// TriangleSpan) are mirrored by spanshade_c.h and change only with the minor version; Shader is opaque.
 #ifndef SPANSHADE_SPANSHADE_H
 #define SPANSHADE_SPANSHADE_H
 
@@ -166,58 +175,29 @@ struct ShadingSetup {
   Isa isa = Isa::best;
 };
 
-namespace detail {
-// Constants prepare() derives; shade_span() reads them. Internal: layout may change between versions.
-struct PreparedLight {
-  float l[3];      // unit direction to the light
-  float h[3];      // unit half vector
-  float kd;        // diffuse * intensity
-  float ks;        // specular * intensity
-};
-struct Prepared {
-  PreparedLight lights[kMaxLights];
-  std::int32_t light_count;
-  float ambient;
-  float colour[3];
-  float exponent;
-  std::int32_t int_exponent;      // exponent when it is an integer, else -1
-  float tolerance_lsb;
-  float d_max;                    // adaptive: residual budget d_max (docs/MATH.md §4.3), 0 if adaptive never bisects
-  float stop_e0[16];              // adaptive: stop at the first level j with 1 - cos(psi) <= stop_e0[j]
-  float budget;                   // adaptive: the tolerance in intensity units, less a float32 margin
-  float gap_max;                  // adaptive: largest direction gap (rad) left for the slerp/Phong and
-                                  //   end-length terms (docs/MATH.md §3.2, §3.3); beyond it, exact fallback
-  bool specular;                  // any ks > 0
-  Method method;
-  Isa isa;
-};
-struct SpanArgs {
-  std::int32_t count;
-  const float* n0;
-  const float* dn;
-  float* intensity;
-  std::uint32_t* rgba;
-};
-}  // namespace detail
 struct SpanJob;
 struct Triangle;
 struct TriangleSpan;
-namespace detail {
-using SpanFn = void (*)(const Prepared&, const SpanJob* jobs, std::int32_t n) noexcept;
-using TriangleFn = void (*)(const Prepared&, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept;
-}  // namespace detail
 
-// A prepared shading state. Fill it with prepare(); it is then immutable, copyable and thread-safe.
+// A prepared shading state: fill it with prepare(); it is then immutable, copyable (as bytes) and safe to
+// share between threads. Its contents are private to the library.
+// ABI: kShaderSize and the 8-byte alignment are part of the ABI (a change to either is an ABI break, and
+// bumps the minor version while the version is 0.x); what the library keeps inside may change in any version,
+// so never read or write the bytes. The C API's spanshade_shader has the same size and alignment.
+inline constexpr int kShaderSize = 1024;
 struct Shader {
-  detail::Prepared prepared{};
-  detail::SpanFn fn = nullptr;
-  detail::TriangleFn triangle_fn = nullptr;
-  std::uint32_t magic = 0;
+  alignas(8) unsigned char storage[kShaderSize] = {};  // zero: unprepared
 };
 
 // Validates the setup and picks the kernel specialized for it (method, ISA, diffuse-only or specular,
 // integer or general exponent, one light or several). All parameter errors are reported here, never per pixel.
 SPANSHADE_API Status prepare(const ShadingSetup& setup, Shader* out) noexcept;
+
+// What prepare() chose. For a Shader prepare() did not fill: shader_prepared() is false, shader_isa()
+// returns Isa::best and shader_method() Method::exact.
+SPANSHADE_API bool shader_prepared(const Shader& shader) noexcept;
+SPANSHADE_API Isa shader_isa(const Shader& shader) noexcept;        // the ISA Isa::best resolved to, or the forced one
+SPANSHADE_API Method shader_method(const Shader& shader) noexcept;
 
 // ---- spans ---------------------------------------------------------------------------------------------------
 // One span of `count` pixels. Pixel i has the unnormalized interpolated normal n0 + i*dn (the normal at the
@@ -255,9 +235,9 @@ struct SpanJob {
 
 // Shades n spans with one shader: the same output, bit for bit, as n calls of shade_span(), and the
 // entry point to use when a rasterizer can hand over a batch (a row, a triangle, a tile): per-span work
-// is shared across the batch. Stops at the first span that fails (those before it are shaded) and
-// returns its status; n <= 0 does nothing. A host that shades from a per-span hook, one run at a time, gets
-// the same batches through a SpanQueue (spanshade/span_queue.h), one per thread.
+// is shared across the batch. Validates every job first: bad_count (any count out of range) or
+// null_argument shades no job. n <= 0 does nothing. A host that shades from a per-span hook, one run at a
+// time, gets the same batches through a SpanQueue (spanshade/span_queue.h), one per thread.
 SPANSHADE_API Status shade_spans(const Shader& shader, const SpanJob* jobs, std::int32_t n) noexcept;
 
 // ---- triangles ---------------------------------------------------------------------------------------------

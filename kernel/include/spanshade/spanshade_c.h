@@ -126,10 +126,11 @@ typedef struct spanshade_setup {
 SPANSHADE_API void spanshade_setup_init(spanshade_setup* setup);
 
 /* ---- prepared shader: opaque, fixed size, caller-owned (stack, struct member or array element) ---- */
-#define SPANSHADE_SHADER_SIZE 512
+/* Size and alignment are ABI (the C++ spanshade::Shader's, kShaderSize); the contents are private. */
+#define SPANSHADE_SHADER_SIZE 1024
 typedef struct spanshade_shader {
   union {
-    uint64_t align_; /* 8-byte alignment, enough for the C++ Shader it holds */
+    uint64_t align_; /* 8-byte alignment, as the C++ Shader it holds */
     unsigned char bytes[SPANSHADE_SHADER_SIZE];
   } opaque;
 } spanshade_shader;
@@ -138,6 +139,12 @@ typedef struct spanshade_shader {
  * SPANSHADE_STATUS_OK, a parameter error, or NULL_ARGUMENT if either pointer is null. On failure the
  * shader is left unusable: shade_span then returns SPANSHADE_STATUS_BAD_SHADER. */
 SPANSHADE_API int spanshade_prepare(const spanshade_setup* setup, spanshade_shader* shader);
+
+/* What prepare chose (spanshade::shader_isa / shader_method). For a null or unprepared shader: ISA BEST and
+ * METHOD EXACT; spanshade_shader_prepared returns 1 only for a shader spanshade_prepare filled. */
+SPANSHADE_API int spanshade_shader_prepared(const spanshade_shader* shader);
+SPANSHADE_API int spanshade_shader_isa(const spanshade_shader* shader);
+SPANSHADE_API int spanshade_shader_method(const spanshade_shader* shader);
 
 /* ---- spans: mirrors spanshade::Span. Pixel i has the unnormalized normal n0 + i*dn. ---- */
 typedef struct spanshade_span {
@@ -162,8 +169,8 @@ typedef struct spanshade_span_job {
   uint32_t* rgba;   /* span.count pixels, or null */
 } spanshade_span_job;
 
-/* Shades n spans: the same output as n calls of spanshade_shade_span. Stops at the first failing span
- * and returns its status; n <= 0 does nothing. */
+/* Shades n spans: the same output as n calls of spanshade_shade_span. Every job is validated first: BAD_COUNT
+ * (any count out of range), NULL_ARGUMENT or BAD_SHADER shades no job. n <= 0 does nothing. */
 SPANSHADE_API int spanshade_shade_spans(const spanshade_shader* shader, const spanshade_span_job* jobs, int32_t n);
 
 /* ---- span queue: mirrors spanshade::SpanQueue (spanshade/span_queue.h), for hosts that shade from a

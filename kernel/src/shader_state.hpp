@@ -1,0 +1,74 @@
+// What prepare() stores inside the opaque spanshade::Shader, and the kernels' calling convention. Internal:
+// nothing here is installed, so any of it may change between versions (the Shader's size and alignment may
+// not: see spanshade.h). Tests and tools that need it link spanshade_internal.
+#pragma once
+
+#include <cstdint>
+#include <new>
+#include <type_traits>
+
+#include <spanshade/spanshade.h>
+
+namespace spanshade::detail {
+
+// Constants prepare() derives once per draw call; every kernel reads them.
+struct PreparedLight {
+  float l[3];  // unit direction to the light
+  float h[3];  // unit half vector
+  float kd;    // diffuse * intensity
+  float ks;    // specular * intensity
+};
+struct Prepared {
+  PreparedLight lights[kMaxLights];
+  std::int32_t light_count;
+  float ambient;
+  float colour[3];
+  float exponent;
+  std::int32_t int_exponent;  // exponent when it is an integer, else -1
+  float d_max;                // adaptive: residual budget d_max (docs/MATH.md §4.3), 0 if adaptive never bisects
+  float stop_e0[16];          // adaptive: stop at the first level j with 1 - cos(psi) <= stop_e0[j]
+  float budget;               // adaptive: the tolerance in intensity units, less a float32 margin
+  float gap_max;              // adaptive: largest direction gap (rad) left for the slerp/Phong and
+                              //   end-length terms (docs/MATH.md §3.2, §3.3); beyond it, exact fallback
+  bool specular;              // any ks > 0
+  Method method;
+  Isa isa;
+};
+
+// One span as a kernel loop sees it.
+struct SpanArgs {
+  std::int32_t count;
+  const float* n0;
+  const float* dn;
+  float* intensity;
+  std::uint32_t* rgba;
+};
+
+using SpanFn = void (*)(const Prepared&, const SpanJob* jobs, std::int32_t n) noexcept;
+using TriangleFn = void (*)(const Prepared&, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept;
+
+inline constexpr std::uint32_t kShaderMagic = 0x5350534Eu;  // "SPSN": set only by a successful prepare()
+
+// The contents of a Shader's storage.
+struct ShaderState {
+  Prepared prepared;
+  SpanFn fn;
+  TriangleFn triangle_fn;
+  std::uint32_t magic;  // kShaderMagic once prepare() succeeded; a zeroed Shader is unprepared
+};
+static_assert(sizeof(ShaderState) <= sizeof(Shader::storage), "grow kShaderSize (an ABI break)");
+static_assert(alignof(ShaderState) <= alignof(Shader), "Shader's alignment must cover ShaderState");
+static_assert(std::is_trivially_copyable_v<ShaderState>, "Shaders are copied as bytes");
+
+// Starts a fresh, unprepared state in the storage (prepare() calls it before anything else).
+inline ShaderState& reset_state(Shader& s) noexcept { return *new (s.storage) ShaderState{}; }
+// The state in a Shader. A Shader is only ever filled by reset_state() and copied as bytes.
+inline const ShaderState& state_of(const Shader& s) noexcept {
+  return *std::launder(reinterpret_cast<const ShaderState*>(s.storage));
+}
+inline bool is_prepared(const Shader& s) noexcept {
+  const ShaderState& st = state_of(s);
+  return st.magic == kShaderMagic && st.fn != nullptr && st.triangle_fn != nullptr;
+}
+
+}  // namespace spanshade::detail
