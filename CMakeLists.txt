@@ -25,9 +25,15 @@ if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()
 
-# Warnings for this project's own targets (never forced on a parent project).
+# Warnings for this project's own targets (never forced on a parent project). -Wconversion flags every
+# implicit narrowing (double to float, 64- to 32-bit integers), so that a float32 kernel never rounds where
+# nobody meant it to; the sources compile without a conversion warning (gcc 12). It is an option, off for now,
+# only because switching a warning flag recompiles every object and every branch in flight must still pass
+# -Werror: it is to be switched on (and made the default) with the tree-wide reformat.
+option(SPANSHADE_WCONVERSION "Add -Wconversion to the project's warnings" OFF)
 add_library(spanshade_warnings INTERFACE)
-target_compile_options(spanshade_warnings INTERFACE -Wall -Wextra -Wshadow $<$<BOOL:${SPANSHADE_WERROR}>:-Werror>)
+target_compile_options(spanshade_warnings INTERFACE -Wall -Wextra -Wshadow
+                       $<$<BOOL:${SPANSHADE_WCONVERSION}>:-Wconversion> $<$<BOOL:${SPANSHADE_WERROR}>:-Werror>)
 
 if(SPANSHADE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

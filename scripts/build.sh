@@ -4,5 +4,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPANSHADE_WERROR=ON "$@" >/dev/null
-cmake --build build -j"$(nproc)"
+cmake --preset release "$@" >/dev/null   # CMakePresets.json: Release, every ISA, -Werror, in build/
+cmake --build --preset release -j"$(nproc)"
