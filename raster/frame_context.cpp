@@ -311,10 +311,10 @@ const FrameStats& FrameContext::render(const Scene& scene, int width, int height
                                        const RenderOptions& options) {
   check_image_size(width, height);
   if (scene.mesh == nullptr) fail("render", "the scene has no mesh");
-  if (shader.magic == 0 || shader.triangle_fn == nullptr) fail("render", status_message(Status::bad_shader));
+  if (!shader_prepared(shader)) fail("render", status_message(Status::bad_shader));
   Impl& m = *impl_;
   m.resize(width, height, options.intensity);
-  m.ops = &detail::depth_ops(shader.prepared.isa);
+  m.ops = &detail::depth_ops(shader_isa(shader));
   m.prepare(scene);
   for (ThreadState& ts : m.state) ts.status = Status::ok;
   auto band = [&](int b, int thread) {
