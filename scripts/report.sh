@@ -6,9 +6,13 @@
 # included); run it on an otherwise idle machine (timings are recorded, never judged, but noise shows in every
 # number).
 #
-#   ./scripts/report.sh           the full report: BENCHMARKS.md, docs/images/*.png
-#   ./scripts/report.sh --quick   the same pipeline in about a minute, written to build/report/quick/
-#                                 (never overwrites BENCHMARKS.md)
+#   ./scripts/report.sh           the quick report (the default): the same pipeline with fewer rounds and
+#                                 smaller frames, about two minutes after the build; prints the summary table
+#                                 and writes the report and its images to build/report/quick/ (never
+#                                 overwrites BENCHMARKS.md)
+#   ./scripts/report.sh --full    the full report: BENCHMARKS.md, docs/benchmarks/*.md, docs/images/*.png
+#                                 (about 17 minutes on a quiet 2-core machine)
+#   --quick                       the default, accepted for scripts that name it
 #   --bin DIR                     use the executables in DIR (e.g. build-foo/bin) instead of building
 #                                 build/; output then goes to DIR/../report/
 #   --extra-meshes DIR            add every mesh file in DIR to the default mesh set (configures build/
@@ -18,16 +22,17 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-quick=0
+quick=1
 bin=
 extra_meshes=
 args=("$@")
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1 ;;
+    --full) quick=0 ;;
     --bin) bin=${2:?--bin needs a directory}; shift ;;
     --extra-meshes) extra_meshes=${2:?--extra-meshes needs a directory}; shift ;;
-    *) echo "usage: $0 [--quick] [--bin DIR] [--extra-meshes DIR]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--full | --quick] [--bin DIR] [--extra-meshes DIR]" >&2; exit 2 ;;
   esac
   shift
 done
@@ -157,3 +162,5 @@ done
   --command "$bin/spanshade_bench_micro ${micro_args[*]}" \
   "${hires_files[@]}" "${stability_args[@]}" "${lp_files[@]}" -o "$md"
 echo "report: wrote $md" >&2
+# The first screen of the report: its summary table and verdict, on the terminal.
+awk '/^## Summary/ {on = 1; print; next} on && /^## / {exit} on' "$md"
