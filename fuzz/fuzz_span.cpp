@@ -15,6 +15,7 @@
 #include <fuzzer/FuzzedDataProvider.h>
 #include <spanshade/spanshade.h>
 #include <xmmintrin.h>
+#include <shader_state.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -198,17 +199,18 @@ void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& s
   if (!(exact_family || s.method == Method::adaptive)) return;
   // spanshade.h's bound, at any conditioning: (Sum kd + n Sum ks) 4e-5 + 1e-6 (prepare()'s own kd, ks).
   double kd = 0.0, ks = 0.0;
-  for (int l = 0; l < shader.prepared.light_count; ++l) {
-    kd += shader.prepared.lights[l].kd;
-    ks += shader.prepared.specular ? shader.prepared.lights[l].ks : 0.0;
+  const spanshade::detail::Prepared& prepared = spanshade::detail::state_of(shader).prepared;
+  for (int l = 0; l < prepared.light_count; ++l) {
+    kd += prepared.lights[l].kd;
+    ks += prepared.specular ? prepared.lights[l].ks : 0.0;
   }
-  const double n = shader.prepared.specular ? shader.prepared.exponent : 0.0;
+  const double n = prepared.specular ? prepared.exponent : 0.0;
   const double bound = (kd + n * ks) * 4e-5 + 1e-6 + (s.method == Method::adaptive ? s.tolerance_lsb / 255.0 : 0.0);
   // The kernels are judged with prepare()'s unit vectors: when L is nearly -V the half vector is ill-conditioned
   // and prepare() (float sum) and the reference (double sum) legitimately pick different ones.
   spanshade::reference::Lighting lit = spanshade::reference::lighting_from(s);
   for (int l = 0; l < lit.light_count; ++l) {
-    const spanshade::detail::PreparedLight& pl = shader.prepared.lights[l];
+    const spanshade::detail::PreparedLight& pl = prepared.lights[l];
     lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
     lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
   }
@@ -303,7 +305,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double slack = 1e-6 + (setup.method == Method::adaptive ? 2.0 * setup.tolerance_lsb / 255.0 : 0.0);
   for (Isa isa : isas) {
     for (const bool ftz : {false, true}) {
-      if (!ftz && isa == shader.prepared.isa) continue;
+      if (!ftz && isa == spanshade::shader_isa(shader)) continue;
       spanshade::ShadingSetup other = setup;
       other.isa = isa;
       const unsigned saved = _mm_getcsr();
@@ -321,7 +323,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         g_span = &spans[k];
         char detail[160];
         std::snprintf(detail, sizeof detail, "%s%s against %s", spanshade::isa_name(isa), ftz ? " with FTZ/DAZ" : "",
-                      spanshade::isa_name(shader.prepared.isa));
+                      spanshade::isa_name(spanshade::shader_isa(shader)));
         const Buffers& a = outs[k];
         const Buffers& b = other_outs[k];
         if (setup.method == Method::exact_ieee && !ftz && !b.same_bits(a)) fail("exact-ieee bit-identical across ISAs", detail);
@@ -331,7 +333,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             const int ca = static_cast<int>((a.rgba[at] >> (8 * c)) & 0xFFu), cb = static_cast<int>((b.rgba[at] >> (8 * c)) & 0xFFu);
             if (std::abs(ca - cb) > codes) fail(ftz ? "FTZ/DAZ changes rgba" : "rgba across ISAs", detail);
           }
-          if (ftz && isa == shader.prepared.isa && !(std::abs(a.intensity[at] - b.intensity[at]) <= slack)) {
+          if (ftz && isa == spanshade::shader_isa(shader) && !(std::abs(a.intensity[at] - b.intensity[at]) <= slack)) {
             fail("FTZ/DAZ changes the intensity", detail);
           }
         }

@@ -6,6 +6,7 @@
 
 #include "bounds.hpp"
 #include "support.hpp"
+#include <shader_state.hpp>
 
 namespace spanshade::test {
 namespace {
@@ -18,13 +19,13 @@ constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,     Me
 reference::Lighting lighting_of(const ShadingSetup& setup, const Shader& shader) {
   reference::Lighting lit = reference::lighting_from(setup);
   for (int l = 0; l < lit.light_count; ++l) {
-    const auto& pl = shader.prepared.lights[l];
+    const auto& pl = spanshade::detail::state_of(shader).prepared.lights[l];
     lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
     lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
     lit.kd[l] = pl.kd;
     lit.ks[l] = pl.ks;
   }
-  lit.ambient = shader.prepared.ambient;
+  lit.ambient = spanshade::detail::state_of(shader).prepared.ambient;
   return lit;
 }
 

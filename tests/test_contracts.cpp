@@ -6,6 +6,7 @@
 
 #include "bounds.hpp"
 #include "support.hpp"
+#include <shader_state.hpp>
 
 namespace spanshade::test {
 namespace {
@@ -36,7 +37,7 @@ reference::Lighting lighting_of(const ShadingSetup& setup) {
   Shader shader = must_prepare(setup);
   reference::Lighting lit = reference::lighting_from(setup);
   for (int l = 0; l < lit.light_count; ++l) {
-    const auto& pl = shader.prepared.lights[l];
+    const auto& pl = spanshade::detail::state_of(shader).prepared.lights[l];
     lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
     lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
   }
