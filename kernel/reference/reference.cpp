@@ -26,7 +26,20 @@ Lighting lighting_from(const ShadingSetup& setup) {
   lit.exponent = setup.material.exponent;
   lit.colour = to_d(setup.material.colour);
   const glm::dvec3 view = unit_or_zero(to_d(setup.viewer.direction));
+  lit.view = view;
+  lit.local_viewer = setup.viewer.kind == ViewerKind::local;
+  lit.positional = lit.local_viewer;
+  lit.eye = to_d(setup.viewer.position);
   for (int l = 0; l < setup.light_count; ++l) {
+    const Light& light = setup.lights[l];
+    lit.kind[l] = light.kind;
+    lit.positional = lit.positional || light.kind != LightKind::directional;
+    lit.position[l] = to_d(light.position);
+    lit.attenuation[l] = to_d(light.attenuation);
+    lit.spot_axis[l] = unit_or_zero(to_d(light.spot_axis));
+    const bool cone = light.kind == LightKind::spot && light.spot_cutoff_deg <= 90.0f;
+    lit.spot_cos[l] = cone ? std::cos(double(light.spot_cutoff_deg) * M_PI / 180.0) : -2.0;
+    lit.spot_exponent[l] = light.spot_exponent;
     lit.l[l] = unit_or_zero(to_d(setup.lights[l].direction));
     lit.h[l] = setup.viewer.kind == ViewerKind::half_vector ? unit_or_zero(to_d(setup.half_vectors[l]))
                                                              : unit_or_zero(lit.l[l] + view);
@@ -45,15 +58,98 @@ double shade_unit(const Lighting& lit, const glm::dvec3& n) {
   return std::clamp(sum, 0.0, 1.0);
 }
 
+namespace {
+
+// What a positional pixel sees: its unit normal, unit V, and per light unit L and the factor g.
+struct PositionalPixel {
+  bool ambient_only = false;
+  glm::dvec3 n{0.0}, v{0.0}, l[kMaxLights];
+  double g[kMaxLights] = {}, minus_ls[kMaxLights] = {};
+};
+
+bool finite4(const float* v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]);
+}
+
+PositionalPixel positional_pixel(const Lighting& lit, const Span& span, int i, const glm::dvec3& n) {
+  PositionalPixel px;
+  px.n = n;
+  if (!finite4(span.p0) || !finite4(span.dp)) {
+    px.ambient_only = true;
+    return px;
+  }
+  double h[4];
+  for (int c = 0; c < 4; ++c) h[c] = double(span.p0[c]) + double(i) * double(span.dp[c]);
+  const double inv_w = h[3];
+  if (!(inv_w > 0.0)) {
+    px.ambient_only = true;
+    return px;
+  }
+  const glm::dvec3 xyz(h[0], h[1], h[2]);
+  // pos (1/w) - xyz = (pos - X) / w: the direction of pos - X, and |.| / (1/w) the true distance.
+  px.v = lit.local_viewer ? unit_or_zero(lit.eye * inv_w - xyz) : lit.view;
+  for (int l = 0; l < lit.light_count; ++l) {
+    px.g[l] = 1.0;
+    if (lit.kind[l] == LightKind::directional) {
+      px.l[l] = lit.l[l];
+      continue;
+    }
+    const glm::dvec3 q = lit.position[l] * inv_w - xyz;
+    px.l[l] = unit_or_zero(q);
+    const double d = glm::length(q) / inv_w;
+    const glm::dvec3& k = lit.attenuation[l];
+    px.g[l] = 1.0 / (k.x + d * (k.y + d * k.z));
+    px.minus_ls[l] = -glm::dot(px.l[l], lit.spot_axis[l]);
+    if (lit.spot_cos[l] > -1.5) {
+      const double c = px.minus_ls[l];
+      px.g[l] *= c >= lit.spot_cos[l] ? std::pow(std::max(c, 0.0), lit.spot_exponent[l]) : 0.0;
+    }
+  }
+  return px;
+}
+
+double shade_positional(const Lighting& lit, const PositionalPixel& px) {
+  if (px.ambient_only) return std::clamp(lit.ambient, 0.0, 1.0);
+  double sum = lit.ambient;
+  for (int l = 0; l < lit.light_count; ++l) {
+    double term = lit.kd[l] * std::max(glm::dot(px.n, px.l[l]), 0.0);
+    if (lit.ks[l] > 0.0) {
+      // H = normalize(L + V); at L = -V there is none and N.H counts as 0 (0^0 = 1, as in the kernels).
+      const glm::dvec3 hv = unit_or_zero(px.l[l] + px.v);
+      term += lit.ks[l] * std::pow(std::clamp(glm::dot(px.n, hv), 0.0, 1.0), lit.exponent);
+    }
+    sum += px.g[l] * term;
+  }
+  return std::clamp(sum, 0.0, 1.0);
+}
+
+}  // namespace
+
+double spot_edge_distance(const Lighting& lit, const Span& span, int i) {
+  double best = 1.0;
+  if (!lit.positional) return best;
+  const PositionalPixel px = positional_pixel(lit, span, i, glm::dvec3(0.0));
+  if (px.ambient_only) return best;
+  for (int l = 0; l < lit.light_count; ++l) {
+    if (lit.kind[l] == LightKind::spot && lit.spot_cos[l] > -1.5) {
+      best = std::min(best, std::abs(px.minus_ls[l] - lit.spot_cos[l]));
+    }
+  }
+  return best;
+}
+
 double phong_pixel(const Lighting& lit, const Span& span, int i) {
   const glm::dvec3 n0 = to_d(span.n0), dn = to_d(span.dn);
   const glm::dvec3 nm = n0 + double(span.count - 1) * dn;
-  if (!finite(n0) || !finite(dn) || !finite(nm)) return shade_unit(lit, glm::dvec3(0.0));
+  // Whole spans of non-finite or zero normals: ambient only in positional scenes (the kernels' ambient state).
+  const double ambient_only = std::clamp(lit.ambient, 0.0, 1.0);
+  if (!finite(n0) || !finite(dn) || !finite(nm)) return lit.positional ? ambient_only : shade_unit(lit, glm::dvec3(0.0));
   // Scale first so that huge or tiny normals neither overflow nor underflow in double.
   const double big = std::max({std::abs(n0.x), std::abs(n0.y), std::abs(n0.z), std::abs(nm.x), std::abs(nm.y),
                                std::abs(nm.z)});
-  if (!(big > 0.0)) return shade_unit(lit, glm::dvec3(0.0));
+  if (!(big > 0.0)) return lit.positional ? ambient_only : shade_unit(lit, glm::dvec3(0.0));
   const glm::dvec3 p = (n0 + double(i) * dn) / big;
+  if (lit.positional) return shade_positional(lit, positional_pixel(lit, span, i, unit_or_zero(p)));
   return shade_unit(lit, unit_or_zero(p));
 }
 

@@ -18,14 +18,30 @@ struct Lighting {
   double kd[kMaxLights] = {}, ks[kMaxLights] = {};
   double ambient = 0.0, exponent = 1.0;
   glm::dvec3 colour{1.0};
+  // Positional scenes (a point or spot light or a local viewer): per pixel L, V and H from the positions.
+  bool positional = false;
+  bool local_viewer = false;
+  glm::dvec3 view{0.0, 0.0, 1.0}, eye{0.0};
+  LightKind kind[kMaxLights] = {};
+  glm::dvec3 position[kMaxLights];
+  glm::dvec3 attenuation[kMaxLights];    // k_c, k_l, k_q
+  glm::dvec3 spot_axis[kMaxLights];      // unit
+  double spot_cos[kMaxLights] = {};      // cos(cut-off); -2 for no cone
+  double spot_exponent[kMaxLights] = {};
 };
 Lighting lighting_from(const ShadingSetup& setup);
 
 // Intensity of a unit normal (zero vector: ambient only), clamped to [0, 1].
 double shade_unit(const Lighting& lit, const glm::dvec3& n);
 
-// Standard Phong at pixel i of the span; non-finite inputs give ambient only, as in the kernels.
+// Standard Phong at pixel i of the span; non-finite inputs give ambient only, as in the kernels. In positional
+// scenes L, V and H are those of the pixel's true position (span.p0 + i span.dp, divided by its 1/w), with
+// attenuation by the true distance and the spot cone; a pixel with 1/w <= 0 gets ambient only.
 double phong_pixel(const Lighting& lit, const Span& span, int i);
+// Positional scenes: -L.S minus cos(cut-off) at pixel i for each spot light, the smallest in magnitude (a
+// pixel within float rounding of a cone's edge may fall on either side of it in float: tests skip those).
+// Returns 1 when the scene has no spot light.
+double spot_edge_distance(const Lighting& lit, const Span& span, int i);
 // Phong for every pixel of the span (out: span.count values).
 void phong_span(const Lighting& lit, const Span& span, double* out);
 // Slerp between the unit ends, t = i / (count - 1) (out: span.count values).

@@ -40,8 +40,13 @@ static_assert(SPANSHADE_STATUS_OK == int(Status::ok) && SPANSHADE_STATUS_BAD_MET
               SPANSHADE_STATUS_UNSUPPORTED_VIEWER == int(Status::unsupported_viewer) &&
               SPANSHADE_STATUS_NULL_ARGUMENT == int(Status::null_argument) &&
               SPANSHADE_STATUS_BAD_COUNT == int(Status::bad_count) &&
-              SPANSHADE_STATUS_BAD_SHADER == int(Status::bad_shader));
-static_assert(SPANSHADE_LIGHT_DIRECTIONAL == int(LightKind::directional) && SPANSHADE_LIGHT_POINT == int(LightKind::point));
+              SPANSHADE_STATUS_BAD_SHADER == int(Status::bad_shader) &&
+              SPANSHADE_STATUS_BAD_LIGHT_POSITION == int(Status::bad_light_position) &&
+              SPANSHADE_STATUS_BAD_ATTENUATION == int(Status::bad_attenuation) &&
+              SPANSHADE_STATUS_BAD_SPOT == int(Status::bad_spot) &&
+              SPANSHADE_STATUS_UNSUPPORTED_METHOD == int(Status::unsupported_method));
+static_assert(SPANSHADE_LIGHT_DIRECTIONAL == int(LightKind::directional) && SPANSHADE_LIGHT_POINT == int(LightKind::point) &&
+              SPANSHADE_LIGHT_SPOT == int(LightKind::spot));
 static_assert(SPANSHADE_VIEWER_INFINITE == int(ViewerKind::infinite) &&
               SPANSHADE_VIEWER_HALF_VECTOR == int(ViewerKind::half_vector) &&
               SPANSHADE_VIEWER_LOCAL == int(ViewerKind::local));
@@ -63,6 +68,10 @@ SPANSHADE_SAME_FIELD(spanshade_light, Light, kind);
 SPANSHADE_SAME_FIELD(spanshade_light, Light, direction);
 SPANSHADE_SAME_FIELD(spanshade_light, Light, position);
 SPANSHADE_SAME_FIELD(spanshade_light, Light, intensity);
+SPANSHADE_SAME_FIELD(spanshade_light, Light, attenuation);
+SPANSHADE_SAME_FIELD(spanshade_light, Light, spot_axis);
+SPANSHADE_SAME_FIELD(spanshade_light, Light, spot_cutoff_deg);
+SPANSHADE_SAME_FIELD(spanshade_light, Light, spot_exponent);
 static_assert(sizeof(spanshade_viewer) == sizeof(Viewer));
 SPANSHADE_SAME_FIELD(spanshade_viewer, Viewer, kind);
 SPANSHADE_SAME_FIELD(spanshade_viewer, Viewer, direction);
@@ -80,6 +89,8 @@ static_assert(sizeof(spanshade_span) == sizeof(Span));
 SPANSHADE_SAME_FIELD(spanshade_span, Span, count);
 SPANSHADE_SAME_FIELD(spanshade_span, Span, n0);
 SPANSHADE_SAME_FIELD(spanshade_span, Span, dn);
+SPANSHADE_SAME_FIELD(spanshade_span, Span, p0);
+SPANSHADE_SAME_FIELD(spanshade_span, Span, dp);
 static_assert(sizeof(spanshade_span_job) == sizeof(SpanJob));
 SPANSHADE_SAME_FIELD(spanshade_span_job, SpanJob, span);
 SPANSHADE_SAME_FIELD(spanshade_span_job, SpanJob, intensity);
@@ -88,6 +99,7 @@ static_assert(sizeof(spanshade_triangle) == sizeof(Triangle));
 SPANSHADE_SAME_FIELD(spanshade_triangle, Triangle, x);
 SPANSHADE_SAME_FIELD(spanshade_triangle, Triangle, y);
 SPANSHADE_SAME_FIELD(spanshade_triangle, Triangle, normal);
+SPANSHADE_SAME_FIELD(spanshade_triangle, Triangle, position);
 static_assert(sizeof(spanshade_triangle_span) == sizeof(TriangleSpan));
 SPANSHADE_SAME_FIELD(spanshade_triangle_span, TriangleSpan, x);
 SPANSHADE_SAME_FIELD(spanshade_triangle_span, TriangleSpan, y);

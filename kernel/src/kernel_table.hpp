@@ -27,11 +27,31 @@ inline constexpr bool kIntExponent = static_cast<int>(V) % kOneLightVariants == 
 template <Variant V>
 inline constexpr bool kOneLight = static_cast<int>(V) >= kOneLightVariants;
 
+// Positional scenes (point or spot lights, a local viewer; method_positional.hpp): a row per method that
+// shades them, a column per material (Variant diffuse, specular_int, specular_general: the light count is a
+// loop bound there, each pixel already does far more than the loop costs) and per scene: infinite or local
+// viewer, with or without light factors (attenuation, spot cones), so a scene pays only for what it has.
+inline constexpr int kPositionalRows = 4;    // floor, exact-naive, exact, exact-ieee (adaptive: exact's row)
+inline constexpr int kPositionalScenes = 4;
+constexpr int positional_row(Method m) noexcept {
+  switch (m) {
+    case Method::floor: return 0;
+    case Method::exact_naive: return 1;
+    case Method::exact_ieee: return 3;
+    default: return 2;  // exact, adaptive
+  }
+}
+inline constexpr int positional_scene(bool local_viewer, bool factors) noexcept {
+  return (local_viewer ? 1 : 0) + (factors ? 2 : 0);
+}
+
 struct KernelTable {
   Isa isa;
   const char* name;
   SpanFn fns[kMethodCount][kVariantCount];
   TriangleFn triangle_fns[kMethodCount][kVariantCount];
+  SpanFn positional_fns[kPositionalRows][kOneLightVariants][kPositionalScenes];
+  TriangleFn positional_triangle_fns[kPositionalRows][kOneLightVariants][kPositionalScenes];
 };
 
 // Defined in isa_<name>.cpp; only the ones in SPANSHADE_ISAS are built (SPANSHADE_HAVE_<NAME> says which).

@@ -25,6 +25,7 @@ using detail::kSpecular;
 #include "method_gouraud.hpp"
 #include "method_slerp.hpp"
 #include "method_adaptive.hpp"
+#include "method_positional.hpp"
 
 // Method M, specialized for variant V, on one span whose setup is lane s.k of a batch.
 template <class Arch, Method M, Variant V>
@@ -126,10 +127,31 @@ constexpr void fill_row(detail::KernelTable& t) noexcept {
   t.triangle_fns[m][5] = &triangle_kernel<Arch, M, Variant::specular_general_one_light>;
 }
 
+// The positional kernels of one method row (kernel_table.hpp), for each material and scene.
+template <class Arch, Method M, Variant V>
+constexpr void fill_positional_cell(detail::KernelTable& t, int row) noexcept {
+  const int v = static_cast<int>(V);
+  t.positional_fns[row][v][detail::positional_scene(false, false)] = &positional_span_kernel<Arch, M, V, false, false>;
+  t.positional_fns[row][v][detail::positional_scene(true, false)] = &positional_span_kernel<Arch, M, V, true, false>;
+  t.positional_fns[row][v][detail::positional_scene(false, true)] = &positional_span_kernel<Arch, M, V, false, true>;
+  t.positional_fns[row][v][detail::positional_scene(true, true)] = &positional_span_kernel<Arch, M, V, true, true>;
+  t.positional_triangle_fns[row][v][detail::positional_scene(false, false)] = &positional_triangle_kernel<Arch, M, V, false, false>;
+  t.positional_triangle_fns[row][v][detail::positional_scene(true, false)] = &positional_triangle_kernel<Arch, M, V, true, false>;
+  t.positional_triangle_fns[row][v][detail::positional_scene(false, true)] = &positional_triangle_kernel<Arch, M, V, false, true>;
+  t.positional_triangle_fns[row][v][detail::positional_scene(true, true)] = &positional_triangle_kernel<Arch, M, V, true, true>;
+}
+template <class Arch, Method M>
+constexpr void fill_positional_row(detail::KernelTable& t) noexcept {
+  const int row = detail::positional_row(M);
+  fill_positional_cell<Arch, M, Variant::diffuse>(t, row);
+  fill_positional_cell<Arch, M, Variant::specular_int>(t, row);
+  fill_positional_cell<Arch, M, Variant::specular_general>(t, row);
+}
+
 // The table for one ISA, in Method order.
 template <class Arch>
 constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
-  detail::KernelTable t{isa, name, {}, {}};
+  detail::KernelTable t{isa, name, {}, {}, {}, {}};
   fill_row<Arch, Method::exact_naive>(t);
   fill_row<Arch, Method::exact>(t);
   fill_row<Arch, Method::exact_ieee>(t);
@@ -139,6 +161,10 @@ constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
   fill_row<Arch, Method::bisection>(t);
   fill_row<Arch, Method::adaptive>(t);
   fill_row<Arch, Method::floor>(t);
+  fill_positional_row<Arch, Method::floor>(t);
+  fill_positional_row<Arch, Method::exact_naive>(t);
+  fill_positional_row<Arch, Method::exact>(t);
+  fill_positional_row<Arch, Method::exact_ieee>(t);
   return t;
 }
 

@@ -63,11 +63,16 @@ const char* status_message(Status s) noexcept {
     case Status::bad_coefficient: return "ambient, diffuse, specular and light intensity must be finite and >= 0, colour in [0, 1]";
     case Status::bad_light_count: return "light_count must be in [1, kMaxLights]";
     case Status::bad_light_direction: return "light, view and half vectors must be finite and non-zero";
-    case Status::unsupported_light: return "point lights are not implemented by this version";
-    case Status::unsupported_viewer: return "a local viewer is not implemented by this version";
+    case Status::unsupported_light: return "unknown light kind (expected directional, point or spot)";
+    case Status::unsupported_viewer: return "unknown viewer kind, or half_vector with a point or spot light";
     case Status::null_argument: return "a required pointer argument is null";
     case Status::bad_count: return "span count must be in [0, kMaxSpanPixels]";
     case Status::bad_shader: return "the Shader was not filled by prepare()";
+    case Status::bad_light_position: return "point and spot light positions and the local viewer position must be finite";
+    case Status::bad_attenuation: return "attenuation k_c, k_l, k_q must be finite and >= 0, not all zero";
+    case Status::bad_spot: return "spot axis must be finite and non-zero, cut-off in [0, 90] degrees or 180, exponent in [0, 4096]";
+    case Status::unsupported_method:
+      return "this method does not shade point or spot lights or a local viewer (use exact, exact-ieee, exact-naive, adaptive or floor)";
   }
   return "unknown status";
 }

@@ -10,6 +10,44 @@ namespace {
 constexpr std::uint32_t kShaderMagic = 0x5350534Eu;  // "SPSN": set only by a successful prepare()
 
 bool finite_nonneg(float x) noexcept { return std::isfinite(x) && x >= 0.0f; }
+bool finite3(const float* v) noexcept { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+
+bool unit3(const float* v, double* out) noexcept;
+
+// The methods that shade positional scenes (spanshade.h, after Method).
+bool positional_method(Method m) noexcept {
+  return m == Method::exact || m == Method::exact_ieee || m == Method::exact_naive || m == Method::adaptive ||
+         m == Method::floor;
+}
+
+// A point or spot light's constants; the status of the first thing wrong with it.
+Status prepare_positional_light(const Light& light, detail::PreparedLight& pl) noexcept {
+  if (!finite3(light.position)) return Status::bad_light_position;
+  const float* k = light.attenuation;
+  if (!finite_nonneg(k[0]) || !finite_nonneg(k[1]) || !finite_nonneg(k[2]) || k[0] + k[1] + k[2] <= 0.0f) {
+    return Status::bad_attenuation;
+  }
+  pl.positional = 1;
+  for (int c = 0; c < 3; ++c) {
+    pl.pos[c] = light.position[c];
+    pl.att[c] = k[c];
+  }
+  pl.attenuated = !(k[0] == 1.0f && k[1] == 0.0f && k[2] == 0.0f);
+  if (light.kind != LightKind::spot) return Status::ok;
+  double axis[3];
+  const float cutoff = light.spot_cutoff_deg;
+  const bool cone = cutoff >= 0.0f && cutoff <= 90.0f;
+  if (!unit3(light.spot_axis, axis) || !(cone || cutoff == 180.0f)) return Status::bad_spot;
+  if (!std::isfinite(light.spot_exponent) || light.spot_exponent < 0.0f || light.spot_exponent > kMaxExponent) {
+    return Status::bad_spot;
+  }
+  if (!cone) return Status::ok;  // 180 deg: no cone, a point light (OpenGL's convention)
+  pl.spot = 1;
+  for (int c = 0; c < 3; ++c) pl.spot_axis[c] = static_cast<float>(axis[c]);
+  pl.spot_cos = static_cast<float>(std::cos(double(cutoff) * M_PI / 180.0));
+  pl.spot_exponent = light.spot_exponent;
+  return Status::ok;
+}
 
 // Unit vector in double; false for zero, NaN or Inf.
 bool unit3(const float* v, double* out) noexcept {
@@ -108,35 +146,56 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
     if (!finite_nonneg(c) || c > 1.0f) return Status::bad_coefficient;
   }
   if (setup.light_count < 1 || setup.light_count > kMaxLights) return Status::bad_light_count;
-  if (setup.viewer.kind == ViewerKind::local) return Status::unsupported_viewer;
-  if (setup.viewer.kind != ViewerKind::infinite && setup.viewer.kind != ViewerKind::half_vector) {
+  const ViewerKind viewer = setup.viewer.kind;
+  if (viewer != ViewerKind::infinite && viewer != ViewerKind::half_vector && viewer != ViewerKind::local) {
     return Status::unsupported_viewer;
   }
+  bool positional = viewer == ViewerKind::local;
+  for (int l = 0; l < setup.light_count; ++l) {
+    const LightKind kind = setup.lights[l].kind;
+    if (kind != LightKind::directional && kind != LightKind::point && kind != LightKind::spot) {
+      return Status::unsupported_light;
+    }
+    if (kind != LightKind::directional) positional = true;
+  }
+  // half_vector gives H per light: it has no meaning once L varies over the surface.
+  if (positional && viewer == ViewerKind::half_vector) return Status::unsupported_viewer;
   double view[3] = {0, 0, 1};
-  if (setup.viewer.kind == ViewerKind::infinite && !unit3(setup.viewer.direction, view)) {
+  if (viewer == ViewerKind::infinite && !unit3(setup.viewer.direction, view)) {
     return Status::bad_light_direction;
   }
+  if (viewer == ViewerKind::local && !finite3(setup.viewer.position)) return Status::bad_light_position;
 
   detail::Prepared& p = out->prepared;
   p.light_count = setup.light_count;
   p.specular = false;
+  p.positional = positional;
+  p.local_viewer = viewer == ViewerKind::local;
+  for (int k = 0; k < 3; ++k) {
+    p.eye[k] = p.local_viewer ? setup.viewer.position[k] : 0.0f;
+    p.view[k] = static_cast<float>(view[k]);
+  }
   for (int l = 0; l < setup.light_count; ++l) {
     const Light& light = setup.lights[l];
-    if (light.kind == LightKind::point) return Status::unsupported_light;
-    if (light.kind != LightKind::directional) return Status::unsupported_light;
     if (!finite_nonneg(light.intensity)) return Status::bad_coefficient;
-    double L[3], H[3];
-    if (!unit3(light.direction, L)) return Status::bad_light_direction;
-    if (setup.viewer.kind == ViewerKind::half_vector) {
-      if (!unit3(setup.half_vectors[l], H)) return Status::bad_light_direction;
-    } else {
-      // H = normalize(L + V) in double: rounding the sum to float first loses H when L is nearly -V.
-      // L = -V: no half vector exists and the highlight can never face the viewer; leave H = 0.
-      const double sum[3] = {L[0] + view[0], L[1] + view[1], L[2] + view[2]};
-      const double len = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
-      for (int k = 0; k < 3; ++k) H[k] = len > 1e-300 ? sum[k] / len : 0.0;
-    }
     detail::PreparedLight& pl = p.lights[l];
+    pl = detail::PreparedLight{};
+    double L[3] = {0, 0, 0}, H[3] = {0, 0, 0};
+    if (light.kind == LightKind::directional) {
+      if (!unit3(light.direction, L)) return Status::bad_light_direction;
+      if (viewer == ViewerKind::half_vector) {
+        if (!unit3(setup.half_vectors[l], H)) return Status::bad_light_direction;
+      } else if (viewer == ViewerKind::infinite) {
+        // H = normalize(L + V) in double: rounding the sum to float first loses H when L is nearly -V.
+        // L = -V: no half vector exists and the highlight can never face the viewer; leave H = 0.
+        const double sum[3] = {L[0] + view[0], L[1] + view[1], L[2] + view[2]};
+        const double len = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+        for (int k = 0; k < 3; ++k) H[k] = len > 1e-300 ? sum[k] / len : 0.0;
+      }
+      for (int k = 0; k < 3; ++k) pl.pos[k] = static_cast<float>(L[k]);
+    } else {
+      if (const Status st = prepare_positional_light(light, pl); st != Status::ok) return st;
+    }
     for (int k = 0; k < 3; ++k) {
       pl.l[k] = static_cast<float>(L[k]);
       pl.h[k] = static_cast<float>(H[k]);
@@ -146,6 +205,7 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
     if (!std::isfinite(pl.kd) || !std::isfinite(pl.ks)) return Status::bad_coefficient;
     if (pl.ks > 0.0f) p.specular = true;
   }
+  if (positional && !positional_method(setup.method)) return Status::unsupported_method;
   for (int l = setup.light_count; l < kMaxLights; ++l) p.lights[l] = detail::PreparedLight{};
   p.ambient = mat.ambient;
   for (int k = 0; k < 3; ++k) p.colour[k] = mat.colour[k];
@@ -163,8 +223,17 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   const detail::Variant variant = static_cast<detail::Variant>(
       static_cast<int>(material) + (p.light_count == 1 ? detail::kOneLightVariants : 0));
   const detail::KernelTable* table = detail::table_for(isa);
-  out->fn = table->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
-  out->triangle_fn = table->triangle_fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
+  if (positional) {
+    bool factors = false;
+    for (int l = 0; l < p.light_count; ++l) factors = factors || p.lights[l].attenuated || p.lights[l].spot;
+    const int row = detail::positional_row(setup.method);
+    const int scene = detail::positional_scene(p.local_viewer, factors);
+    out->fn = table->positional_fns[row][static_cast<int>(material)][scene];
+    out->triangle_fn = table->positional_triangle_fns[row][static_cast<int>(material)][scene];
+  } else {
+    out->fn = table->fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
+    out->triangle_fn = table->triangle_fns[static_cast<int>(setup.method)][static_cast<int>(variant)];
+  }
   out->magic = kShaderMagic;
   return Status::ok;
 }

@@ -237,4 +237,50 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
   if (p.method == Method::adaptive && out->tier != 0) set_arc_planes(p, nb, gx, gy, out);  // tier 1's bound
 }
 
+void triangle_planes(const Triangle& t, TrianglePlanes* out) noexcept {
+  out->x0 = t.x[0];
+  out->y0 = t.y[0];
+  const double ex1 = double(t.x[1]) - t.x[0], ey1 = double(t.y[1]) - t.y[0];
+  const double ex2 = double(t.x[2]) - t.x[0], ey2 = double(t.y[2]) - t.y[0];
+  const double det = ex1 * ey2 - ex2 * ey1;
+  const double extent = std::max({std::fabs(ex1), std::fabs(ey1), std::fabs(ex2), std::fabs(ey2)});
+  const bool flat = !(std::fabs(det) > 1e-9 * extent * extent);
+  // One plane per component: value at vertex 0 and its gradient (the vertex mean and none without area).
+  const auto plane = [&](double v0, double v1, double v2, double& at0, double& gx, double& gy) {
+    if (flat) {
+      at0 = (v0 + v1 + v2) / 3.0;
+      gx = gy = 0.0;
+      return;
+    }
+    const double d1 = v1 - v0, d2 = v2 - v0;
+    at0 = v0;
+    gx = (d1 * ey2 - d2 * ey1) / det;
+    gy = (d2 * ex1 - d1 * ex2) / det;
+  };
+  for (int c = 0; c < 3; ++c) plane(t.normal[0][c], t.normal[1][c], t.normal[2][c], out->n[c], out->ngx[c], out->ngy[c]);
+  for (int c = 0; c < 4; ++c) {
+    plane(t.position[0][c], t.position[1][c], t.position[2][c], out->w[c], out->wgx[c], out->wgy[c]);
+  }
+  if (!std::isfinite(det)) {
+    for (int c = 0; c < 3; ++c) out->n[c] = NAN;
+  }
+}
+
+SpanJob span_of(const TrianglePlanes& t, const TriangleSpan& ts) noexcept {
+  const double dx = double(ts.x) + 0.5 - t.x0, dy = double(ts.y) + 0.5 - t.y0;
+  SpanJob j;
+  j.span.count = ts.count;
+  for (int c = 0; c < 3; ++c) {
+    j.span.n0[c] = static_cast<float>(t.n[c] + dx * t.ngx[c] + dy * t.ngy[c]);
+    j.span.dn[c] = static_cast<float>(t.ngx[c]);
+  }
+  for (int c = 0; c < 4; ++c) {
+    j.span.p0[c] = static_cast<float>(t.w[c] + dx * t.wgx[c] + dy * t.wgy[c]);
+    j.span.dp[c] = static_cast<float>(t.wgx[c]);
+  }
+  j.intensity = ts.intensity;
+  j.rgba = ts.rgba;
+  return j;
+}
+
 }  // namespace spanshade::detail

@@ -45,4 +45,16 @@ struct TriangleState {
 // The state of triangle t.
 void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) noexcept;
 
+// Positional scenes: the triangle's normal and homogeneous position as planes in screen space, in double,
+// relative to vertex 0: A(X, Y) = a + (X - x0) gx + (Y - y0) gy. Zero screen area: the vertex mean, no
+// gradient; non-finite data: NaN (the span shades ambient only).
+struct TrianglePlanes {
+  double x0, y0;
+  double n[3], ngx[3], ngy[3];
+  double w[4], wgx[4], wgy[4];
+};
+void triangle_planes(const Triangle& t, TrianglePlanes* out) noexcept;
+// The Span shade_span() takes for span ts of the triangle: n0, dn, p0, dp at its first pixel centre.
+SpanJob span_of(const TrianglePlanes& t, const TriangleSpan& ts) noexcept;
+
 }  // namespace spanshade::detail

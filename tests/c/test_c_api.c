@@ -2,6 +2,7 @@
  * bit, the error paths must report the C++ statuses, and nothing may be written outside a span. */
 #include <spanshade/spanshade_c.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -86,7 +87,7 @@ static void test_names(void) {
   CHECK(spanshade_isa_from_name("best", &value) == 1 && value == SPANSHADE_ISA_BEST, "best");
   CHECK(strcmp(spanshade_isa_name(SPANSHADE_ISA_AVX512), "avx512") == 0, "avx512");
   CHECK(strcmp(spanshade_isa_name(SPANSHADE_ISA_BEST + 1), "unknown") == 0, "256 must not wrap to scalar");
-  for (i = 0; i <= SPANSHADE_STATUS_BAD_SHADER; ++i) {
+  for (i = 0; i <= SPANSHADE_STATUS_UNSUPPORTED_METHOD; ++i) {
     CHECK(strcmp(spanshade_status_message(i), cxx_status_message(i)) == 0, "status %d", i);
   }
   CHECK(strcmp(spanshade_status_message(SPANSHADE_STATUS_OK), "ok") == 0, "ok");
@@ -307,7 +308,20 @@ static void test_errors(void) {
   CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_EXPONENT, "exponent");
   spanshade_setup_init(&setup);
   setup.viewer.kind = SPANSHADE_VIEWER_LOCAL;
-  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_UNSUPPORTED_VIEWER, "local viewer");
+  setup.viewer.position[0] = NAN;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_LIGHT_POSITION, "local viewer at NaN");
+  spanshade_setup_init(&setup);
+  setup.lights[0].kind = SPANSHADE_LIGHT_POINT;
+  setup.lights[0].attenuation[0] = -1.0f;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_ATTENUATION, "negative attenuation");
+  spanshade_setup_init(&setup);
+  setup.lights[0].kind = SPANSHADE_LIGHT_SPOT;
+  setup.lights[0].spot_cutoff_deg = 120.0f;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_SPOT, "spot cut-off");
+  spanshade_setup_init(&setup);
+  setup.lights[0].kind = SPANSHADE_LIGHT_POINT;
+  setup.method = SPANSHADE_METHOD_GOURAUD;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_UNSUPPORTED_METHOD, "gouraud with a point light");
 
   spanshade_setup_init(&setup);
   CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "defaults prepare");
@@ -321,8 +335,67 @@ static void test_errors(void) {
   CHECK(spanshade_shade_spans(&shader, NULL, 0) == SPANSHADE_STATUS_OK, "no jobs");
 }
 
+/* Point and spot lights and a local viewer through the C API: the same bits as the C++ API, every positional
+ * method and supported ISA, on spans with perspective positions. */
+static void test_positional(void) {
+  static const int methods[] = {SPANSHADE_METHOD_EXACT, SPANSHADE_METHOD_EXACT_IEEE, SPANSHADE_METHOD_EXACT_NAIVE,
+                                SPANSHADE_METHOD_ADAPTIVE, SPANSHADE_METHOD_FLOOR};
+  int mi, isa, c;
+  for (mi = 0; mi < (int)(sizeof methods / sizeof methods[0]); ++mi) {
+    for (isa = 0; isa < SPANSHADE_ISA_COUNT; ++isa) {
+      spanshade_setup setup;
+      spanshade_shader shader;
+      spanshade_span span;
+      float got[40], want[40];
+      uint32_t got_rgba[40], want_rgba[40];
+      if (!spanshade_isa_supported(isa)) continue;
+      spanshade_setup_init(&setup);
+      setup.material.ambient = CASE_AMBIENT;
+      setup.material.diffuse = CASE_DIFFUSE;
+      setup.material.specular = CASE_SPECULAR;
+      setup.material.exponent = CASE_EXPONENT;
+      setup.light_count = 2;
+      setup.lights[0].kind = SPANSHADE_LIGHT_POINT;
+      setup.lights[0].position[0] = 1.0f;
+      setup.lights[0].position[1] = 2.0f;
+      setup.lights[0].position[2] = 3.0f;
+      setup.lights[0].attenuation[1] = 0.1f;
+      setup.lights[0].attenuation[2] = 0.02f;
+      setup.lights[1].kind = SPANSHADE_LIGHT_SPOT;
+      setup.lights[1].position[0] = -1.0f;
+      setup.lights[1].position[1] = 1.0f;
+      setup.lights[1].position[2] = 2.0f;
+      setup.lights[1].spot_axis[2] = -1.0f;
+      setup.lights[1].spot_cutoff_deg = 30.0f;
+      setup.lights[1].spot_exponent = 2.0f;
+      setup.viewer.kind = SPANSHADE_VIEWER_LOCAL;
+      setup.viewer.position[2] = 1.0f;
+      setup.method = (uint8_t)methods[mi];
+      setup.isa = (uint8_t)isa;
+      setup.tolerance_lsb = CASE_TOLERANCE;
+      CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "positional prepare, method %d", methods[mi]);
+      memset(&span, 0, sizeof span);
+      span.count = 40;
+      span.n0[0] = -0.3f;
+      span.n0[2] = 0.25f;
+      span.dn[0] = 0.015f;
+      for (c = 0; c < 4; ++c) {
+        span.p0[c] = c == 3 ? 0.25f : (c == 0 ? -0.4f : -1.0f + 0.1f * (float)c);
+        span.dp[c] = c == 0 ? 0.02f : (c == 3 ? 0.001f : 0.0f);
+      }
+      CHECK(spanshade_shade_span(&shader, &span, got, got_rgba) == SPANSHADE_STATUS_OK, "positional span");
+      CHECK(cxx_shade_positional(methods[mi], isa, span.count, span.n0, span.dn, span.p0, span.dp, want, want_rgba) ==
+                SPANSHADE_STATUS_OK, "positional C++ side");
+      CHECK(memcmp(got, want, sizeof got) == 0 && memcmp(got_rgba, want_rgba, sizeof got_rgba) == 0,
+            "positional: C and C++ differ (method %d, isa %d)", methods[mi], isa);
+      CHECK(got[0] > CASE_AMBIENT, "positional: the lights reach the span");
+    }
+  }
+}
+
 int main(void) {
   test_names();
+  test_positional();
   test_isa_queries();
   test_same_as_cxx();
   test_batch_and_copy();

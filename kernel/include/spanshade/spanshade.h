@@ -11,13 +11,22 @@
 //   if (spanshade::prepare(setup, &shader) != spanshade::Status::ok) { ... status_message(...) ... }
 //   for each span:  spanshade::shade_span(shader, span, intensity_row + x0, rgba_row + x0);
 //
-// Shading model (Blinn-Phong, directional lights, infinite viewer), per pixel with unit normal N:
-//   I = ambient + sum_l intensity_l * (diffuse * max(N.L_l, 0) + specular * max(N.H_l, 0)^exponent)
+// Shading model (Blinn-Phong), per pixel with unit normal N, unit direction to the viewer V, and per light l the
+// unit direction to the light L_l, the half vector H_l = normalize(L_l + V) and a light factor g_l:
+//   I = ambient + sum_l g_l intensity_l * (diffuse * max(N.L_l, 0) + specular * max(N.H_l, 0)^exponent)
 //   intensity output = clamp(I, 0, 1);  rgba8 = round(255 * clamp(I * colour_c, 0, 1)) per channel, alpha 255,
 //   packed as r | g << 8 | b << 16 | a << 24 (bytes R, G, B, A in memory on little-endian machines);
 //   round is to nearest, ties to even, in the default floating-point rounding mode.
 //   Specular is not gated by N.L (pure Phong term); 0^0 = 1.
-//
+// Directional lights and an infinite viewer have constant L, V and H (g = 1). Point and spot lights and a
+// local viewer need the surface position of every pixel (Span::p0, dp): then L, V and H vary along the span
+// too and all three are normalized per pixel, as the paper's introduction describes. For a point or spot
+// light at distance d (the TRUE distance, in the units of the positions):
+//   g = 1 / (k_c + k_l d + k_q d^2)                     (Light::attenuation; off by default: 1, 0, 0)
+//   spot: g *= max(-L.S, 0)^spot_exponent where -L.S >= cos(spot_cutoff_deg), else 0  (S = unit spot_axis)
+// H = (L + V) / |L + V| with |L + V|^2 = 2 + 2 L.V; where L = -V (no half vector) N.H counts as 0. A pixel at
+// a light's own position (d = 0) gets nothing from that light.
+
 // Threads: prepare() and shade_span() touch no global mutable state except the process-wide default ISA,
 // which is chosen once (CPU features + SPANSHADE_ISA) under a thread-safe static. A Shader is immutable;
 // share it freely between threads. shade_span() never allocates and never writes outside [0, count).
@@ -72,6 +81,12 @@ enum class Method : std::uint8_t {
   floor,        // "floor": no normalization at all (linear unnormalized normal). Not a shading method: the
                 //   speed floor the benchmarks time beside the others. Its error is unbounded.
 };
+// Positional scenes (a point or spot light, or a local viewer): exact-naive normalizes N, L, V and H per pixel
+// with sqrt and divisions; exact evaluates every dot product (P.Q, P.R, Q.R, |P|^2, |Q|^2, |R|^2) as a
+// quadratic in i with one inverse square root per vector and one for H (|H|^2 = 2 + 2 L.V); exact-ieee the
+// same with IEEE sqrt and division, no FMA (bit-identical across ISAs); adaptive runs exact's kernels in this
+// version (no per-span decision yet: its error is exact's); floor takes every length as 1. gouraud, lyon,
+// angular and bisection are refused by prepare() (Status::unsupported_method).
 inline constexpr int kMethodCount = 9;
 inline constexpr int kShadingMethodCount = 8;  // methods before `floor`
 
@@ -109,11 +124,16 @@ enum class Status : std::uint8_t {
   bad_coefficient,      // ambient/diffuse/specular/colour/light intensity NaN, infinite or negative
   bad_light_count,      // light_count < 1 or > kMaxLights
   bad_light_direction,  // a light or view direction is zero, NaN or infinite
-  unsupported_light,    // light kind not implemented by this version
-  unsupported_viewer,   // viewer kind not implemented by this version
+  unsupported_light,    // light kind out of range
+  unsupported_viewer,   // viewer kind out of range, or half_vector with a point or spot light
   null_argument,        // a required pointer is null
   bad_count,            // span count < 0 or > kMaxSpanPixels
   bad_shader,           // shade_span() called with a Shader that prepare() did not fill
+  bad_light_position,   // a point/spot light or local viewer position is NaN or infinite
+  bad_attenuation,      // attenuation k_c, k_l, k_q not all finite and >= 0, or all zero
+  bad_spot,             // spot axis zero or non-finite, cut-off outside [0, 90] (and not 180), or exponent
+                        //   NaN, negative or > kMaxExponent
+  unsupported_method,   // the method does not shade this kind of scene (see Method)
 };
 SPANSHADE_API const char* status_message(Status s) noexcept;
 
@@ -124,24 +144,34 @@ inline constexpr std::int32_t kMaxSpanPixels = 1 << 20;
 
 enum class LightKind : std::uint8_t {
   directional,  // direction[] points from the surface towards the light; normalized by prepare()
-  point,        // position[] in the space of Span::p0 (reserved: needs per-pixel positions; not implemented yet)
+  point,        // position[], in the space of Span::p0 / Triangle::position (typically view space)
+  spot,         // a point light with a cone: position[], spot_axis[], spot_cutoff_deg, spot_exponent
 };
 struct Light {
   LightKind kind = LightKind::directional;
-  float direction[3] = {0.0f, 0.0f, 1.0f};
-  float position[3] = {0.0f, 0.0f, 0.0f};
+  float direction[3] = {0.0f, 0.0f, 1.0f};  // directional only
+  float position[3] = {0.0f, 0.0f, 0.0f};   // point and spot only; finite
   float intensity = 1.0f;  // scales this light's diffuse and specular terms
+  // point and spot: intensity / (k_c + k_l d + k_q d^2) with d the true distance from the surface point to
+  // the light; each finite and >= 0, not all zero. {1, 0, 0} (the default) is no attenuation and costs nothing.
+  float attenuation[3] = {1.0f, 0.0f, 0.0f};  // k_c, k_l, k_q
+  // spot only: the cone's axis S from the light outwards (any non-zero length; normalized by prepare()), its
+  // half-angle in degrees, in [0, 90] or exactly 180 (no cone, as OpenGL), and the falloff exponent on -L.S
+  // in [0, kMaxExponent] (0: a hard-edged cone).
+  float spot_axis[3] = {0.0f, 0.0f, -1.0f};
+  float spot_cutoff_deg = 45.0f;
+  float spot_exponent = 0.0f;
 };
 
 enum class ViewerKind : std::uint8_t {
   infinite,     // direction[] points from the surface towards the viewer; H_l = normalize(L_l + V)
-  half_vector,  // the caller gives H_l directly in Light-order in ShadingSetup::half_vectors
-  local,        // position[] (reserved: needs per-pixel positions; not implemented yet)
+  half_vector,  // the caller gives H_l directly in Light-order in ShadingSetup::half_vectors (directional only)
+  local,        // position[] (the eye), in the space of Span::p0: V = normalize(eye - surface point) per pixel
 };
 struct Viewer {
   ViewerKind kind = ViewerKind::infinite;
-  float direction[3] = {0.0f, 0.0f, 1.0f};
-  float position[3] = {0.0f, 0.0f, 0.0f};
+  float direction[3] = {0.0f, 0.0f, 1.0f};  // infinite only
+  float position[3] = {0.0f, 0.0f, 0.0f};   // local only; finite
 };
 
 struct Material {
@@ -169,10 +199,20 @@ struct ShadingSetup {
 namespace detail {
 // Constants prepare() derives; shade_span() reads them. Internal: layout may change between versions.
 struct PreparedLight {
-  float l[3];      // unit direction to the light
-  float h[3];      // unit half vector
+  float l[3];      // unit direction to the light (directional)
+  float h[3];      // unit half vector (directional light, infinite viewer)
   float kd;        // diffuse * intensity
   float ks;        // specular * intensity
+  // Positional scenes (Prepared::positional): Q = pos * (1/w) - (X/w, Y/w, Z/w) for point and spot lights,
+  // Q = pos (the unit direction) for directional ones.
+  float pos[3];
+  float att[3];            // k_c, k_l, k_q (attenuated only)
+  float spot_axis[3];      // unit S (spot only)
+  float spot_cos;          // cos(cut-off)
+  float spot_exponent;
+  std::uint8_t positional; // point or spot
+  std::uint8_t attenuated; // att != {1, 0, 0}
+  std::uint8_t spot;       // a cone (cut-off < 180 deg)
 };
 struct Prepared {
   PreparedLight lights[kMaxLights];
@@ -188,6 +228,10 @@ struct Prepared {
   float gap_max;                  // adaptive: largest direction gap (rad) left for the slerp/Phong and
                                   //   end-length terms (docs/MATH.md §3.2, §3.3); beyond it, exact fallback
   bool specular;                  // any ks > 0
+  bool positional;                // a point or spot light or a local viewer: the positional kernels
+  bool local_viewer;
+  float eye[3];                   // local viewer position
+  float view[3];                  // infinite viewer: unit direction to the viewer
   Method method;
   Isa isa;
 };
@@ -225,10 +269,22 @@ SPANSHADE_API Status prepare(const ShadingSetup& setup, Shader* out) noexcept;
 // Inputs that are NaN/Inf in any component shade the whole span with ambient only; a normal of zero length
 // at a pixel shades that pixel with ambient only. Normals of any finite magnitude are accepted (each span is
 // rescaled by a power of two, which changes nothing but the range).
+//
+// Positions (read only by shaders with a point or spot light or a local viewer; directional scenes ignore
+// them and pay nothing for them): pixel i is at the homogeneous point p0 + i*dp = (X/w, Y/w, Z/w, 1/w), with
+// X, Y, Z the surface position in the space of the light and viewer positions (typically view space) and w
+// the clip-space w: the perspective-correct interpolants a rasterizer carries, affine in screen x. The kernel
+// works with light_pos * (1/w) - (X/w, Y/w, Z/w) and eye * (1/w) - (X/w, Y/w, Z/w), which are affine in i and
+// have exactly the directions of L and V (normalization removes w). An orthographic or affine host passes
+// w = 1, i.e. p0 = (X, Y, Z, 1), dp = (dX, dY, dZ, 0). Likewise passing n/w as the normal (n0 = n_a/w_a, ...)
+// gives the perspective-correct normalized normal. A pixel whose 1/w is not > 0 (behind the eye), and a span
+// whose p0 or dp is NaN or infinite, is shaded with ambient only.
 struct Span {
   std::int32_t count = 0;
   float n0[3] = {0.0f, 0.0f, 1.0f};
   float dn[3] = {0.0f, 0.0f, 0.0f};
+  float p0[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+  float dp[4] = {0.0f, 0.0f, 0.0f, 0.0f};
 };
 // The span whose first pixel has normal na and whose last pixel (count-1) has normal nb.
 SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const float nb[3]) noexcept;
@@ -268,11 +324,15 @@ SPANSHADE_API Status shade_spans(const Shader& shader, const SpanJob* jobs, std:
 //
 // A triangle in screen space: vertex positions in pixels (pixel centres at integer + 0.5, the convention of
 // TriangleSpan) and vertex normals of any length (typically unit). The normal at (x, y) is the affine
-// interpolation of the vertex normals (screen-space barycentrics, no perspective correction; docs/MATH.md §1.3).
+// interpolation of the vertex normals (screen-space barycentrics, no perspective correction; docs/MATH.md §1.3;
+// pass n/w for perspective-correct normals, as for Span). position[v] is vertex v's homogeneous surface
+// position (X/w, Y/w, Z/w, 1/w), the convention of Span::p0, interpolated the same way; read only by
+// positional shaders (point and spot lights, local viewer).
 struct Triangle {
   float x[3] = {0.0f, 1.0f, 0.0f};
   float y[3] = {0.0f, 0.0f, 1.0f};
   float normal[3][3] = {{0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 1.0f}};
+  float position[3][4] = {{0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f}};
 };
 // Pixels x .. x + count - 1 of row y of a triangle; pixel i has its centre at (x + i + 0.5, y + 0.5).
 struct TriangleSpan {
@@ -283,7 +343,7 @@ struct TriangleSpan {
   std::uint32_t* rgba = nullptr;  // count packed pixels, or null
 };
 
-// Shades n spans of one triangle. Each span shades as the Span n0 = N(x + 0.5, y + 0.5), dn = dN/dx would,
+// Shades n spans of one triangle. Each span shades as the Span n0 = N(x + 0.5, y + 0.5), dn = dN/dx (p0, dp likewise) would,
 // with the same numerical contract per method against float64 standard Phong of the triangle's normal field
 // (outputs may differ from shade_span() on such a Span by the float rounding of the plane equations).
 // The per-triangle decisions hold for pixel centres inside the triangle (on its edges included); spans that

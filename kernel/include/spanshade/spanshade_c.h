@@ -82,10 +82,14 @@ enum {
   SPANSHADE_STATUS_UNSUPPORTED_VIEWER,
   SPANSHADE_STATUS_NULL_ARGUMENT,
   SPANSHADE_STATUS_BAD_COUNT,
-  SPANSHADE_STATUS_BAD_SHADER
+  SPANSHADE_STATUS_BAD_SHADER,
+  SPANSHADE_STATUS_BAD_LIGHT_POSITION,
+  SPANSHADE_STATUS_BAD_ATTENUATION,
+  SPANSHADE_STATUS_BAD_SPOT,
+  SPANSHADE_STATUS_UNSUPPORTED_METHOD
 };
 
-enum { SPANSHADE_LIGHT_DIRECTIONAL = 0, SPANSHADE_LIGHT_POINT = 1 };
+enum { SPANSHADE_LIGHT_DIRECTIONAL = 0, SPANSHADE_LIGHT_POINT = 1, SPANSHADE_LIGHT_SPOT = 2 };
 enum { SPANSHADE_VIEWER_INFINITE = 0, SPANSHADE_VIEWER_HALF_VECTOR = 1, SPANSHADE_VIEWER_LOCAL = 2 };
 
 /* ---- shading setup: mirrors spanshade::ShadingSetup field for field ---- */
@@ -98,16 +102,21 @@ typedef struct spanshade_material {
 } spanshade_material;
 
 typedef struct spanshade_light {
-  uint8_t kind;        /* SPANSHADE_LIGHT_* */
-  float direction[3];  /* from the surface towards the light; normalized by prepare */
-  float position[3];   /* reserved for point lights */
+  uint8_t kind;           /* SPANSHADE_LIGHT_* */
+  float direction[3];     /* directional: from the surface towards the light; normalized by prepare */
+  float position[3];      /* point and spot: in the space of the span positions (p0, dp) */
   float intensity;
+  float attenuation[3];   /* point and spot: k_c, k_l, k_q of intensity / (k_c + k_l d + k_q d^2), d the true
+                             distance; {1, 0, 0} (the default) is none */
+  float spot_axis[3];     /* spot: the cone's axis from the light outwards */
+  float spot_cutoff_deg;  /* spot: half-angle in [0, 90], or 180 (no cone) */
+  float spot_exponent;    /* spot: falloff exponent on -L.S, in [0, SPANSHADE_MAX_EXPONENT] */
 } spanshade_light;
 
 typedef struct spanshade_viewer {
   uint8_t kind;        /* SPANSHADE_VIEWER_* */
-  float direction[3];  /* from the surface towards the viewer */
-  float position[3];   /* reserved for a local viewer */
+  float direction[3];  /* infinite: from the surface towards the viewer */
+  float position[3];   /* local: the eye, in the space of the span positions */
 } spanshade_viewer;
 
 typedef struct spanshade_setup {
@@ -139,11 +148,15 @@ typedef struct spanshade_shader {
  * shader is left unusable: shade_span then returns SPANSHADE_STATUS_BAD_SHADER. */
 SPANSHADE_API int spanshade_prepare(const spanshade_setup* setup, spanshade_shader* shader);
 
-/* ---- spans: mirrors spanshade::Span. Pixel i has the unnormalized normal n0 + i*dn. ---- */
+/* ---- spans: mirrors spanshade::Span. Pixel i has the unnormalized normal n0 + i*dn and the homogeneous
+ *      position p0 + i*dp = (X/w, Y/w, Z/w, 1/w) (read only with point/spot lights or a local viewer; an
+ *      affine host passes w = 1: p0 = {X, Y, Z, 1}, dp = {dX, dY, dZ, 0}; see spanshade.h, Span). ---- */
 typedef struct spanshade_span {
   int32_t count;
   float n0[3];
   float dn[3];
+  float p0[4]; /* spanshade_span_between sets {0, 0, 0, 1} */
+  float dp[4]; /* and {0, 0, 0, 0} */
 } spanshade_span;
 
 /* The span whose first pixel has normal na and whose last pixel (count - 1) has normal nb. */
@@ -201,8 +214,9 @@ SPANSHADE_API int32_t spanshade_span_queue_size(const spanshade_span_queue* queu
 
 /* ---- triangles: mirrors spanshade::Triangle / TriangleSpan / shade_triangle (see spanshade.h) ---- */
 typedef struct spanshade_triangle {
-  float x[3], y[3];     /* screen positions in pixels, pixel centres at integer + 0.5 */
-  float normal[3][3];   /* vertex normals, any length, interpolated affinely in screen space */
+  float x[3], y[3];       /* screen positions in pixels, pixel centres at integer + 0.5 */
+  float normal[3][3];     /* vertex normals, any length, interpolated affinely in screen space */
+  float position[3][4];   /* vertex homogeneous positions (X/w, Y/w, Z/w, 1/w), as spanshade_span's p0 */
 } spanshade_triangle;
 typedef struct spanshade_triangle_span {
   int32_t x, y, count;  /* pixels x .. x + count - 1 of row y */
