@@ -153,7 +153,7 @@ bool ill_conditioned(const reference::Lighting& lit, const Span& span, int i) {
 class PositionalTest : public IsaTest {};
 
 // Every positional method against float64, per scene, material and ISA. Measured worst cases are printed;
-// the bounds are float32 rounding (exact, exact-ieee, exact-naive; adaptive runs exact's kernels here).
+// the bounds are float32 rounding (exact, exact-ieee, exact-naive) and the tolerance (adaptive).
 TEST_P(PositionalTest, MatchesFloat64Reference) {
   Tally tally;
   for (Scene scene : kScenes) {
@@ -171,8 +171,8 @@ TEST_P(PositionalTest, MatchesFloat64Reference) {
           if (m == Method::floor) continue;  // no bound: the contracts only
           const reference::Lighting lit = reference::lighting_from(setup);
           // float32 rounding: positions and normals are rounded to float on input (the reference sees the same
-          // floats), the kernels' products to 2^-24; specular amplifies by up to n.
-          const double bound = 4e-6 + 4e-7 * exponent;
+          // floats), the kernels' products to 2^-24; specular amplifies by up to n. adaptive: its tolerance.
+          const double bound = m == Method::adaptive ? setup.tolerance_lsb / 255.0 : 4e-6 + 4e-7 * exponent;
           double worst = 0.0;
           for (int i = 0; i < c.span.count; ++i) {
             if (ill_conditioned(lit, c.span, i)) continue;
@@ -309,10 +309,11 @@ TEST_P(PositionalTest, HostileGeometry) {
       const Shaded out = shade_checked(shader, c.span, trial % 16, label);
       ASSERT_TRUE(outputs_sane(out, setup)) << label;
       if (!accurate || m == Method::floor) continue;
+      const double bound = m == Method::adaptive ? setup.tolerance_lsb / 255.0 : 2e-5;
       for (int i = 0; i < c.span.count; ++i) {
         if (ill_conditioned(lit, c.span, i)) continue;
         const double want = reference::phong_pixel(lit, c.span, i);
-        ASSERT_NEAR(out.intensity[std::size_t(i)], want, 2e-5)
+        ASSERT_NEAR(out.intensity[std::size_t(i)], want, bound)
             << label << ", pixel " << i << " of " << c.span.count << ", 1/w " << c.span.p0[3] << " + i " << c.span.dp[3];
       }
     }
@@ -377,7 +378,7 @@ TEST_P(PositionalTest, TrianglesMatchReference) {
         for (int i = 0; i < ts.count; ++i) {
           if (ill_conditioned(lit, ref, i)) continue;
           const double want = reference::phong_pixel(lit, ref, i);
-          ASSERT_NEAR(ts.intensity[i], want, 2e-5) << label_of(isa(), m, "triangle " + std::to_string(trial)) << ", row "
+          ASSERT_NEAR(ts.intensity[i], want, m == Method::adaptive ? setup.tolerance_lsb / 255.0 : 2e-5) << label_of(isa(), m, "triangle " + std::to_string(trial)) << ", row "
                                                     << ts.y << " pixel " << i;
         }
       }

@@ -31,14 +31,15 @@ inline constexpr bool kOneLight = static_cast<int>(V) >= kOneLightVariants;
 // shades them, a column per material (Variant diffuse, specular_int, specular_general: the light count is a
 // loop bound there, each pixel already does far more than the loop costs) and per scene: infinite or local
 // viewer, with or without light factors (attenuation, spot cones), so a scene pays only for what it has.
-inline constexpr int kPositionalRows = 4;    // floor, exact-naive, exact, exact-ieee (adaptive: exact's row)
+inline constexpr int kPositionalRows = 5;    // floor, exact-naive, exact, exact-ieee, adaptive
 inline constexpr int kPositionalScenes = 4;
 constexpr int positional_row(Method m) noexcept {
   switch (m) {
     case Method::floor: return 0;
     case Method::exact_naive: return 1;
     case Method::exact_ieee: return 3;
-    default: return 2;  // exact, adaptive
+    case Method::adaptive: return 4;
+    default: return 2;  // exact
   }
 }
 inline constexpr int positional_scene(bool local_viewer, bool factors) noexcept {

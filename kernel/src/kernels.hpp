@@ -165,6 +165,7 @@ constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
   fill_positional_row<Arch, Method::exact_naive>(t);
   fill_positional_row<Arch, Method::exact>(t);
   fill_positional_row<Arch, Method::exact_ieee>(t);
+  fill_positional_row<Arch, Method::adaptive>(t);
   return t;
 }
 

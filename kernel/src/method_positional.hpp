@@ -27,6 +27,9 @@ struct PosBatch {
   alignas(64) float r0[3][kBatch], dr[3][kBatch];                          // R itself (vector form)
   alignas(64) std::int32_t state[kBatch];
   alignas(64) std::int32_t rescale[kBatch];
+  // adaptive (method_positional_adaptive.hpp): tier 1 fits kd N.L and N.H per light as quadratics, else tier 2.
+  alignas(64) std::int32_t tier[kBatch];
+  alignas(64) float fd[kMaxLights][3][kBatch], fh[kMaxLights][3][kBatch];
 };
 
 // kSpanOk: the dot form; kSpanNearZero: the vector form (a vector passes near zero length within the span, where
@@ -80,13 +83,6 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   const auto product = [&](float (*row)[kBatch], const F* a, const F* da, const F* b, const F* db) SPANSHADE_LAMBDA_INLINE {
     store3(row, dot(a, b), dot(a, db) + dot(da, b), dot(da, db));
   };
-  // The vector from the surface point to a position pos, times 1/w: pos w - xyz (and its step).
-  const auto towards = [&](const float* pos, F* a, F* da) SPANSHADE_LAMBDA_INLINE {
-    for (int c = 0; c < 3; ++c) {
-      a[c] = broadcast<F>(pos[c]) * w0[3] - w0[c];
-      da[c] = broadcast<F>(pos[c]) * dw[3] - dw[c];
-    }
-  };
   const auto end_of = [&](const F* a, const F* da, F* am) SPANSHADE_LAMBDA_INLINE {
     for (int c = 0; c < 3; ++c) am[c] = a[c] + mf * da[c];
   };
@@ -105,7 +101,10 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   F r0[3], dr[3];
   if constexpr (Local) {
     F rm[3];
-    towards(p.eye, r0, dr);
+    for (int c = 0; c < 3; ++c) {
+      r0[c] = vload_lanes<Arch>(&s.r0[c][v]);
+      dr[c] = vload_lanes<Arch>(&s.dr[c][v]);
+    }
     end_of(r0, dr, rm);
     square(s.rr, r0, dr);
     near = near | guard(r0, dr, rm);
@@ -119,27 +118,27 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
     }
     store3(s.pr, dot(n0, r0), dot(dn, r0), zero);
   }
-  for (int c = 0; c < 3; ++c) {
-    vstore(&s.r0[c][v], r0[c]);
-    vstore(&s.dr[c][v], dr[c]);
+  if constexpr (!Local) {
+    for (int c = 0; c < 3; ++c) {
+      vstore(&s.r0[c][v], r0[c]);
+      vstore(&s.dr[c][v], dr[c]);
+    }
   }
   // The lights.
   for (int l = 0; l < p.light_count; ++l) {
     const detail::PreparedLight& L = p.lights[l];
     F q0[3], dq[3];
+    for (int c = 0; c < 3; ++c) {
+      q0[c] = vload_lanes<Arch>(&s.q0[l][c][v]);
+      dq[c] = vload_lanes<Arch>(&s.dq[l][c][v]);
+    }
     if (L.positional) {
       F qm[3];
-      towards(L.pos, q0, dq);
       end_of(q0, dq, qm);
       near = near | guard(q0, dq, qm);
       if (!any_positional) big_p = zero;
       any_positional = true;
       for (int c = 0; c < 3; ++c) big_p = vmax(big_p, vmax(vabs(q0[c]), vabs(qm[c])));
-    } else {
-      for (int c = 0; c < 3; ++c) {
-        q0[c] = broadcast<F>(L.pos[c]);  // the unit direction
-        dq[c] = zero;
-      }
     }
     square(s.qq[l], q0, dq);
     product(s.pq[l], n0, dn, q0, dq);
@@ -151,10 +150,6 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
     const F axis[3] = {broadcast<F>(L.spot_axis[0]), broadcast<F>(L.spot_axis[1]), broadcast<F>(L.spot_axis[2])};
     vstore(&s.sq[l][0][v], dot(axis, q0));
     vstore(&s.sq[l][1][v], dot(axis, dq));
-    for (int c = 0; c < 3; ++c) {
-      vstore(&s.q0[l][c][v], q0[c]);
-      vstore(&s.dq[l][c][v], dq[c]);
-    }
   }
   // 1/w must be > 0 over the span (it is affine: at both ends) for the dot form, which has no per-pixel test.
   const F wm = w0[3] + mf * dw[3];
@@ -169,6 +164,30 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   const auto out_n = (big_n < broadcast<F>(0x1p-40f)) | (big_n > broadcast<F>(0x1p40f));
   const auto out_p = !((big_p >= broadcast<F>(0x1p-40f)) & (big_p <= broadcast<F>(0x1p40f)));
   return finite_in & (out_n | out_p);
+}
+
+// Q and R of lane k (and their steps) from its homogeneous position: pos (1/w) - xyz in double, rounded once to
+// float (the product of two floats is exact in double), so a light close to the surface keeps the digits the
+// float difference would cancel; the same on every ISA. A directional light's Q is its unit direction.
+inline void pos_vectors(const Prepared& p, PosBatch& s, int k) noexcept {
+  const auto towards = [&](const float* pos, float (*a)[kBatch], float (*da)[kBatch]) {
+    for (int c = 0; c < 3; ++c) {
+      a[c][k] = static_cast<float>(double(pos[c]) * double(s.p0[3][k]) - double(s.p0[c][k]));
+      da[c][k] = static_cast<float>(double(pos[c]) * double(s.dp[3][k]) - double(s.dp[c][k]));
+    }
+  };
+  if (p.local_viewer) towards(p.eye, s.r0, s.dr);
+  for (int l = 0; l < p.light_count; ++l) {
+    const detail::PreparedLight& L = p.lights[l];
+    if (L.positional) {
+      towards(L.pos, s.q0[l], s.dq[l]);
+    } else {
+      for (int c = 0; c < 3; ++c) {
+        s.q0[l][c][k] = L.pos[c];
+        s.dq[l][c][k] = 0.0f;
+      }
+    }
+  }
 }
 
 // Loads spans [0, n) of jobs (n <= kBatch) into the batch and computes their coefficients (setup_batch's
@@ -201,6 +220,7 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
     }
     s.mf[k] = static_cast<float>(sp.count - 1);
   }
+  for (int k = 0; k < lanes; ++k) pos_vectors(p, s, k);
   bool rescale = false;
   for (int v = 0; v < lanes; v += W) {
     const auto needs = pos_setup_lanes<Arch, Local>(p, s, v);
@@ -246,6 +266,7 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
           s.p0[c][k] = scale_bits(sp.p0[c], -e);
           s.dp[c][k] = sp.count > 1 ? scale_bits(sp.dp[c], -e) : 0.0f;
         }
+        pos_vectors(p, s, k);
       }
     }
   }
@@ -414,16 +435,38 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
   });
 }
 
+// 1 for lanes whose setup state is not kSpanOk, else 0.
+template <class Arch>
+SPANSHADE_INLINE typename Lanes<Arch>::F state_of_pos(const PosBatch& s, int v) noexcept {
+#if SPANSHADE_ISA_SIMD
+  using F = typename Lanes<Arch>::F;
+  const auto codes = xsimd::to_float(Lanes<Arch>::I::load_unaligned(&s.state[v]));
+  return xsimd::select(codes == F(0.0f), F(0.0f), F(1.0f));
+#else
+  return s.state[v] == kSpanOk ? 0.0f : 1.0f;
+#endif
+}
+
+#include "method_positional_adaptive.hpp"
+
 // A span kernel for positional scenes: spans [0, n), kBatch at a time (span_kernel's structure).
 template <class Arch, Method M, Variant V, bool Local, bool Factors>
 void positional_span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
+  // adaptive fits only scenes without light factors; with them it is exact (docs/MATH.md §11.3).
+  constexpr bool kFits = M == Method::adaptive && !Factors;
   PosBatch batch;
   for (std::int32_t first = 0; first < n; first += kBatch) {
     const int in_batch = n - first < kBatch ? static_cast<int>(n - first) : kBatch;
-    if (in_batch == 1) {
+    if (in_batch == 1 && !kFits) {
+      // One span: the setup in one scalar lane (the same IEEE operations as a vector lane). adaptive keeps the
+      // vector lanes: its estimates (rsqrt, rcp) differ between them, and shade_spans() == shade_span().
       pos_setup_batch<ScalarArch, Local>(p, jobs + first, 1, batch);
     } else {
       pos_setup_batch<Arch, Local>(p, jobs + first, in_batch, batch);
+    }
+    if constexpr (kFits) {
+      constexpr int W = Lanes<Arch>::kWidth;
+      for (int v = 0; v < (in_batch + W - 1) / W * W; v += W) pos_classify_lanes<Arch, V, Local>(p, batch, v);
     }
     for (int k = 0; k < in_batch; ++k) {
       const SpanJob& j = jobs[first + k];
@@ -431,12 +474,18 @@ void positional_span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t
       if (args.count <= 0) continue;
       if (batch.state[k] == kSpanAmbient) {
         shade_ambient<Arch>(p, args);
+      } else if (kFits && batch.tier[k] == 1) {
+        using F = typename Lanes<Arch>::F;
+        const PosFitCoef<Arch> c{batch, k};
+        for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(p, c, idx); });
       } else if constexpr (M == Method::floor) {
         pos_dot_loop<Arch, V, Local, Factors, PosMode::floor>(p, args, batch, k);
       } else if (M == Method::exact_naive || batch.state[k] != kSpanOk) {
         pos_vector_loop<Arch, V, Local, Factors>(p, args, batch, k);
       } else if constexpr (M == Method::exact_ieee) {
         pos_dot_loop<Arch, V, Local, Factors, PosMode::ieee>(p, args, batch, k);
+      } else if constexpr (M == Method::adaptive) {
+        pos_dot_loop<Arch, V, Local, Factors, PosMode::rsqrt_nr>(p, args, batch, k);
       } else {
         pos_dot_loop<Arch, V, Local, Factors, PosMode::rsqrt_nr>(p, args, batch, k);
       }

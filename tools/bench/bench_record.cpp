@@ -22,6 +22,8 @@ void write_record(JsonWriter& w, const Record& r) {
   w.key("triangles"), w.value(r.triangles);
   w.key("view"), w.value(r.view);
   w.key("material"), w.value(r.material);
+  w.key("lights"), w.value(r.lights);
+  w.key("viewer"), w.value(r.viewer);
   w.key("width"), w.value(r.width);
   w.key("height"), w.value(r.height);
   w.key("method"), w.value(r.method);
@@ -101,9 +103,9 @@ void write_bench_json(std::FILE* out, const RunInfo& info, const std::vector<Rec
 }
 
 void fill_speedups(std::vector<Record>& records) {
-  using Key = std::tuple<std::string, std::string, int, std::string, int, int, std::string, int, std::string>;
+  using Key = std::tuple<std::string, std::string, int, std::string, std::string, int, int, std::string, int, std::string>;
   auto key = [](const Record& r, const std::string& method) {
-    return Key{r.kind, r.mesh, r.view, r.material, r.width, r.height, r.isa, r.threads, method};
+    return Key{r.kind, r.mesh, r.view, r.material, r.lights + "/" + r.viewer, r.width, r.height, r.isa, r.threads, method};
   };
   // The baselines are the faster of their entry points: the strongest exact kernel the project has.
   std::map<Key, double> baseline;

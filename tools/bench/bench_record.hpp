@@ -16,6 +16,8 @@ struct Record {
   long long triangles = 0;
   int view = 0;
   std::string material;  // "diffuse" or "specular"
+  std::string lights = "dir";         // the scene's lights in order, '+'-joined: "dir", "point", "point+point+spot"
+  std::string viewer = "infinite";    // "infinite" or "local"
   int width = 0, height = 0;
   std::string method, isa;
   std::string entry = "spans";        // "spans" (shade_spans, a batch per row) or "triangles" (shade_triangle)

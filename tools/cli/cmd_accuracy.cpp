@@ -15,6 +15,7 @@
 #include <glm/vec3.hpp>
 
 #include "common.hpp"
+#include "positional_cases.hpp"
 #include "reference.hpp"
 
 namespace spanshade::cli {
@@ -129,16 +130,65 @@ Stats measure(Method method, Isa isa, float tolerance, double psi, float exponen
   return st;
 }
 
+// Point lights and a local viewer (docs/MATH.md §11): the adversarial families, every positional method, the
+// float64 reference computed once per span. Returns false if adaptive exceeded its tolerance anywhere.
+bool run_positional(Isa isa, float tolerance, long long spans_per_family) {
+  const Method methods[] = {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive};
+  std::printf("\npoint lights, local viewer (positions per pixel, docs/MATH.md §11): %lld spans per family and "
+              "material, 1-128 px; max / mean LSB\n", spans_per_family);
+  bool within = true;
+  for (bool specular : {false, true}) {
+    for (int lights : {1, 2}) {
+      std::printf("\n%s, %d point light%s\n%-28s", specular ? "specular n = 32" : "diffuse", lights,
+                  lights == 1 ? "" : "s", "family");
+      for (Method m : methods) std::printf(" %18s", method_name(m));
+      std::printf("\n");
+      for (PositionalFamily family : kPositionalFamilies) {
+        std::mt19937 rng(777 + int(family) + (specular ? 100 : 0) + 1000 * lights);
+        Stats st[4];
+        std::vector<float> out;
+        std::vector<double> ref;
+        for (long long n = 0; n < spans_per_family; ++n) {
+          const PositionalCase c = positional_case(rng, family, 128);
+          const reference::Lighting lit =
+              reference::lighting_from(positional_setup(c, lights, specular, Method::exact, isa, tolerance));
+          ref.resize(std::size_t(c.span.count));
+          reference::phong_span(lit, c.span, ref.data());
+          out.resize(std::size_t(c.span.count));
+          for (int mi = 0; mi < 4; ++mi) {
+            Shader shader;
+            if (prepare(positional_setup(c, lights, specular, methods[mi], isa, tolerance), &shader) != Status::ok) continue;
+            shade_span(shader, c.span, out.data(), nullptr);
+            for (int i = 0; i < c.span.count; ++i) st[mi].add(255.0 * std::abs(double(out[std::size_t(i)]) - ref[std::size_t(i)]));
+          }
+        }
+        std::printf("%-28s", family_name(family));
+        for (int mi = 0; mi < 4; ++mi) std::printf(" %9.3g/%-8.2g", st[mi].max_lsb, st[mi].mean());
+        std::printf("\n");
+        std::fflush(stdout);
+        if (st[3].max_lsb > tolerance) within = false;
+      }
+    }
+  }
+  std::printf("\nadaptive %s its tolerance of %.3g LSB on every pixel\n", within ? "stayed within" : "EXCEEDED",
+              double(tolerance));
+  return within;
+}
+
 int run(const Args& args) {
   Options opt(args);
   if (opt.has("--help")) {
     std::printf(
-        "usage: spanshade accuracy [--isa I] [--quick] [--tolerance T]\n"
+        "usage: spanshade accuracy [--isa I] [--quick] [--tolerance T] [--positional-spans N] [--positional-only]\n"
         "  max/mean error (LSB) of every method against float64 standard Phong, unit and non-unit ends,\n"
-        "  diffuse and specular n = 8, 32, 128, beside MATH.md's predicted diffuse worst cases\n");
+        "  diffuse and specular n = 8, 32, 128, beside MATH.md's predicted diffuse worst cases; then point\n"
+        "  lights with a local viewer on adversarial spans (light close to the surface, grazing views, spans\n"
+        "  through the highlight), N spans per family and material (default 250000: 10^6 per method and\n"
+        "  material; --quick 2500). Exit status 1 if adaptive exceeds its tolerance.\n");
     return 0;
   }
-  if (const std::string bad = opt.unknown({"--isa", "--quick", "--tolerance"}); !bad.empty()) {
+  if (const std::string bad = opt.unknown({"--isa", "--quick", "--tolerance", "--positional-spans", "--positional-only"});
+      !bad.empty()) {
     return fail("accuracy", "unknown option " + bad);
   }
   Isa isa = Isa::best;
@@ -150,6 +200,11 @@ int run(const Args& args) {
     return fail("accuracy", "--tolerance must be a number >= 0");
   }
   const bool quick = opt.has("--quick");
+  long long positional_spans = quick ? 2500 : 250000;
+  if (auto v = opt.value("--positional-spans"); v && !parse_int(*v, 0, 1ll << 40, &positional_spans)) {
+    return fail("accuracy", "--positional-spans must be an integer >= 0");
+  }
+  if (opt.has("--positional-only")) return run_positional(isa, tolerance, positional_spans) ? 0 : 1;
   Sweep sweep;
   sweep.psis_deg = {2, 5, 10, 16, 32, 45, 60, 90};
   sweep.lengths = quick ? std::vector<int>{17, 64} : std::vector<int>{2, 5, 17, 64, 257};
@@ -191,7 +246,7 @@ int run(const Args& args) {
       }
     }
   }
-  return 0;
+  return run_positional(isa, tolerance, positional_spans) ? 0 : 1;
 }
 
 const Register reg{{"accuracy", "each method's max/mean error against float64 Phong over a sweep", &run}};

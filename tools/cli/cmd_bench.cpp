@@ -29,6 +29,7 @@
 #include "common.hpp"
 #include "frame_bench.hpp"
 #include "interleaved.hpp"
+#include "scene_options.hpp"
 
 namespace spanshade::cli {
 namespace {
@@ -52,7 +53,12 @@ void usage() {
       "  --cpu N          pin to CPU N (default: the CPU the command starts on)\n"
       "  --threads N      also time whole frames on N threads (default: the CPUs this process may use; 1: single\n"
       "                   thread only); thread k is pinned to the k-th of those CPUs after --cpu's\n"
-      "  --pass P         the whole frame's shading pass: visible (each covered pixel shaded once) or forward\n");
+      "  --pass P         the whole frame's shading pass: visible (each covered pixel shaded once) or forward\n"
+
+      "  --light L        dir:X,Y,Z | point:X,Y,Z | spot:X,Y,Z:DX,DY,DZ:CUTOFF_DEG:EXPONENT in the mesh's normalized\n"
+      "                   frame (repeatable, up to 4; default: one directional light along the view axis)\n"
+      "  --viewer V       infinite or local (the camera's position) (infinite)\n"
+      "Every JSON record names its scene: `lights` (e.g. \"dir\", \"point+point+spot\") and `viewer`.\n");
 }
 
 const std::vector<float> kTolerances = {0.25f, 0.5f, 1.0f, 2.0f};
@@ -70,6 +76,7 @@ struct Plan {
   int cpu = -1;
   int threads = 0;  // 0: every allowed CPU
   std::string json_path;
+  SceneSpec scene;
 };
 
 bool parse_count(const Options& opt, const char* flag, int* out, std::string* error) {
@@ -88,13 +95,25 @@ bool make_plan(const Args& args, Plan* plan, std::string* error) {
   const Options opt(args);
   const std::string bad =
       opt.unknown({"--mesh", "--json", "--quick", "--isa", "--size", "--rounds", "--frame-rounds", "--cpu", "--threads",
-                   "--pass", "--help"});
+                   "--pass", "--light", "--viewer", "--help"});
   if (!bad.empty()) {
     *error = "unknown option '" + bad + "' (see spanshade bench --help)";
     return false;
   }
   if (!opt.positional().empty()) {
     *error = "unexpected argument '" + opt.positional().front() + "'";
+    return false;
+  }
+  const auto viewer = opt.value("--viewer");
+  if (opt.has("--viewer") && !viewer) {
+    *error = "--viewer expects infinite or local";
+    return false;
+  }
+  if (!parse_scene(opt.values("--light"), viewer ? &*viewer : nullptr, &plan->scene, error)) return false;
+  if (plan->scene.positional()) {
+    // The kernels shade them from per-pixel positions (Span::p0, dp), which this rasterizer's frames lack.
+    *error = "--light point/spot and --viewer local need per-pixel positions, which this build's rasterizer does not "
+             "produce yet";
     return false;
   }
   plan->quick = opt.has("--quick");
@@ -297,7 +316,12 @@ int run(const Args& args) {
             std::fprintf(stderr, "%s checking and timing\n", head);
             plan.options.progress = [&](const std::string& what) { std::fprintf(stderr, "%s %s\n", head, what.c_str()); };
             plan.options.seed = static_cast<std::uint32_t>(case_no);
-            const ShadingSetup material = material_setup(specular);
+            ShadingSetup material = material_setup(specular);
+            glm::dvec3 centre;
+            double radius = 1.0;
+            mesh_frame(mesh.positions, &centre, &radius);
+            apply_scene(plan.scene, scene.camera.view, centre, radius,
+                        &material);
             std::vector<bench::Config> configs;
             if (!bench::make_configs(material, plan.isas, kTolerances, &configs, &error)) return fail(kName, error);
             if (frame.visible.empty()) {
@@ -322,6 +346,12 @@ int run(const Args& args) {
             plan.options.progress("whole-frame rounds");
             std::vector<bench::Record> whole =
                 bench::bench_whole_frame(ci, scene, frame, frame_configs, contexts, shade, plan.options);
+            for (auto* part : {&shade, &whole}) {
+              for (bench::Record& r : *part) {
+                r.lights = plan.scene.lights_label();
+                r.viewer = plan.scene.viewer_label();
+              }
+            }
             records.insert(records.end(), shade.begin(), shade.end());
             records.insert(records.end(), whole.begin(), whole.end());
           }

@@ -3,6 +3,7 @@
 // the span capture (raster::rasterize) runs beside it for the statistics, the error map and --capture. The
 // rasterizer calls the kernel only through its public API.
 #include <spanshade/spanshade.h>
+#include <spanshade_raster/camera.hpp>
 #include <spanshade_raster/error.hpp>
 #include <spanshade_raster/error_map.hpp>
 #include <spanshade_raster/frame_context.hpp>
@@ -18,6 +19,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "scene_options.hpp"
 
 namespace spanshade::cli {
 namespace {
@@ -40,6 +42,10 @@ void usage() {
       "                      (each span shaded as it passes the depth test) (visible)\n"
       "  --view V            fixed view 0..%d orbiting the mesh (0)\n"
       "  --material K        diffuse or specular (diffuse)\n"
+      "  --light L           dir:X,Y,Z | point:X,Y,Z | spot:X,Y,Z:DX,DY,DZ:CUTOFF_DEG:EXPONENT, in the mesh's\n"
+      "                      normalized frame (bounding sphere centred at 0, radius 1); repeatable, up to 4\n"
+      "                      (default: one directional light along the view axis)\n"
+      "  --viewer V          infinite or local (local: the camera's own position) (infinite)\n"
       "  --capture FILE      save the frame's spans and visible runs for replay\n",
       raster::kDefaultProcedural, raster::kViewCount - 1);
 }
@@ -57,10 +63,11 @@ int run(const Args& args) {
     return 0;
   }
   const std::string unknown = opt.unknown({"--method", "--tolerance", "--size", "--isa", "-o", "--error-map",
-                                           "--threads", "--view", "--material", "--capture", "--pass", "--help"});
+                                           "--threads", "--view", "--material", "--capture", "--pass", "--light",
+                                           "--viewer", "--help"});
   if (!unknown.empty()) return fail(kName, "unknown option '" + unknown + "' (see spanshade render --help)");
   for (const char* flag : {"--method", "--tolerance", "--size", "--isa", "-o", "--error-map", "--threads", "--view",
-                           "--material", "--capture", "--pass"}) {
+                           "--material", "--capture", "--pass", "--light", "--viewer"}) {
     if (opt.has(flag) && !opt.value(flag)) return fail(kName, std::string(flag) + " needs a value");
   }
   if (opt.positional().size() > 1) return fail(kName, "more than one mesh given: '" + opt.positional()[1] + "'");
@@ -100,9 +107,15 @@ int run(const Args& args) {
     }
   }
 
-  Shader shader;
-  const Status prepared = prepare(setup, &shader);
-  if (prepared != Status::ok) return fail(kName, std::string("cannot prepare the shader: ") + status_message(prepared));
+  SceneSpec lighting;
+  const auto viewer = opt.value("--viewer");
+  if (!parse_scene(opt.values("--light"), viewer ? &*viewer : nullptr, &lighting, &error)) return fail(kName, error);
+  if (lighting.positional()) {
+    // The kernels shade point and spot lights and a local viewer from per-pixel positions (Span::p0, dp,
+    // Triangle::position); this rasterizer does not pass them yet.
+    return fail(kName, "--light point/spot and --viewer local need per-pixel positions, which this build's "
+                       "rasterizer does not pass yet");
+  }
 
   try {
     raster::check_image_size(width, height);
@@ -113,6 +126,13 @@ int run(const Args& args) {
     const raster::Mesh mesh = raster::load_mesh_source(source);
     const int w = static_cast<int>(width), h = static_cast<int>(height), n = static_cast<int>(threads);
     const raster::Scene scene = raster::make_scene(mesh, raster::View{static_cast<int>(view)}, w, h);
+    glm::dvec3 centre;
+    double radius = 1.0;
+    mesh_frame(mesh.positions, &centre, &radius);
+    apply_scene(lighting, scene.camera.view, centre, radius, &setup);
+    Shader shader;
+    const Status prepared = prepare(setup, &shader);
+    if (prepared != Status::ok) return fail(kName, std::string("cannot prepare the shader: ") + status_message(prepared));
     raster::FrameContext context(n);
     const raster::FrameStats drawn = context.render(scene, w, h, shader, render_options);
     const raster::Frame frame = raster::rasterize(scene, w, h, n);
@@ -135,9 +155,9 @@ int run(const Args& args) {
 
     std::printf("mesh: %s (%zu vertices, %zu degenerate triangles dropped)\n", mesh.name.c_str(),
                 mesh.positions.size(), mesh.dropped_degenerate);
-    std::printf("setup: method %s, isa %s, material %s, view %lld, %lldx%lld, %lld thread%s\n",
-                method_name(setup.method), isa_name(shader.prepared.isa), material.c_str(), view, width, height,
-                threads, threads == 1 ? "" : "s");
+    std::printf("setup: method %s, isa %s, material %s, lights %s, viewer %s, view %lld, %lldx%lld, %lld thread%s\n",
+                method_name(setup.method), isa_name(shader.prepared.isa), material.c_str(), lighting.lights_label().c_str(),
+                lighting.viewer_label().c_str(), view, width, height, threads, threads == 1 ? "" : "s");
     std::printf("raster: %s pass, back faces %s, %u triangles drawn, %u culled or outside, %llu pixels shaded\n",
                 raster::shading_pass_name(render_options.pass), scene.cull_back_faces ? "culled (closed mesh)" : "two-sided (open mesh)",
                 drawn.triangles_drawn, drawn.triangles_culled, static_cast<unsigned long long>(drawn.shaded_pixels));

@@ -17,7 +17,10 @@ ENTRIES = ["spans", "triangles"]
 # leaves them out unless asked, so the sections above compare the batched entries as they always did.
 HOST_ENTRIES = ["span", "queue"]
 HOST_METHODS = ["exact", "adaptive"]
-REQUIRED_FIELDS = ["mesh", "triangles", "view", "material", "width", "height", "method", "isa", "entry", "tolerance_lsb",
+# A scene's lights, '+'-joined in order ("dir", "point", "point+point+spot"), and its viewer.
+LIGHT_KINDS = ["dir", "point", "spot"]
+VIEWERS = ["infinite", "local"]
+REQUIRED_FIELDS = ["mesh", "triangles", "view", "material", "lights", "viewer", "width", "height", "method", "isa", "entry", "tolerance_lsb",
                    "spans", "pixels", "mean_span_px", "ns_per_pixel_median", "ns_per_pixel_min",
                    "ns_per_pixel_max", "speedup_vs_exact", "speedup_vs_exact_naive", "max_err_lsb", "p999_err_lsb"]
 

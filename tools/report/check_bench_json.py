@@ -3,7 +3,8 @@
 
   check_bench_json.py --bench BENCH.json [--micro MICRO.json]
 
-bench: metadata present; records present; every required field in every record; "entry" is "spans",
+bench: metadata present; records present; every required field in every record; "lights" names 1-4 light kinds
+(dir, point, spot, '+'-joined) and "viewer" is infinite or local; "entry" is "spans",
 "triangles", "span" or "queue", "triangles" only on "shade" records of the methods shade_triangle() serves, "span"
 and "queue" only on "shade" records of exact and adaptive, and when present, both for both on every frame; every method of
 the metadata's method list present for every ISA listed, as a "shade" record, and `adaptive` at every
@@ -47,6 +48,7 @@ def check_bench(path):
     if problems:
         return problems
     problems += check_entries(path, records)
+    problems += check_scenes(path, records)
     shade = [r for r in records if r.get("kind") == "shade"]
     for isa in meta["isas"]:
         for method in meta["methods"]:
@@ -69,6 +71,20 @@ def check_bench(path):
             v = r[k]
             if v is None or not math.isfinite(v):
                 problems.append(f"{path}: {r['method']}/{r['isa']} on {r['mesh']} view {r['view']}: {k} = {v}")
+    return problems
+
+
+def check_scenes(path, records):
+    """Every record names its lights ('+'-joined kinds, "dir", "point" or "spot", 1 to 4 of them) and its viewer."""
+    problems = []
+    for i, r in enumerate(records):
+        kinds = r["lights"].split("+") if isinstance(r["lights"], str) else []
+        if not 1 <= len(kinds) <= 4 or any(k not in bd.LIGHT_KINDS for k in kinds):
+            problems.append(f"{path}: record {i} ({r['method']}/{r['isa']}): lights = {r['lights']!r}, expected "
+                            f"1-4 of {', '.join(bd.LIGHT_KINDS)} joined by '+'")
+        if r["viewer"] not in bd.VIEWERS:
+            problems.append(f"{path}: record {i} ({r['method']}/{r['isa']}): viewer = {r['viewer']!r}, "
+                            f"expected one of {', '.join(bd.VIEWERS)}")
     return problems
 
 

@@ -7,7 +7,7 @@
 Every number in the document is computed from the JSON files (or copied from their metadata); the only
 constants are the paper's claim (20-30 %, 300-1500 triangles) and the project's thresholds used to
 classify results, which are stated where they are used. The sections live in claim_sections.py,
-goal_section.py, frame_section.py, hires_section.py, hosts_section.py, stability_section.py and micro_table.py; the
+goal_section.py, frame_section.py, hires_section.py, hosts_section.py, pointlight_section.py, stability_section.py and micro_table.py; the
 rest are here.
 """
 import argparse
@@ -20,6 +20,7 @@ import bench_data as bd  # noqa: E402
 import frame_section  # noqa: E402
 import hires_section  # noqa: E402
 import hosts_section  # noqa: E402
+import pointlight_section  # noqa: E402
 import micro_table  # noqa: E402
 import stability_section  # noqa: E402
 from claim_sections import PRIMARY_TOLERANCE, section_claim_meshes, section_verdict  # noqa: E402
@@ -180,9 +181,11 @@ def main():
     ap.add_argument("--command", action="append", default=[])
     ap.add_argument("-o", "--output", default="BENCHMARKS.md")
     a = ap.parse_args()
-    meta, records = bd.load(a.bench)
-    if not records:
+    meta, all_records = bd.load(a.bench)
+    if not all_records:
         sys.exit(f"make_benchmarks_md.py: no records in {a.bench}")
+    # The directional sections read directional scenes only; point lights have their own section.
+    records = pointlight_section.directional_records(all_records)
     micro_ctx = micro_table.load(a.micro)[0] if a.micro else None
     out_dir = os.path.dirname(os.path.abspath(a.output))
     lines = ["# spanshade benchmarks", "",
@@ -196,6 +199,7 @@ def main():
     lines += section_goal(records)
     lines += frame_section.section(records, a.llvmpipe, meta.get("default_isa"))
     lines += hires_section.section(a.hires)
+    lines += pointlight_section.section(all_records)
     lines += section_directions()
     lines += section_all_methods(records)
     lines += hosts_section.section(bd.load(a.bench, host_entries=True)[1])

@@ -84,9 +84,11 @@ enum class Method : std::uint8_t {
 // Positional scenes (a point or spot light, or a local viewer): exact-naive normalizes N, L, V and H per pixel
 // with sqrt and divisions; exact evaluates every dot product (P.Q, P.R, Q.R, |P|^2, |Q|^2, |R|^2) as a
 // quadratic in i with one inverse square root per vector and one for H (|H|^2 = 2 + 2 L.V); exact-ieee the
-// same with IEEE sqrt and division, no FMA (bit-identical across ISAs); adaptive runs exact's kernels in this
-// version (no per-span decision yet: its error is exact's); floor takes every length as 1. gouraud, lyon,
-// angular and bisection are refused by prepare() (Status::unsupported_method).
+// same with IEEE sqrt and division, no FMA (bit-identical across ISAs); adaptive fits kd N.L and N.H of each
+// light per span with the quadratic through their exact values at the ends and the middle, bounded by a
+// third-derivative bound in which N, L and V all turn (docs/MATH.md §11.3), and shades exact the spans that
+// miss the tolerance and every span of a scene with attenuation or spot cones; floor takes every length as 1.
+// gouraud, lyon, angular and bisection are refused by prepare() (Status::unsupported_method).
 inline constexpr int kMethodCount = 9;
 inline constexpr int kShadingMethodCount = 8;  // methods before `floor`
 
@@ -298,6 +300,10 @@ SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const flo
 //   exact-ieee bit-identical on all ISAs for diffuse and integer exponents (non-integer exponents use each ISA's
 //   exp/log: 1 ulp apart); every method within 1 LSB in rgba between ISAs;
 //   adaptive: <= tolerance_lsb (and for tolerance 0, as exact);
+//   positional scenes (point/spot lights, local viewer): exact-naive, exact, exact-ieee within float32 rounding
+//   of the inputs (measured <= 2.3e-5 absolute, n = 32, on `spanshade accuracy`'s adversarial spans) except that
+//   the half vector's rounding grows as 1/|L + V|^2 near L = -V, and pixels within float rounding of a spot
+//   cone's edge or of 1/w = 0 may fall on either side; adaptive <= tolerance_lsb;
 //   gouraud, lyon, angular, bisection: as docs/MATH.md §5 derives, within 1 LSB between ISAs.
 SPANSHADE_API Status shade_span(const Shader& shader, const Span& span, float* intensity,
                                 std::uint32_t* rgba) noexcept;

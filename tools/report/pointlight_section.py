@@ -1,0 +1,77 @@
+"""The "Point lights and a local viewer" section of BENCHMARKS.md, from `spanshade bench --json` records whose
+scene has a point or spot light or a local viewer (fields `lights` and `viewer`).
+
+The goal of issue 15 on 300-1500-triangle meshes: `adaptive` >= 1.5x `exact` and >= 2.5x `exact-naive` at the same
+ISA, within 1.3x of `floor`, max error <= the tolerance; and the verdict on the paper's 20-30 % claim in this
+setting (adaptive at least 1.2x the strongest exact kernel). Every figure is computed from the records.
+"""
+import bench_data as bd
+from claim_sections import CLAIM_TRIANGLES, PRIMARY_TOLERANCE
+from md_format import fmt, fx
+
+TITLE = "## Point lights and a local viewer"
+GOAL_VS_EXACT, GOAL_VS_NAIVE, GOAL_FLOOR_RATIO = 1.5, 2.5, 1.3
+PAPER_CLAIM = 1.2  # the paper's "20-30 %" speed-up, at its low end
+
+
+def scene_of(r):
+    """(lights, viewer) of a record; records written before scenes were recorded are directional/infinite."""
+    return r.get("lights", "dir"), r.get("viewer", "infinite")
+
+
+def is_directional(r):
+    lights, viewer = scene_of(r)
+    return viewer == "infinite" and all(k == "dir" for k in lights.split("+"))
+
+
+def directional_records(records):
+    return [r for r in records if is_directional(r)]
+
+
+def _in_goal_range(r):
+    lo, hi = CLAIM_TRIANGLES
+    return lo <= r["triangles"] <= hi
+
+
+def section(records):
+    lines = [TITLE, ""]
+    recs = [r for r in bd.shade_records(records) if not is_directional(r) and _in_goal_range(r)]
+    if not recs:
+        return lines + ["Not measured in this report: the `spanshade bench` run had no point-light or local-viewer "
+                        "scene on the 300-1500-triangle meshes (the bench shades those scenes only when the "
+                        "rasterizer's frames carry per-pixel positions).", ""]
+    lines += [f"`adaptive` at {PRIMARY_TOLERANCE:g} LSB against the strongest exact kernel (`exact`, never weakened), "
+              f"`exact-naive` and the no-normalization `floor`, same frame and ISA: geometric mean [min-max] over "
+              f"frames. Goal: >= {GOAL_VS_EXACT:g}x exact, >= {GOAL_VS_NAIVE:g}x exact-naive, within "
+              f"{GOAL_FLOOR_RATIO:g}x of floor, max error <= the tolerance.", "",
+              "| lights | viewer | material | isa | frames | vs exact | vs exact-naive | time / floor | max err (LSB) | goal |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    groups = {}
+    for r in recs:
+        groups.setdefault((scene_of(r), r["material"], r["isa"]), []).append(r)
+    verdicts = []
+    for (scene, material, isa), group in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1],
+                                                                              bd.ISA_ORDER.index(kv[0][2]))):
+        adaptive = [r for r in group if r["method"] == "adaptive" and r.get("tolerance_lsb") == PRIMARY_TOLERANCE]
+        floors = {bd.frame_key(r): r for r in group if r["method"] == "floor"}
+        if not adaptive:
+            continue
+        g_e, mn_e, mx_e, n = bd.ratio_stats(adaptive, "speedup_vs_exact")
+        g_n, mn_n, mx_n, _ = bd.ratio_stats(adaptive, "speedup_vs_exact_naive")
+        floor_ratios = [r["ns_per_pixel_median"] / floors[bd.frame_key(r)]["ns_per_pixel_median"]
+                        for r in adaptive if bd.frame_key(r) in floors]
+        g_f = bd.geomean(floor_ratios)
+        max_err = max(r["max_err_lsb"] for r in adaptive)
+        met = (g_e is not None and g_e >= GOAL_VS_EXACT and g_n is not None and g_n >= GOAL_VS_NAIVE and
+               g_f is not None and g_f <= GOAL_FLOOR_RATIO and max_err <= PRIMARY_TOLERANCE)
+        verdicts.append((scene, material, isa, g_e, met))
+        floor_cell = "n/a" if g_f is None else f"{g_f:.2f} [{min(floor_ratios):.2f}-{max(floor_ratios):.2f}]"
+        lines.append(f"| {scene[0]} | {scene[1]} | {material} | {isa} | {n} | {fx(g_e)} [{mn_e:.2f}-{mx_e:.2f}] | "
+                     f"{fx(g_n)} [{mn_n:.2f}-{mx_n:.2f}] | {floor_cell} | {fmt(max_err)} | {'met' if met else 'not met'} |")
+    met_all = verdicts and all(v[4] for v in verdicts)
+    claim = [v for v in verdicts if v[3] is not None and v[3] >= PAPER_CLAIM]
+    lines += ["", f"**Goal:** {'met in every cell' if met_all else 'not met in every cell'} "
+              f"({sum(v[4] for v in verdicts)} of {len(verdicts)} cells).",
+              f"**The paper's 20-30 % claim in this setting** (adaptive >= {PAPER_CLAIM:g}x the strongest exact kernel): "
+              f"holds in {len(claim)} of {len(verdicts)} cells.", ""]
+    return lines
