@@ -13,10 +13,20 @@ namespace spanshade::detail {
 
 // Constants prepare() derives once per draw call; every kernel reads them.
 struct PreparedLight {
-  float l[3];  // unit direction to the light
-  float h[3];  // unit half vector
+  float l[3];  // unit direction to the light (directional)
+  float h[3];  // unit half vector (directional light, infinite viewer)
   float kd;    // diffuse * intensity
   float ks;    // specular * intensity
+  // Positional scenes (Prepared::positional): Q = pos * (1/w) - (X/w, Y/w, Z/w) for point and spot lights,
+  // Q = pos (the unit direction) for directional ones.
+  float pos[3];
+  float att[3];             // k_c, k_l, k_q (attenuated only)
+  float spot_axis[3];       // unit S (spot only)
+  float spot_cos;           // cos(cut-off)
+  float spot_exponent;
+  std::uint8_t positional;  // point or spot
+  std::uint8_t attenuated;  // att != {1, 0, 0}
+  std::uint8_t spot;        // a cone (cut-off < 180 deg)
 };
 struct Prepared {
   PreparedLight lights[kMaxLights];
@@ -32,6 +42,10 @@ struct Prepared {
   float gap_max;              // adaptive: largest direction gap (rad) left for the slerp/Phong and
                               //   end-length terms (docs/MATH.md §3.2, §3.3); beyond it, exact fallback
   bool specular;              // any ks > 0
+  bool positional;            // a point or spot light or a local viewer: the positional kernels
+  bool local_viewer;
+  float eye[3];               // local viewer position
+  float view[3];              // infinite viewer: unit direction to the viewer
   Method method;
   Isa isa;
 };
