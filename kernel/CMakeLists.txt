@@ -1,6 +1,16 @@
 # The library: the public API, dispatch, and one translation unit of kernels per ISA.
 include(GNUInstallDirs)
-set(SPANSHADE_ISAS "sse41;avx2;avx512" CACHE STRING "SIMD ISAs compiled in (scalar is always built)")
+# The SIMD ISAs of the target architecture: x86-64 has sse41, avx2 and avx512 (chosen at run time by cpuid),
+# AArch64 has neon (Advanced SIMD, always present there). The other architecture's ISAs are never compiled;
+# any other processor gets scalar only.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
+  set(_target_isas "neon")
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(_target_isas "sse41;avx2;avx512")
+else()
+  set(_target_isas "")
+endif()
+set(SPANSHADE_ISAS "${_target_isas}" CACHE STRING "SIMD ISAs compiled in (scalar is always built)")
 
 add_library(spanshade
   src/names.cpp
@@ -14,6 +24,7 @@ add_library(spanshade::spanshade ALIAS spanshade)
 set(_isa_flags_sse41 "-msse4.1")
 set(_isa_flags_avx2 "-mavx2;-mfma")
 set(_isa_flags_avx512 "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-mavx2;-mfma")
+set(_isa_flags_neon "")  # Advanced SIMD is baseline AArch64
 # gcc 12 defines some AVX-512BW intrinsics as macros with C casts when __OPTIMIZE__ is unset (-O0); those casts
 # reject xsimd 8.1's batch<int> (xsimd::select, reached from xsimd::log). -Og keeps Debug builds debuggable.
 list(APPEND _isa_flags_avx512 "$<$<CONFIG:Debug>:-Og>")
@@ -22,8 +33,9 @@ list(APPEND _isa_flags_avx512 "$<$<CONFIG:Debug>:-Og>")
 set_source_files_properties(src/isa_scalar.cpp PROPERTIES COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU>:-fno-tree-vectorize>;$<$<CXX_COMPILER_ID:Clang>:-fno-vectorize>;$<$<CXX_COMPILER_ID:Clang>:-fno-slp-vectorize>")
 foreach(isa IN LISTS SPANSHADE_ISAS)
-  if(NOT isa MATCHES "^(sse41|avx2|avx512)$")
-    message(FATAL_ERROR "SPANSHADE_ISAS: unknown ISA '${isa}' (expected sse41, avx2, avx512)")
+  if(NOT isa IN_LIST _target_isas)
+    string(REPLACE ";" ", " _expected "${_target_isas}")
+    message(FATAL_ERROR "SPANSHADE_ISAS: '${isa}' is not an ISA of ${CMAKE_SYSTEM_PROCESSOR} (expected some of: ${_expected})")
   endif()
   target_sources(spanshade PRIVATE src/isa_${isa}.cpp)
   set_source_files_properties(src/isa_${isa}.cpp PROPERTIES COMPILE_OPTIONS "${_isa_flags_${isa}}")

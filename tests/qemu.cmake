@@ -4,8 +4,11 @@
 # object in a Debug build) is SIGILL there. Works in any build type (the binary is whatever was built).
 # SPANSHADE_TEST_QUICK shrinks the random sweeps so each run stays well under 2 minutes of emulation;
 # SPANSHADE_TEST_LAUNCHER lets the dispatch tests run their child processes under the same CPU model.
+# x86 builds only: an AArch64 build has no x86 ISA to check (its own emulated run is scripts/cross-aarch64.sh).
 find_program(SPANSHADE_QEMU_X86_64 qemu-x86_64)
-if(SPANSHADE_QEMU_X86_64)
+if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  message(STATUS "not an x86-64 build: the qemu-x86_64 Nehalem/Haswell CPU-model tests are not registered")
+elseif(SPANSHADE_QEMU_X86_64)
   # Every kernel suite (each runs per ISA; the unsupported ISAs skip) and the dispatch checks.
   set(_qemu_filter "Dispatch*:AllIsas/*:Names.*")
   foreach(model_isa IN ITEMS "Nehalem:sse41" "Haswell:avx2")

@@ -7,6 +7,6 @@ if(SPANSHADE_PYTHON3 AND TARGET spanshade_cli AND TARGET spanshade_raster AND SP
   add_test(NAME render_isa_identical
     COMMAND ${SPANSHADE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/render_isa_check.py
       --cli $<TARGET_FILE:spanshade_cli> --outdir ${CMAKE_CURRENT_BINARY_DIR}/render_isa --size 128x128
-      --mesh default --mesh ${PROJECT_SOURCE_DIR}/meshes/teapot.obj)
+      --mesh default --mesh ${PROJECT_SOURCE_DIR}/meshes/teapot.obj --runner "${SPANSHADE_TEST_RUNNER}")
   set_tests_properties(render_isa_identical PROPERTIES TIMEOUT 300)
 endif()

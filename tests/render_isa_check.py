@@ -1,37 +1,39 @@
 #!/usr/bin/python3
 """The SIMD issue's "Done when", checked on whole rendered images:
 
-  render_isa_check.py --cli SPANSHADE --outdir DIR [--size 128x128] [--mesh M|default]...
+  render_isa_check.py --cli SPANSHADE --outdir DIR [--size 128x128] [--mesh M|default]... [--runner CMD]
 
 `spanshade render MESH --material K --method M --isa I -o PNG` for every mesh, both materials, every method
 and every ISA this CPU supports (`spanshade isas`; the others are skipped and listed). Then:
   exact-ieee: the PNG files are byte-identical across the ISAs;
   every other method: decoded images differ by at most 1 per channel between any two ISAs.
+--runner: the emulator a cross build's CLI runs under (e.g. "qemu-aarch64").
 At least two ISAs must be supported for the check to mean anything; with fewer it fails.
 Exits 1 with one line per problem.
 """
 import argparse
 import itertools
 import os
+import shlex
 import subprocess
 import sys
 
 from PIL import Image
 
-ISAS = ["scalar", "sse41", "avx2", "avx512"]
+ISAS = ["scalar", "sse41", "avx2", "avx512", "neon"]
 METHODS = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection", "adaptive", "floor"]
 MATERIALS = ["diffuse", "specular"]
 DEFAULT_MESH = "default"  # --mesh value meaning: no mesh argument, render's own default
 
 
 def supported_isas(cli):
-    out = subprocess.run([cli, "isas"], check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(cli + ["isas"], check=True, capture_output=True, text=True).stdout
     ok = {line.split()[0] for line in out.splitlines() if " supported" in line}
     return [i for i in ISAS if i in ok]
 
 
 def render(cli, mesh, material, method, isa, size, path):
-    cmd = [cli, "render"] + ([mesh] if mesh else []) + ["--material", material, "--method", method, "--isa", isa,
+    cmd = cli + ["render"] + ([mesh] if mesh else []) + ["--material", material, "--method", method, "--isa", isa,
                                                         "--size", size, "-o", path]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
@@ -50,12 +52,14 @@ def main():
     ap.add_argument("--cli", required=True)
     ap.add_argument("--outdir", required=True)
     ap.add_argument("--size", default="128x128")
+    ap.add_argument("--runner", default="", help="emulator command the CLI runs under (cross builds)")
     ap.add_argument("--mesh", action="append", default=[],
                     help=f"mesh path, or '{DEFAULT_MESH}' for render's default (procedural) mesh")
     a = ap.parse_args()
     meshes = ["" if m == DEFAULT_MESH else m for m in (a.mesh or [DEFAULT_MESH])]
     os.makedirs(a.outdir, exist_ok=True)
-    isas = supported_isas(a.cli)
+    cli = shlex.split(a.runner) + [a.cli]
+    isas = supported_isas(cli)
     skipped = [i for i in ISAS if i not in isas]
     if len(isas) < 2:
         sys.exit(f"render_isa_check.py: only {isas} supported: nothing to compare")
@@ -67,7 +71,7 @@ def main():
         paths = {}
         for isa in isas:
             paths[isa] = os.path.join(a.outdir, f"{stem}_{isa}.png")
-            render(a.cli, mesh, material, method, isa, a.size, paths[isa])
+            render(cli, mesh, material, method, isa, a.size, paths[isa])
         base = isas[0]
         for isa in isas[1:]:
             compared += 1

@@ -4,7 +4,7 @@
 find_program(SPANSHADE_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(SPANSHADE_PYTHON3 AND TARGET spanshade_cli)
   add_test(NAME stability_cli_json
-    COMMAND sh -c "\"$0\" stability --quick --json \"$1\" >/dev/null && \"$2\" \"$3\" \"$1\""
+    COMMAND sh -c "${SPANSHADE_TEST_RUNNER} \"$0\" stability --quick --json \"$1\" >/dev/null && \"$2\" \"$3\" \"$1\""
       $<TARGET_FILE:spanshade_cli> ${CMAKE_CURRENT_BINARY_DIR}/stability_quick.json
       ${SPANSHADE_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/report/check_stability_json.py)
   set_tests_properties(stability_cli_json PROPERTIES TIMEOUT 120)

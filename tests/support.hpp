@@ -21,7 +21,7 @@
 
 namespace spanshade::test {
 
-inline constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse41, Isa::avx2, Isa::avx512};
+inline constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse41, Isa::avx2, Isa::avx512, Isa::neon};
 inline constexpr Method kAllMethods[] = {Method::exact_naive, Method::exact,     Method::exact_ieee,
                                          Method::gouraud,     Method::lyon,      Method::angular,
                                          Method::bisection,   Method::adaptive,  Method::floor};

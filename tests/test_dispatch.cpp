@@ -64,8 +64,31 @@ TEST(Dispatch, IsaTheCpuOrBuildLacksIsRefused) {
   if (lacking == 0) GTEST_SKIP() << "this CPU supports every compiled ISA (the qemu runs cover this test)";
 }
 
+// The other architecture's ISAs are never compiled (an AArch64 build has no cpuid code and no x86 kernels, an x86
+// build no NEON kernels): forcing one is a clear error, not a fallback.
+TEST(Dispatch, OtherArchitecturesIsasAreNotCompiled) {
+#if defined(__aarch64__)
+  const Isa foreign[] = {Isa::sse41, Isa::avx2, Isa::avx512};
+#else
+  const Isa foreign[] = {Isa::neon};
+#endif
+  for (Isa isa : foreign) {
+    EXPECT_FALSE(isa_compiled(isa)) << isa_name(isa);
+    EXPECT_FALSE(isa_supported(isa)) << isa_name(isa);
+    ShadingSetup setup;
+    setup.isa = isa;
+    Shader shader;
+    EXPECT_EQ(prepare(setup, &shader), Status::isa_not_compiled) << isa_name(isa);
+  }
+}
+
 // The ISA the CPU flags say the best bundle is (STYLE.md: avx512 = F+CD+DQ+BW+VL, avx2 = AVX2+FMA, sse41).
+// On AArch64 Advanced SIMD is part of the architecture: neon whenever it is compiled (under qemu-aarch64,
+// /proc/cpuinfo shows the x86 host anyway).
 Isa best_from_cpuinfo() {
+#if defined(__aarch64__)
+  return isa_compiled(Isa::neon) ? Isa::neon : Isa::scalar;
+#else
   std::ifstream in("/proc/cpuinfo");
   std::string line;
   std::set<std::string> flags;
@@ -85,6 +108,7 @@ Isa best_from_cpuinfo() {
   if (has({"avx2", "fma"}) && isa_compiled(Isa::avx2)) return Isa::avx2;
   if (has({"sse4_1"}) && isa_compiled(Isa::sse41)) return Isa::sse41;
   return Isa::scalar;
+#endif
 }
 
 TEST(Dispatch, DefaultMatchesCpuinfo) {
@@ -162,7 +186,7 @@ std::string status_expect(Status s) { return "status:" + std::to_string(static_c
 
 TEST(Dispatch, EnvIsaForcesTheDefault) {
   EXPECT_TRUE(child_passes("scalar", "isa:scalar"));
-  for (Isa isa : {Isa::sse41, Isa::avx2, Isa::avx512}) {
+  for (Isa isa : {Isa::sse41, Isa::avx2, Isa::avx512, Isa::neon}) {
     if (isa_supported(isa)) {
       EXPECT_TRUE(child_passes(isa_name(isa), std::string("isa:") + isa_name(isa)));
     }

@@ -1,9 +1,9 @@
 // Stiff and extreme inputs, one test each, per ISA. Every output is checked to be finite, in [0, 1], with
 // nothing written outside the buffer (shade_checked + outputs_sane); each test also states the behaviour it
 // documents (comment above it) and checks it.
-#include <xmmintrin.h>
 
 #include "bounds.hpp"
+#include "fp_control.hpp"
 #include "support.hpp"
 
 namespace spanshade::test {
@@ -341,16 +341,14 @@ TEST_P(Extremes, LightParallelToSurface) {
   }
 }
 
-// The caller's FTZ/DAZ flags change nothing: results are bit-identical with MXCSR's FTZ and DAZ set or clear,
-// and shade_span() leaves the caller's MXCSR as it was. (Denormal-scaled normals are not in this test: under
-// DAZ they read as zero before the per-span rescale, and the results differ; reported to the lead.)
+// The caller's FTZ/DAZ flags change nothing: results are bit-identical with MXCSR's FTZ and DAZ (AArch64: FPCR's
+// FZ) set or clear, and shade_span() leaves the caller's control register as it was. (Denormal-scaled normals are
+// not in this test: under DAZ they read as zero before the per-span rescale, and the results differ; reported to
+// the lead.)
 TEST_P(Extremes, FlushToZeroFlagsChangeNothing) {
   std::mt19937 rng(4009);
-  // MXCSR bits 0-5 are sticky exception flags that any inexact or denormal operation sets (the caller's own
-  // arithmetic included); the state a caller sets, and that must come back unchanged, is the control bits.
-  constexpr unsigned kControl = 0xFFC0u;  // DAZ, exception masks, rounding, FTZ
-  const unsigned saved = _mm_getcsr() & kControl;
-  const unsigned ftz_daz = saved | 0x8040u;  // FTZ (bit 15) | DAZ (bit 6)
+  const std::uint64_t saved = fp_control();
+  const std::uint64_t ftz_daz = saved | kFlushDenormals;
   for (Method m : kAllMethods) {
     for (double n : {-1.0, 32.0, 2.5}) {
       for (int k = 0; k < 6; ++k) {
@@ -359,12 +357,12 @@ TEST_P(Extremes, FlushToZeroFlagsChangeNothing) {
         const Shader shader = must_prepare(setup);
         const std::string what = label_of(isa(), m, "exponent " + std::to_string(n) + ", span " + std::to_string(k));
         const Shaded plain = shade_checked(shader, c.span, 0, what);
-        EXPECT_EQ(_mm_getcsr() & kControl, saved) << what << ": MXCSR changed";
-        _mm_setcsr(ftz_daz);
+        EXPECT_EQ(fp_control(), saved) << what << ": the FP control register changed";
+        set_fp_control(ftz_daz);
         Shaded flushed = shade_checked(shader, c.span, 0, what);
-        const unsigned after = _mm_getcsr() & kControl;
-        _mm_setcsr(saved);
-        EXPECT_EQ(after, ftz_daz) << what << ": MXCSR changed under FTZ/DAZ";
+        const std::uint64_t after = fp_control();
+        set_fp_control(saved);
+        EXPECT_EQ(after, ftz_daz) << what << ": the FP control register changed under FTZ/DAZ";
         for (int i = 0; i < c.span.count; ++i) {
           ASSERT_EQ(std::memcmp(&plain.intensity[std::size_t(i)], &flushed.intensity[std::size_t(i)], sizeof(float)), 0)
               << what << ", pixel " << i << ": " << flushed.intensity[std::size_t(i)] << " with FTZ/DAZ vs "
@@ -373,14 +371,14 @@ TEST_P(Extremes, FlushToZeroFlagsChangeNothing) {
       }
     }
   }
-  _mm_setcsr(saved);
+  set_fp_control(saved);
 }
 
 // Spans made only of denormal components: under the caller's DAZ they would read as zero, so the kernel
 // rescales them on their bits. Output must match the run without DAZ bit for bit, and equal the normal-range
 // span with the same direction (scaled by 2^100: exact) within float rounding.
 TEST_P(Extremes, DenormalSpansIgnoreDaz) {
-  const unsigned saved = _mm_getcsr();
+  const std::uint64_t saved = fp_control();
   for (Method m : kAllMethods) {
     ShadingSetup setup;
     setup.method = m;
@@ -393,9 +391,9 @@ TEST_P(Extremes, DenormalSpansIgnoreDaz) {
     const Span span = span_between(20, na, nb);
     const std::string what = label_of(isa(), m, "denormal span");
     const Shaded plain = shade_checked(shader, span, 0, what);
-    _mm_setcsr((saved & 0xFFC0u) | 0x8040u);
+    set_fp_control(saved | kFlushDenormals);
     const Shaded flushed = shade_checked(shader, span, 0, what);
-    _mm_setcsr(saved);
+    set_fp_control(saved);
     ASSERT_EQ(std::memcmp(plain.intensity.data(), flushed.intensity.data(), sizeof(float) * 20), 0) << what;
     ASSERT_EQ(std::memcmp(plain.rgba.data(), flushed.rgba.data(), sizeof(std::uint32_t) * 20), 0) << what;
     // Not ambient only: a lit, non-trivial result like the same direction at normal scale.

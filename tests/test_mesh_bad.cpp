@@ -10,6 +10,7 @@
 #include <dirent.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -121,7 +122,11 @@ TEST(MeshBad, LoaderNamesFileAndProblem) {
 
 // Runs the CLI; returns its exit status (-1 if it died by a signal) and its stderr.
 int run_cli(const std::string& args, const std::string& err_file, std::string* err) {
-  const int rc = std::system((std::string(SPANSHADE_CLI) + " render " + args + " >/dev/null 2>'" + err_file + "'").c_str());
+  // SPANSHADE_TEST_LAUNCHER: the emulator a cross build runs its executables under (tests/CMakeLists.txt).
+  const char* launcher = std::getenv("SPANSHADE_TEST_LAUNCHER");
+  const std::string prefix = launcher != nullptr && *launcher != '\0' ? std::string(launcher) + " " : "";
+  const int rc =
+      std::system((prefix + SPANSHADE_CLI + " render " + args + " >/dev/null 2>'" + err_file + "'").c_str());
   std::ifstream in(err_file);
   std::stringstream ss;
   ss << in.rdbuf();

@@ -24,7 +24,7 @@ TEST(Names, MethodsRoundTrip) {
 }
 
 TEST(Names, IsasRoundTrip) {
-  const char* expected[] = {"scalar", "sse41", "avx2", "avx512"};
+  const char* expected[] = {"scalar", "sse41", "avx2", "avx512", "neon"};
   for (int i = 0; i < spanshade::kIsaCount; ++i) {
     Isa back{};
     ASSERT_TRUE(spanshade::isa_from_name(expected[i], &back));

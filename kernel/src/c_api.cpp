@@ -23,6 +23,7 @@ static_assert(SPANSHADE_METHOD_EXACT_NAIVE == int(Method::exact_naive) && SPANSH
               SPANSHADE_METHOD_ADAPTIVE == int(Method::adaptive) && SPANSHADE_METHOD_FLOOR == int(Method::floor));
 static_assert(SPANSHADE_ISA_SCALAR == int(Isa::scalar) && SPANSHADE_ISA_SSE41 == int(Isa::sse41) &&
               SPANSHADE_ISA_AVX2 == int(Isa::avx2) && SPANSHADE_ISA_AVX512 == int(Isa::avx512) &&
+              SPANSHADE_ISA_NEON == int(Isa::neon) &&
               SPANSHADE_ISA_BEST == int(Isa::best));
 static_assert(SPANSHADE_STATUS_OK == int(Status::ok) && SPANSHADE_STATUS_BAD_METHOD == int(Status::bad_method) &&
               SPANSHADE_STATUS_BAD_ISA == int(Status::bad_isa) &&

@@ -1,27 +1,33 @@
 // Which ISAs this CPU and OS support, the process default ISA, and the kernel table for each ISA.
-// CPU detection is done here with cpuid and xgetbv, not by xsimd 8.1 (its detection is wrong on this
-// kind of machine and never checks XCR0: STYLE.md, xsimd pitfall 1).
+// x86: CPU detection is done here with cpuid and xgetbv, not by xsimd 8.1 (its detection is wrong on this
+// kind of machine and never checks XCR0: STYLE.md, xsimd pitfall 1). AArch64: Advanced SIMD (neon) is part of
+// the base architecture the Linux ABI requires (the compiler already uses its registers for scalar float).
 #include "dispatch.hpp"
 
+#if defined(__x86_64__) || defined(__i386__)
+#define SPANSHADE_X86 1
 #include <cpuid.h>
+#endif
 
 #include <initializer_list>
 
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
 namespace spanshade::detail {
 namespace {
 
+struct CpuFeatures {
+  bool sse41 = false, avx2 = false, avx512 = false, neon = false;
+};
+
+#if SPANSHADE_X86
 std::uint64_t read_xcr0() noexcept {
   std::uint32_t lo = 0, hi = 0;
   __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
   return (static_cast<std::uint64_t>(hi) << 32) | lo;
 }
-
-struct CpuFeatures {
-  bool sse41 = false, avx2 = false, avx512 = false;
-};
 
 CpuFeatures detect() noexcept {
   CpuFeatures f;
@@ -42,6 +48,15 @@ CpuFeatures detect() noexcept {
   f.avx512 = f.avx2 && os_avx512 && (b7 & need512) == need512;
   return f;
 }
+#else
+CpuFeatures detect() noexcept {
+  CpuFeatures f;
+#if defined(__aarch64__)
+  f.neon = true;
+#endif
+  return f;
+}
+#endif
 
 struct DefaultIsa {
   Isa isa = Isa::scalar;
@@ -50,7 +65,7 @@ struct DefaultIsa {
 
 DefaultIsa choose_default() noexcept {
   DefaultIsa r;
-  for (Isa i : {Isa::avx512, Isa::avx2, Isa::sse41, Isa::scalar}) {
+  for (Isa i : {Isa::avx512, Isa::avx2, Isa::sse41, Isa::neon, Isa::scalar}) {
     if (isa_supported(i)) {
       r.isa = i;
       break;
@@ -90,6 +105,9 @@ const KernelTable* table_for(Isa isa) noexcept {
 #if SPANSHADE_HAVE_AVX512
     case Isa::avx512: return &kAvx512Table;
 #endif
+#if SPANSHADE_HAVE_NEON
+    case Isa::neon: return &kNeonTable;
+#endif
     default: return nullptr;
   }
 }
@@ -101,6 +119,7 @@ bool cpu_supports(Isa isa) noexcept {
     case Isa::sse41: return f.sse41;
     case Isa::avx2: return f.avx2;
     case Isa::avx512: return f.avx512;
+    case Isa::neon: return f.neon;
     default: return false;
   }
 }

@@ -1,4 +1,5 @@
-// The scalar span kernels. Built with: baseline x86-64 (no -m flags), and -ffp-contract=off like the whole library.
+// The scalar span kernels. Built with: the baseline of the target (x86-64 or AArch64, no -m flags), no
+// auto-vectorization, and -ffp-contract=off like the whole library.
 #define SPANSHADE_ISA_NS scalar
 #define SPANSHADE_ISA_SIMD 0
 #include "kernels.hpp"

@@ -39,6 +39,7 @@ extern const KernelTable kScalarTable;
 extern const KernelTable kSse41Table;
 extern const KernelTable kAvx2Table;
 extern const KernelTable kAvx512Table;
+extern const KernelTable kNeonTable;
 
 // Bounds the kernels rely on.
 inline constexpr int kMaxLevel = 13;          // bisection depth cap: 8192 segments (docs/MATH.md §4.6)

@@ -218,7 +218,7 @@ SPANSHADE_INLINE bool shade_segments(const Prepared& p, const SpanArgs& args, co
     const float th = t0 + 0.5f * ms, tm = t0 + ms;
     const float rh = inv_len(th), rm = inv_len(tm);
     const float inv_m = n > 1 ? 1.0f / ms : 0.0f;
-    SegmentCoef<Arch> c;
+    SegmentCoef<Arch> c{};  // zeroed: diffuse never fills h0-h2 (which gcc for AArch64 flags as uninitialized)
     const auto fit = [&](float a, float b, float& k0, float& k1, float& k2) {
       const float v0 = (a + t0 * b) * r_start, vh = (a + th * b) * rh, vm = (a + tm * b) * rm;
       k2 = 2.0f * (v0 + vm - 2.0f * vh) * inv_m * inv_m;

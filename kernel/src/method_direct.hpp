@@ -74,7 +74,7 @@ SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Prepared& p, const
     constexpr bool Ieee = Mode == RFrom::ieee || kSqrtBeatsRsqrt<Arch>;
     const auto madd = [](F x, F y, F z) SPANSHADE_LAMBDA_INLINE { return Ieee ? x * y + z : vfma(x, y, z); };
     const F q = madd(madd(c.q2(), idx, c.q1()), idx, c.q0());
-    const F r = Ieee ? broadcast<F>(1.0f) / vsqrt(q) : vrsqrt_nr(q);
+    const F r = Ieee ? vdiv(broadcast<F>(1.0f), vsqrt(q)) : vrsqrt_nr(q);
     // The sums start from the first light's term (0 + x is an addition the compiler may not drop: -0).
     F diffuse = vmax(madd(c.b(0), idx, c.a(0)), broadcast<F>(0.0f));
     F spec = broadcast<F>(0.0f);
@@ -135,9 +135,9 @@ SPANSHADE_INLINE void shade_exact_naive(const Prepared& p, const SpanArgs& args,
     const F len = vsqrt(px * px + py * py + pz * pz);
     const auto live = len > broadcast<F>(0.0f);
     const F safe = vselect(live, len, broadcast<F>(1.0f));
-    const F nx = vselect(live, px / safe, broadcast<F>(0.0f));
-    const F ny = vselect(live, py / safe, broadcast<F>(0.0f));
-    const F nz = vselect(live, pz / safe, broadcast<F>(0.0f));
+    const F nx = vselect(live, vdiv(px, safe), broadcast<F>(0.0f));
+    const F ny = vselect(live, vdiv(py, safe), broadcast<F>(0.0f));
+    const F nz = vselect(live, vdiv(pz, safe), broadcast<F>(0.0f));
     return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
       const detail::PreparedLight& L = p.lights[l];
       d = broadcast<F>(L.kd) * (nx * broadcast<F>(L.l[0]) + ny * broadcast<F>(L.l[1]) + nz * broadcast<F>(L.l[2]));

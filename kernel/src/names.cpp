@@ -7,7 +7,7 @@ namespace spanshade {
 namespace {
 constexpr const char* kMethodNames[kMethodCount] = {"exact-naive", "exact",  "exact-ieee", "gouraud", "lyon",
                                                     "angular",     "bisection", "adaptive", "floor"};
-constexpr const char* kIsaNames[kIsaCount] = {"scalar", "sse41", "avx2", "avx512"};
+constexpr const char* kIsaNames[kIsaCount] = {"scalar", "sse41", "avx2", "avx512", "neon"};
 }  // namespace
 
 const char* method_name(Method m) noexcept {
@@ -56,7 +56,7 @@ const char* status_message(Status s) noexcept {
     case Status::bad_isa: return "unknown ISA";
     case Status::isa_not_compiled: return "the requested ISA is not compiled into this build of spanshade";
     case Status::isa_not_supported: return "the requested ISA is not supported by this CPU or operating system";
-    case Status::bad_env_isa: return "SPANSHADE_ISA names no ISA (expected scalar, sse41, avx2 or avx512)";
+    case Status::bad_env_isa: return "SPANSHADE_ISA names no ISA (expected scalar, sse41, avx2, avx512 or neon)";
     case Status::env_isa_not_supported: return "SPANSHADE_ISA names an ISA this CPU or operating system does not support";
     case Status::bad_tolerance: return "tolerance_lsb must be finite and >= 0";
     case Status::bad_exponent: return "exponent must be 0 or a finite number in [1, 4096]";

@@ -11,7 +11,11 @@
 #include <cstring>
 #include <type_traits>
 
+#if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
+#elif defined(__aarch64__)
+#include <arm_neon.h>
+#endif
 #if SPANSHADE_ISA_SIMD
 #include <xsimd/xsimd.hpp>
 #endif
@@ -44,6 +48,7 @@ struct Lanes<ScalarArch> {
 inline float vmax(float a, float b) noexcept { return a > b ? a : b; }  // maxps semantics: second operand on NaN
 inline float vmin(float a, float b) noexcept { return a < b ? a : b; }
 inline float vsqrt(float a) noexcept { return std::sqrt(a); }
+inline float vdiv(float a, float b) noexcept { return a / b; }
 // a*b + c; contracted to one rounding only where the ISA has FMA (never used by exact-ieee).
 inline float vfma(float a, float b, float c) noexcept { return a * b + c; }
 inline float vselect(bool m, float a, float b) noexcept { return m ? a : b; }
@@ -86,6 +91,8 @@ inline FB<A> vmin(FB<A> a, FB<A> b) noexcept { return xsimd::min(a, b); }
 template <class A>
 inline FB<A> vsqrt(FB<A> a) noexcept { return xsimd::sqrt(a); }
 template <class A>
+inline FB<A> vdiv(FB<A> a, FB<A> b) noexcept { return a / b; }
+template <class A>
 inline FB<A> vfma(FB<A> a, FB<A> b, FB<A> c) noexcept { return xsimd::fma(a, b, c); }
 template <class A>
 inline FB<A> vselect(xsimd::batch_bool<float, A> m, FB<A> a, FB<A> b) noexcept { return xsimd::select(m, a, b); }
@@ -100,7 +107,50 @@ inline IB<A> vpack_rgba(IB<A> r, IB<A> g, IB<A> b) noexcept {
   return r | (g << 8) | (b << 16) | IB<A>(static_cast<std::int32_t>(0xFF000000u));
 }
 
-// Hardware reciprocal square root estimate per ISA (xsimd 8.1 has none for AVX-512: pitfall 3).
+#if defined(__aarch64__)
+// ---- NEON (xsimd::neon64, the one SIMD ISA of AArch64 builds): these overloads win over the templates ----
+// Written on the intrinsics and forced inline: gcc for AArch64 did not inline xsimd 8.1's NEON bit casts and
+// shifts (each is a call through its type dispatcher), which put calls and spills in every pixel loop.
+using NeonF = FB<xsimd::neon64>;
+using NeonI = IB<xsimd::neon64>;
+// x86's maxps/minps: a > b ? a : b, the second operand on NaN (the kernels scrub NaN with it) and on +0 vs -0.
+// NEON's fmax/fmin return NaN for a NaN operand, so they would not give the same bits.
+SPANSHADE_INLINE NeonF vmax(NeonF a, NeonF b) noexcept { return vbslq_f32(vcgtq_f32(a, b), a, b); }
+SPANSHADE_INLINE NeonF vmin(NeonF a, NeonF b) noexcept { return vbslq_f32(vcltq_f32(a, b), a, b); }
+// xsimd 8.1 takes float sqrt and division on NEON from ARMv7 (estimate + Newton steps, not correctly
+// rounded); AArch64 has IEEE fsqrt and fdiv, which exact-ieee needs for its bits.
+SPANSHADE_INLINE NeonF vsqrt(NeonF a) noexcept { return vsqrtq_f32(a); }
+SPANSHADE_INLINE NeonF vdiv(NeonF a, NeonF b) noexcept { return vdivq_f32(a, b); }
+// So that `batch / batch` in a kernel is ambiguous here (a compile error) instead of xsimd's inexact division.
+void operator/(const NeonF&, const NeonF&) = delete;
+SPANSHADE_INLINE NeonF vfma(NeonF a, NeonF b, NeonF c) noexcept { return vfmaq_f32(c, a, b); }
+SPANSHADE_INLINE NeonF vselect(xsimd::batch_bool<float, xsimd::neon64> m, NeonF a, NeonF b) noexcept {
+  return vbslq_f32(m, a, b);
+}
+SPANSHADE_INLINE NeonI vbits(NeonF v) noexcept { return vreinterpretq_s32_f32(v); }
+SPANSHADE_INLINE void vstore(float* p, NeonF v) noexcept { vst1q_f32(p, v); }
+SPANSHADE_INLINE void vstore_u32(std::uint32_t* p, NeonI v) noexcept { vst1q_u32(p, vreinterpretq_u32_s32(v)); }
+// The same word as the x86 ISAs' r | g << 8 | b << 16 | alpha, by shift-and-insert: sli(x, y, n) = y << n with
+// x's low n bits, so r's and g's exponent bits (above their low byte) are overwritten and alpha covers b's.
+SPANSHADE_INLINE NeonI vpack_rgba(NeonI r, NeonI g, NeonI b) noexcept {
+  const int32x4_t rg = vsliq_n_s32(r, g, 8);
+  const int32x4_t rgb = vsliq_n_s32(rg, b, 16);
+  return vorrq_s32(rgb, vdupq_n_s32(static_cast<std::int32_t>(0xFF000000u)));
+}
+// 1/x and 1/sqrt(q) to ~2e-7 relative, as on x86: NEON's estimates carry 8 bits (x86's 12), so two Newton
+// steps instead of one. FRECPS gives 2 - x r and FRSQRTS (3 - a b) / 2, each in one rounding.
+SPANSHADE_INLINE NeonF vrcp_nr(NeonF x) noexcept {
+  float32x4_t r = vrecpeq_f32(x);
+  r = vmulq_f32(r, vrecpsq_f32(x, r));
+  return vmulq_f32(r, vrecpsq_f32(x, r));
+}
+SPANSHADE_INLINE NeonF vrsqrt_nr(NeonF q) noexcept {
+  float32x4_t r = vrsqrteq_f32(q);
+  r = vmulq_f32(r, vrsqrtsq_f32(vmulq_f32(q, r), r));
+  return vmulq_f32(r, vrsqrtsq_f32(vmulq_f32(q, r), r));
+}
+#else
+// Hardware reciprocal square root estimate per x86 ISA (xsimd 8.1 has none for AVX-512: pitfall 3).
 template <class A>
 inline FB<A> rsqrt_estimate(FB<A> q) noexcept {
   if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
@@ -130,6 +180,7 @@ inline FB<A> vrsqrt_nr(FB<A> q) noexcept {
   const FB<A> r = rsqrt_estimate(q);
   return r * xsimd::fnma(FB<A>(0.5f) * q, r * r, FB<A>(1.5f));  // r (3 - q r^2) / 2
 }
+#endif  // __aarch64__
 #endif
 
 template <class F>
@@ -163,7 +214,8 @@ inline typename Lanes<Arch>::F vload_lanes(const float* ptr) noexcept {
 
 namespace spanshade::SPANSHADE_ISA_NS {
 // Stores lanes [0, valid) of v to p[0, valid), touching nothing past them. AVX-512 and AVX2 have masked
-// stores that never fault on masked-off lanes; SSE4.1 and scalar go through a stack buffer.
+// stores that never fault on masked-off lanes; NEON stores lanes 0-1 as one pair and lanes 0 or 2 alone
+// (valid < 4 here); SSE4.1 and scalar go through a stack buffer.
 template <class Arch, class V, class T>
 SPANSHADE_INLINE void store_first(T* p, V v, int valid) noexcept {
   constexpr int W = Lanes<Arch>::kWidth;
@@ -171,7 +223,25 @@ SPANSHADE_INLINE void store_first(T* p, V v, int valid) noexcept {
     (void)valid;
     *p = v;
   }
-#if SPANSHADE_ISA_SIMD
+#if SPANSHADE_ISA_SIMD && defined(__aarch64__)
+  else if constexpr (std::is_same_v<T, float>) {
+    const float32x4_t x = v;
+    if (valid >= 2) {
+      vst1_f32(p, vget_low_f32(x));
+    } else {
+      vst1q_lane_f32(p, x, 0);
+    }
+    if (valid == 3) vst1q_lane_f32(p + 2, x, 2);
+  } else {
+    const uint32x4_t x = vreinterpretq_u32_s32(v);
+    if (valid >= 2) {
+      vst1_u32(p, vget_low_u32(x));
+    } else {
+      vst1q_lane_u32(p, x, 0);
+    }
+    if (valid == 3) vst1q_lane_u32(p + 2, x, 2);
+  }
+#elif SPANSHADE_ISA_SIMD
   else if constexpr (std::is_base_of_v<xsimd::avx512f, Arch>) {
     const __mmask16 mask = static_cast<__mmask16>((1u << valid) - 1u);
     if constexpr (std::is_same_v<T, float>) {

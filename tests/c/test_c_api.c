@@ -85,6 +85,7 @@ static void test_names(void) {
   }
   CHECK(spanshade_isa_from_name("best", &value) == 1 && value == SPANSHADE_ISA_BEST, "best");
   CHECK(strcmp(spanshade_isa_name(SPANSHADE_ISA_AVX512), "avx512") == 0, "avx512");
+  CHECK(strcmp(spanshade_isa_name(SPANSHADE_ISA_NEON), "neon") == 0, "neon");
   CHECK(strcmp(spanshade_isa_name(SPANSHADE_ISA_BEST + 1), "unknown") == 0, "256 must not wrap to scalar");
   for (i = 0; i <= SPANSHADE_STATUS_BAD_SHADER; ++i) {
     CHECK(strcmp(spanshade_status_message(i), cxx_status_message(i)) == 0, "status %d", i);

@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#if defined(__x86_64__) || defined(__i386__)
 #include <x86intrin.h>
+#endif
 
 namespace spanshade::bench {
 
@@ -20,7 +22,19 @@ std::vector<int> allowed_cpus();
 
 // Time-stamp counter. On this kind of VM the TSC is invariant (cpuinfo flags constant_tsc, nonstop_tsc):
 // it ticks at a fixed rate, which is not the (boosting) core clock, so TSC ticks are reference cycles.
+// On AArch64 the same role is played by the generic timer's virtual count (CNTVCT_EL0), which also ticks at a
+// fixed rate (CNTFRQ_EL0); the isb keeps it from being read ahead of the code it brackets.
+#if defined(__x86_64__) || defined(__i386__)
 inline std::uint64_t tsc_now() noexcept { return __rdtsc(); }
+#elif defined(__aarch64__)
+inline std::uint64_t tsc_now() noexcept {
+  std::uint64_t ticks;
+  __asm__ volatile("isb\n\tmrs %0, cntvct_el0" : "=r"(ticks) : : "memory");
+  return ticks;
+}
+#else
+#error "tools/bench/bench_support.hpp: no cycle counter known for this architecture"
+#endif
 // The TSC rate measured against CLOCK_MONOTONIC_RAW over `seconds` (busy-waits that long).
 double calibrate_tsc_hz(double seconds);
 // "cpu MHz" of the first CPU in /proc/cpuinfo (the kernel's TSC estimate on a VM), in Hz; 0 if absent.

@@ -7,7 +7,7 @@ import math
 from collections import defaultdict
 
 METHOD_ORDER = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection", "adaptive", "floor"]
-ISA_ORDER = ["scalar", "sse41", "avx2", "avx512"]
+ISA_ORDER = ["scalar", "sse41", "avx2", "avx512", "neon"]
 MATERIALS = ["diffuse", "specular"]
 # The library entry point a record was timed through: shade_spans() (one batch per row) or shade_triangle()
 # (the same runs grouped by triangle; only some methods, kind "shade" only).

@@ -16,7 +16,7 @@ import sys
 
 NAME_RE = re.compile(r"^span/(?P<method>[^/]+)/(?P<isa>[^/]+)/(?P<material>[^/]+)/len:(?P<len>\d+)/psi:(?P<psi>\d+)$")
 METHOD_ORDER = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection", "adaptive", "floor"]
-ISA_ORDER = ["scalar", "sse41", "avx2", "avx512"]
+ISA_ORDER = ["scalar", "sse41", "avx2", "avx512", "neon"]
 
 # The operation-count floor (docs/MATH.md §8, column "exact, dot form", which is what the `exact`
 # kernel implements: N.L and N.H linear in t, |P|^2 quadratic, rsqrt + Newton step): operations per pixel
@@ -25,7 +25,7 @@ EXACT_OPS_PER_PIXEL = {"diffuse": 12, "specular": 21}
 # Lanes per vector, and the machine assumption: two FP pipes that each take one 256-bit (or narrower)
 # multiply/FMA-class operation per cycle (AMD Zen 4: FP0/FP1; a 512-bit operation occupies both halves,
 # so AVX-512 retires 16 lanes per cycle like AVX2). Float lanes per cycle = 2 * min(lanes, 8).
-LANES = {"scalar": 1, "sse41": 4, "avx2": 8, "avx512": 16}
+LANES = {"scalar": 1, "sse41": 4, "avx2": 8, "avx512": 16, "neon": 4}
 
 
 def lanes_per_cycle(isa):

@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_data as bd  # noqa: E402
 
-MARKERS = {"scalar": "o", "sse41": "s", "avx2": "^", "avx512": "D"}
+MARKERS = {"scalar": "o", "sse41": "s", "avx2": "^", "avx512": "D", "neon": "v"}
 ERR_FLOOR = 1e-4  # LSB; an error of exactly zero is drawn here (a log axis has no zero)
 
 

@@ -49,7 +49,7 @@ enum class Method : std::uint8_t {
                 //   per-span setup vectorized across spans. The fastest exact kernel: every speedup is quoted
                 //   against it. ISAs differ by <= 1 LSB.
   exact_ieee,   // "exact-ieee": the same arithmetic with IEEE sqrt and division only, no FMA:
-                //   bit-identical output on every ISA and every x86 vendor.
+                //   bit-identical output on every ISA and every CPU vendor, x86 and AArch64 alike.
   gouraud,      // "gouraud": shade both span ends exactly, interpolate the intensity. Error sin(psi/2)/2 diffuse.
   lyon,         // "lyon": 3-term Taylor series of 1/sqrt(P.P) (docs/MATH.md §5.6); direction exact, length approximate.
   angular,      // "angular": sphere-angle (Chebyshev) recurrence between the unit ends, stable form (ref. [6]):
@@ -81,13 +81,16 @@ SPANSHADE_API bool method_from_name(const char* name, Method* out) noexcept;
 SPANSHADE_API bool method_uses_tolerance(Method m) noexcept;
 
 // ---- instruction sets ------------------------------------------------------------------------------------
-enum class Isa : std::uint8_t { scalar, sse41, avx2, avx512, best = 255 };
-inline constexpr int kIsaCount = 4;
+// x86 builds compile scalar, sse41, avx2 and avx512; AArch64 builds compile scalar and neon (Advanced SIMD,
+// 4 lanes). An ISA of the other architecture is never compiled: forcing it fails with isa_not_compiled.
+enum class Isa : std::uint8_t { scalar, sse41, avx2, avx512, neon, best = 255 };
+inline constexpr int kIsaCount = 5;
 
-SPANSHADE_API const char* isa_name(Isa isa) noexcept;                    // "scalar", "sse41", "avx2", "avx512", "best"
+SPANSHADE_API const char* isa_name(Isa isa) noexcept;                    // "scalar", "sse41", "avx2", "avx512", "neon", "best"
 SPANSHADE_API bool isa_from_name(const char* name, Isa* out) noexcept;
 SPANSHADE_API bool isa_compiled(Isa isa) noexcept;                       // built into this library
 SPANSHADE_API bool isa_supported(Isa isa) noexcept;                      // compiled, and CPU + OS (XCR0) support it
+                                                                         // (neon: always, on AArch64)
 // The ISA that Isa::best resolves to: SPANSHADE_ISA if set (read once), else the best supported one.
 // If SPANSHADE_ISA is invalid or names an ISA the CPU lacks, default_isa_status() says so and prepare()
 // with Isa::best fails with that status (never a silent fallback).

@@ -39,7 +39,7 @@ extern "C" {
 #define SPANSHADE_MAX_EXPONENT 4096.0f
 #define SPANSHADE_MAX_SPAN_PIXELS (1 << 20)
 #define SPANSHADE_METHOD_COUNT 9
-#define SPANSHADE_ISA_COUNT 4
+#define SPANSHADE_ISA_COUNT 5
 
 /* ---- methods: names "exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection",
  *      "adaptive", "floor" (see spanshade.h for what each computes and its error bound) ---- */
@@ -55,12 +55,14 @@ enum {
   SPANSHADE_METHOD_FLOOR = 8
 };
 
-/* ---- instruction sets: names "scalar", "sse41", "avx2", "avx512", "best" ---- */
+/* ---- instruction sets: names "scalar", "sse41", "avx2", "avx512", "neon", "best" (x86 builds have the first
+ *      four, AArch64 builds scalar and neon) ---- */
 enum {
   SPANSHADE_ISA_SCALAR = 0,
   SPANSHADE_ISA_SSE41 = 1,
   SPANSHADE_ISA_AVX2 = 2,
   SPANSHADE_ISA_AVX512 = 3,
+  SPANSHADE_ISA_NEON = 4,
   SPANSHADE_ISA_BEST = 255 /* the process default: SPANSHADE_ISA if set, else the best supported ISA */
 };
 
