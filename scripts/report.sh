@@ -14,7 +14,9 @@
 #   --extra-meshes DIR            add every mesh file in DIR to the default mesh set (configures build/
 #                                 with SPANSHADE_EXTRA_MESH_DIR=DIR; without it the set is the bundled meshes/
 #                                 and the procedural ones, whatever an earlier run configured)
-# Raw JSON goes to build/report/ (bench.json, bench_hires_<isa>.json, micro.json, stability.json).
+# Raw JSON goes to build/report/ (bench.json, bench_hires_<isa>.json, micro.json, stability.json, isa_loops.json).
+# The ARM section (NEON instructions per pixel beside SSE4.1's and AVX2's, counted under qemu) needs the AArch64
+# build: run ./scripts/cross-aarch64.sh --build first; without build-aarch64/ the section says it was skipped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -141,6 +143,30 @@ stability_args=()
 [ -f "$out/stability.json" ] && stability_args=(--stability "$out/stability.json"
   --command "$bin/spanshade stability ${bench_args[*]} --json $out/stability.json")
 
+# Instructions per pixel of the pixel loops, NEON beside SSE4.1 and AVX2 (under qemu; about a minute).
+isa_loop_args=()
+aarch64_probe=build-aarch64/bin/spanshade_crossarch
+rm -f "$out/isa_loops.json"
+if [ ! -x "$aarch64_probe" ]; then
+  why="build-aarch64/ has no AArch64 build (./scripts/cross-aarch64.sh --build makes one)"
+  echo "report: skipping the ARM instruction counts: $why" >&2
+  isa_loop_args=(--isa-loops-skipped "$why")
+elif ! command -v qemu-x86_64 >/dev/null || ! command -v qemu-aarch64 >/dev/null; then
+  why="qemu-user is not installed"
+  echo "report: skipping the ARM instruction counts: $why" >&2
+  isa_loop_args=(--isa-loops-skipped "$why")
+else
+  echo "report: tools/report/isa_loop_counts.py (NEON, SSE4.1 and AVX2 pixel loops under qemu)" >&2
+  if "$py" tools/report/isa_loop_counts.py --x86 "$bin/spanshade_crossarch" --aarch64 "$aarch64_probe" \
+      -o "$out/isa_loops.json"; then
+    isa_loop_args=(--isa-loops "$out/isa_loops.json"
+      --command "$py tools/report/isa_loop_counts.py --x86 $bin/spanshade_crossarch --aarch64 $aarch64_probe")
+  else
+    echo "report: isa_loop_counts.py failed or found fused/estimated instructions in exact-ieee (above)" >&2
+    [ -f "$out/isa_loops.json" ] && isa_loop_args=(--isa-loops "$out/isa_loops.json")
+  fi
+fi
+
 # Incomplete output (a missing method, a benchmark that failed its accuracy check) is reported, and the
 # report is still written: it shows the failures too.
 "$py" tools/report/check_bench_json.py --bench "$out/bench.json" --micro "$out/micro.json" ||
@@ -155,5 +181,5 @@ done
   --command "$bin/spanshade bench ${bench_args[*]} --json $out/bench.json" \
   "${hires_commands[@]}" \
   --command "$bin/spanshade_bench_micro ${micro_args[*]}" \
-  "${hires_files[@]}" "${stability_args[@]}" "${lp_files[@]}" -o "$md"
+  "${hires_files[@]}" "${stability_args[@]}" "${lp_files[@]}" "${isa_loop_args[@]}" -o "$md"
 echo "report: wrote $md" >&2

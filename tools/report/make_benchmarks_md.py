@@ -2,12 +2,14 @@
 """Writes BENCHMARKS.md from `spanshade bench --json` output and spanshade_bench_micro JSON output.
 
   make_benchmarks_md.py --bench BENCH.json [--micro MICRO.json] [--stability STABILITY.json]
-                        [--hires HIRES.json]... [--images docs/images] [--command "CMD"]... [-o BENCHMARKS.md]
+                        [--hires HIRES.json]... [--isa-loops ISA_LOOPS.json | --isa-loops-skipped WHY]
+                        [--images docs/images] [--command "CMD"]... [-o BENCHMARKS.md]
 
 Every number in the document is computed from the JSON files (or copied from their metadata); the only
 constants are the paper's claim (20-30 %, 300-1500 triangles) and the project's thresholds used to
 classify results, which are stated where they are used. The sections live in claim_sections.py,
-goal_section.py, frame_section.py, hires_section.py, stability_section.py and micro_table.py; the rest are here.
+goal_section.py, frame_section.py, hires_section.py, stability_section.py, isa_loop_section.py and micro_table.py;
+the rest are here.
 """
 import argparse
 import os
@@ -18,6 +20,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_data as bd  # noqa: E402
 import frame_section  # noqa: E402
 import hires_section  # noqa: E402
+import isa_loop_section  # noqa: E402
 import micro_table  # noqa: E402
 import stability_section  # noqa: E402
 from claim_sections import PRIMARY_TOLERANCE, section_claim_meshes, section_verdict  # noqa: E402
@@ -174,6 +177,8 @@ def main():
     ap.add_argument("--llvmpipe", action="append", default=[],
                     help="a `spanshade_llvmpipe` JSON file (repeatable: one per mesh and thread count), or one holding "
                          "{\"skipped\": reason}; feeds the llvmpipe part of the Whole frames section")
+    ap.add_argument("--isa-loops", help="tools/report/isa_loop_counts.py output: the ARM (NEON) section")
+    ap.add_argument("--isa-loops-skipped", help="why there is no --isa-loops file (said in the ARM section)")
     ap.add_argument("--images", default="docs/images")
     ap.add_argument("--command", action="append", default=[])
     ap.add_argument("-o", "--output", default="BENCHMARKS.md")
@@ -200,6 +205,7 @@ def main():
     lines += section_micro(a.micro)
     if a.stability:
         lines += stability_section.section(a.stability)
+    lines += isa_loop_section.section(a.isa_loops, a.isa_loops_skipped)
     lines += section_method(meta, records)
     with open(a.output, "w") as f:
         f.write("\n".join(lines).rstrip() + "\n")
