@@ -1,6 +1,8 @@
 #include "depth_pass.hpp"
 
+#if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
+#endif
 
 namespace spanshade::raster::detail {
 namespace {
