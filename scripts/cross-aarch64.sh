@@ -4,6 +4,7 @@
 #   scripts/cross-aarch64.sh            install, build, every test under emulation, the cross-architecture check
 #   scripts/cross-aarch64.sh --quick    the same with SPANSHADE_TEST_QUICK=1 and only the kernel tests (CI)
 #   scripts/cross-aarch64.sh --build    install and build only
+#   scripts/cross-aarch64.sh --probe    install and build only spanshade_crossarch (scripts/report.sh's NEON counts)
 #
 # Debian packages only: the cross compiler (crossbuild-essential-arm64), qemu-user, and with
 # `dpkg --add-architecture arm64` the arm64 -dev packages the build links (gtest, assimp, png; xsimd's
@@ -19,7 +20,8 @@ case "${1:-}" in
   "") ;;
   --quick) mode=quick ;;
   --build) mode=build ;;
-  *) echo "usage: scripts/cross-aarch64.sh [--quick|--build]" >&2; exit 2 ;;
+  --probe) mode=probe ;;
+  *) echo "usage: scripts/cross-aarch64.sh [--quick|--build|--probe]" >&2; exit 2 ;;
 esac
 
 # ---- install ----
@@ -62,8 +64,9 @@ cmake -S . -B build-aarch64 -G Ninja -DCMAKE_TOOLCHAIN_FILE="$PWD/cmake/aarch64-
 targets=()
 # The quick run builds what its tests need: the library, the test binaries and the CLI.
 [ "$mode" = quick ] && targets=(--target spanshade_tests spanshade_c_api_test spanshade_cli spanshade_crossarch)
+[ "$mode" = probe ] && targets=(--target spanshade_crossarch)
 cmake --build build-aarch64 -j"$(nproc)" "${targets[@]}"
-[ "$mode" = build ] && exit 0
+if [ "$mode" = build ] || [ "$mode" = probe ]; then exit 0; fi
 
 qemu=(qemu-aarch64)
 
@@ -80,9 +83,10 @@ fi
 # ---- the tests under emulation (each suite runs for scalar and for neon) ----
 if [ "$mode" = quick ]; then
   # The kernel suites (accuracy, extremes, cross-ISA, triangles, buffers, dispatch, threads), the C API and the
-  # stability check; the rasterizer's and mesh loader's tests are the same code as on x86 and stay native.
+  # stability check, and the exact-ieee no-FMA scan of the AArch64 machine code; the rasterizer's and mesh
+  # loader's tests are the same code as on x86 and stay native.
   SPANSHADE_TEST_QUICK=1 ctest --test-dir build-aarch64 --output-on-failure -j"$(nproc)" \
-    -R '^(AllIsas/|Dispatch|Names\.|FuzzRegressions\.|Threads\.|c_api$|stability_cli_json$)'
+    -R '^(AllIsas/|Dispatch|Names\.|FuzzRegressions\.|Threads\.|c_api$|stability_cli_json$|exact_ieee_no_fma$)'
 else
   ctest --test-dir build-aarch64 --output-on-failure -j"$(nproc)"
 fi

@@ -16,7 +16,8 @@
 #                                 and the procedural ones, whatever an earlier run configured)
 # Raw JSON goes to build/report/ (bench.json, bench_hires_<isa>.json, micro.json, stability.json, isa_loops.json).
 # The ARM section (NEON instructions per pixel beside SSE4.1's and AVX2's, counted under qemu) needs the AArch64
-# build: run ./scripts/cross-aarch64.sh --build first; without build-aarch64/ the section says it was skipped.
+# probe build-aarch64/bin/spanshade_crossarch: built here when the cross compiler is installed (as
+# ./scripts/cross-aarch64.sh installs it); otherwise the section says it was skipped and why.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -147,8 +148,12 @@ stability_args=()
 isa_loop_args=()
 aarch64_probe=build-aarch64/bin/spanshade_crossarch
 rm -f "$out/isa_loops.json"
+if [ ! -x "$aarch64_probe" ] && command -v aarch64-linux-gnu-g++ >/dev/null; then
+  echo "report: building the AArch64 probe (scripts/cross-aarch64.sh --probe)" >&2
+  scripts/cross-aarch64.sh --probe || echo "report: the AArch64 probe did not build (above)" >&2
+fi
 if [ ! -x "$aarch64_probe" ]; then
-  why="build-aarch64/ has no AArch64 build (./scripts/cross-aarch64.sh --build makes one)"
+  why="no AArch64 build in build-aarch64/ and no cross compiler here (./scripts/cross-aarch64.sh --build makes one)"
   echo "report: skipping the ARM instruction counts: $why" >&2
   isa_loop_args=(--isa-loops-skipped "$why")
 elif ! command -v qemu-x86_64 >/dev/null || ! command -v qemu-aarch64 >/dev/null; then

@@ -11,9 +11,8 @@ translation block (-singlestep) and every executed block logged (-d exec,nochain
 difference of the two runs' counts over N2 - N1: everything per span and per process cancels, and what is left
 is the pixel loop as it runs, including the loop's own branches and stores. The x86 ISAs run under qemu-x86_64
 (-cpu Haswell: AVX2 and FMA; AVX-512 is not emulated by this qemu), the NEON ones under qemu-aarch64.
-The binaries' disassembly is also scanned: no fused multiply-add and no reciprocal estimate may appear in the
-exact-ieee kernels of the diffuse and integer-exponent variants (the no-contraction contract of exact-ieee; a
-non-integer exponent goes through xsimd's exp/log, whose FMAs the contract exempts), recorded per ISA.
+The binaries' exact-ieee kernels are also scanned for fused multiply-adds and estimates
+(tools/crossarch/exact_ieee_scan.py; there must be none), recorded per ISA.
 """
 import argparse
 import json
@@ -22,6 +21,9 @@ import re
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "crossarch"))
+import exact_ieee_scan  # noqa: E402
 
 N1, N2 = 1024, 2048
 METHODS = ["floor", "exact", "exact-ieee", "exact-naive", "lyon", "gouraud", "adaptive"]
@@ -32,14 +34,6 @@ ARCHES = {
     "aarch64": {"qemu": ["qemu-aarch64"], "isas": ["neon"], "objdump": "aarch64-linux-gnu-objdump",
                 "readelf": "aarch64-linux-gnu-readelf"},
 }
-# Fused multiply-adds and hardware estimates, which exact-ieee must not contain.
-FORBIDDEN = {
-    "x86_64": re.compile(r"\bv?f(n)?m(add|sub)\d*\w*|\bv?rsqrt\w*|\bv?rcp\w*"),
-    "aarch64": re.compile(r"\bf(n)?ml[as]\b|\bf(n)?m(add|sub)\b|\bfrecp[es]\b|\bfrsqrt[es]\b"),
-}
-METHOD_INDEX = {"exact-naive": 0, "exact": 1, "exact-ieee": 2, "gouraud": 3, "lyon": 4, "angular": 5,
-                "bisection": 6, "adaptive": 7, "floor": 8}
-ISA_NAMESPACE = {"sse41": "sse41", "avx2": "avx2", "avx512": "avx512", "neon": "neon", "scalar": "scalar"}
 
 
 def text_range(readelf, binary):
@@ -66,31 +60,6 @@ def executed(qemu, binary, dfilter, isa, method, material, count):
         return n
 
 
-# Variants (kernel_table.hpp) with a diffuse or integer-exponent material: where exact-ieee must be bit-identical.
-BITWISE_VARIANTS = (0, 1, 3, 4)
-
-
-def exact_ieee_clean(objdump, binary, isa):
-    """(kernels scanned, their lines that are fused or estimated: none expected) for one ISA's exact-ieee."""
-    dis = subprocess.run([objdump, "-d", "--no-show-raw-insn", "-C", binary], check=True, capture_output=True,
-                         text=True).stdout
-    ns = ISA_NAMESPACE[isa]
-    ieee = f"(spanshade::Method){METHOD_INDEX['exact-ieee']},"
-    bad, kernels, inside = [], 0, False
-    arch = "aarch64" if isa == "neon" else "x86_64"
-    for line in dis.splitlines():
-        head = re.match(r"^[0-9a-f]+ <(.*)>:$", line)
-        if head:
-            name = head.group(1)
-            inside = (f"spanshade::{ns}::span_kernel<" in name or f"spanshade::{ns}::triangle_kernel<" in name) \
-                and ieee in name and any(f"(spanshade::detail::Variant){v}>" in name for v in BITWISE_VARIANTS)
-            kernels += 1 if inside else 0
-            continue
-        if inside and "\t" in line and FORBIDDEN[arch].search(line.split("\t", 1)[1]):
-            bad.append(line.strip())
-    return kernels, bad
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--x86", required=True, help="the x86-64 build's spanshade_crossarch")
@@ -115,7 +84,7 @@ def main():
                                              "per_pixel": per_pixel, "count_n1": c1, "count_n2": c2})
                     print(f"isa_loop_counts: {isa:6} {method:12} {material:9} {per_pixel:7.3f} instructions/pixel",
                           file=sys.stderr)
-            kernels, bad = exact_ieee_clean(tools["objdump"], binary, isa)
+            kernels, bad = exact_ieee_scan.scan(tools["objdump"], binary, isa)
             result["exact_ieee_scan"].append({"arch": arch, "isa": isa, "kernels": kernels, "forbidden": bad[:20]})
     with open(a.output, "w") as f:
         json.dump(result, f, indent=1)
