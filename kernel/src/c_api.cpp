@@ -46,7 +46,10 @@ static_assert(SPANSHADE_STATUS_OK == int(Status::ok) && SPANSHADE_STATUS_BAD_MET
               SPANSHADE_STATUS_BAD_LIGHT_POSITION == int(Status::bad_light_position) &&
               SPANSHADE_STATUS_BAD_ATTENUATION == int(Status::bad_attenuation) &&
               SPANSHADE_STATUS_BAD_SPOT == int(Status::bad_spot) &&
-              SPANSHADE_STATUS_UNSUPPORTED_METHOD == int(Status::unsupported_method));
+              SPANSHADE_STATUS_UNSUPPORTED_METHOD == int(Status::unsupported_method) &&
+              SPANSHADE_STATUS_BAD_FORMAT == int(Status::bad_format));
+static_assert(SPANSHADE_FORMAT_RGBA8 == int(PixelFormat::rgba8) && SPANSHADE_FORMAT_BGRA8 == int(PixelFormat::bgra8) &&
+              SPANSHADE_FORMAT_COUNT == kPixelFormatCount);
 static_assert(SPANSHADE_LIGHT_DIRECTIONAL == int(LightKind::directional) && SPANSHADE_LIGHT_POINT == int(LightKind::point) &&
               SPANSHADE_LIGHT_SPOT == int(LightKind::spot));
 static_assert(SPANSHADE_VIEWER_INFINITE == int(ViewerKind::infinite) &&
@@ -56,7 +59,8 @@ static_assert(SPANSHADE_VIEWER_INFINITE == int(ViewerKind::infinite) &&
 static_assert(std::is_same_v<std::underlying_type_t<Method>, std::uint8_t> &&
               std::is_same_v<std::underlying_type_t<Isa>, std::uint8_t> &&
               std::is_same_v<std::underlying_type_t<LightKind>, std::uint8_t> &&
-              std::is_same_v<std::underlying_type_t<ViewerKind>, std::uint8_t>);
+              std::is_same_v<std::underlying_type_t<ViewerKind>, std::uint8_t> &&
+              std::is_same_v<std::underlying_type_t<PixelFormat>, std::uint8_t>);
 
 #define SPANSHADE_SAME_FIELD(C, Cxx, field) static_assert(offsetof(C, field) == offsetof(Cxx, field), #field)
 static_assert(sizeof(spanshade_material) == sizeof(Material));
@@ -87,6 +91,7 @@ SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, half_vectors);
 SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, method);
 SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, tolerance_lsb);
 SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, isa);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, format);
 static_assert(sizeof(spanshade_span) == sizeof(Span));
 SPANSHADE_SAME_FIELD(spanshade_span, Span, count);
 SPANSHADE_SAME_FIELD(spanshade_span, Span, n0);
@@ -255,6 +260,10 @@ int spanshade_method_from_name(const char* name, int* method) {
 
 int spanshade_method_uses_tolerance(int method) {
   return is_u8(method) && method_uses_tolerance(static_cast<Method>(method)) ? 1 : 0;
+}
+
+const char* spanshade_pixel_format_name(int format) {
+  return is_u8(format) ? pixel_format_name(static_cast<PixelFormat>(format)) : "unknown";
 }
 
 const char* spanshade_isa_name(int isa) { return is_u8(isa) ? isa_name(static_cast<Isa>(isa)) : "unknown"; }

@@ -28,6 +28,14 @@ bool method_from_name(const char* name, Method* out) noexcept {
 
 bool method_uses_tolerance(Method m) noexcept { return m == Method::adaptive; }
 
+const char* pixel_format_name(PixelFormat f) noexcept {
+  switch (f) {
+    case PixelFormat::rgba8: return "rgba8";
+    case PixelFormat::bgra8: return "bgra8";
+  }
+  return "unknown";
+}
+
 const char* isa_name(Isa isa) noexcept {
   if (isa == Isa::best) return "best";
   const auto i = static_cast<unsigned>(isa);
@@ -75,6 +83,7 @@ const char* status_message(Status s) noexcept {
     case Status::bad_spot: return "spot axis must be finite and non-zero, cut-off in [0, 90] degrees or 180, exponent in [0, 4096]";
     case Status::unsupported_method:
       return "this method does not shade point or spot lights or a local viewer (use exact, exact-ieee, exact-naive, adaptive or floor)";
+    case Status::bad_format: return "pixel format out of range (rgba8 or bgra8)";
   }
   return "unknown status";
 }

@@ -147,6 +147,7 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   if (static_cast<unsigned>(setup.method) >= static_cast<unsigned>(kMethodCount)) return Status::bad_method;
   Isa isa = Isa::scalar;
   if (const Status s = resolve_isa(setup.isa, &isa); s != Status::ok) return s;
+  if (static_cast<int>(setup.format) >= kPixelFormatCount) return Status::bad_format;
   // Denormal inputs count as 0 here, decided on their bits (normal_or_zero), so the caller's DAZ cannot change
   // what prepare() accepts.
   Material mat = setup.material;
@@ -232,7 +233,9 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   if (positional && !positional_method(setup.method)) return Status::unsupported_method;
   for (int l = setup.light_count; l < kMaxLights; ++l) p.lights[l] = detail::PreparedLight{};
   p.ambient = flush_tiny(mat.ambient);
-  for (int k = 0; k < 3; ++k) p.colour[k] = flush_tiny(mat.colour[k]);
+  // The kernels pack colour[c] into bits 8c; BGRA is RGBA with the R and B colours swapped, nothing else.
+  const bool bgra = setup.format == PixelFormat::bgra8;
+  for (int k = 0; k < 3; ++k) p.colour[k] = flush_tiny(mat.colour[bgra ? 2 - k : k]);
   p.exponent = mat.exponent;
   const bool integral = std::floor(mat.exponent) == mat.exponent;
   p.int_exponent = integral ? static_cast<std::int32_t>(mat.exponent) : -1;

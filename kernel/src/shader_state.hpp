@@ -32,7 +32,7 @@ struct Prepared {
   PreparedLight lights[kMaxLights];
   std::int32_t light_count;
   float ambient;
-  float colour[3];
+  float colour[3];             // in the output's byte order (PixelFormat): colour[c] goes to bits 8c
   float exponent;
   std::int32_t int_exponent;  // exponent when it is an integer, else -1
   float tolerance_lsb;        // adaptive's tolerance (denormals flushed to 0 by prepare())

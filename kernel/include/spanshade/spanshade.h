@@ -15,7 +15,8 @@
 // unit direction to the light L_l, the half vector H_l = normalize(L_l + V) and a light factor g_l:
 //   I = ambient + sum_l g_l intensity_l * (diffuse * max(N.L_l, 0) + specular * max(N.H_l, 0)^exponent)
 //   intensity output = clamp(I, 0, 1);  rgba8 = round(255 * clamp(I * colour_c, 0, 1)) per channel, alpha 255,
-//   packed as r | g << 8 | b << 16 | a << 24 (bytes R, G, B, A in memory on little-endian machines);
+//   packed as r | g << 8 | b << 16 | a << 24 (bytes R, G, B, A in memory on little-endian machines), or with
+//   ShadingSetup::format = PixelFormat::bgra8 as b | g << 8 | r << 16 | a << 24 (the 32-bit 0xAARRGGBB word);
 //   round is to nearest, ties to even, in the default floating-point rounding mode.
 //   Specular is not gated by N.L (pure Phong term); 0^0 = 1.
 //
@@ -158,6 +159,7 @@ enum class Status : std::uint8_t {
   bad_spot,             // spot axis zero or non-finite, cut-off outside [0, 90] (and not 180), or exponent
                         //   NaN, negative or > kMaxExponent
   unsupported_method,   // the method does not shade this kind of scene (see Method)
+  bad_format,           // ShadingSetup::format value out of range
 };
 SPANSHADE_API const char* status_message(Status s) noexcept;
 
@@ -210,6 +212,16 @@ struct Material {
   float colour[3] = {1.0f, 1.0f, 1.0f};  // r, g, b in [0, 1] (above 1: bad_coefficient); scales the rgba output only
 };
 
+// How the packed 8-bit output (the uint32_t rgba pointers) is laid out. Both cost the same: prepare() only
+// permutes which channel's colour goes to which byte, the kernels are the same.
+enum class PixelFormat : std::uint8_t {
+  rgba8,  // r | g << 8 | b << 16 | a << 24: bytes R, G, B, A in memory (little-endian), OpenGL's GL_RGBA bytes
+  bgra8,  // b | g << 8 | r << 16 | a << 24: the word 0xAARRGGBB, bytes B, G, R, A in memory: SDL's XRGB8888/
+          //   ARGB8888 surfaces, Windows DIBs, most framebuffers
+};
+inline constexpr int kPixelFormatCount = 2;
+SPANSHADE_API const char* pixel_format_name(PixelFormat f) noexcept;  // "rgba8", "bgra8"
+
 struct ShadingSetup {
   Material material;
   Light lights[kMaxLights];
@@ -221,6 +233,7 @@ struct ShadingSetup {
   float tolerance_lsb = 0.5f;
   // Isa::best: the process default (see default_isa()); any other value forces that ISA or fails.
   Isa isa = Isa::best;
+  PixelFormat format = PixelFormat::rgba8;  // the packed output's byte order
 };
 
 struct SpanJob;
