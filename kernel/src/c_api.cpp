@@ -40,7 +40,10 @@ static_assert(SPANSHADE_STATUS_OK == int(Status::ok) && SPANSHADE_STATUS_BAD_MET
               SPANSHADE_STATUS_UNSUPPORTED_VIEWER == int(Status::unsupported_viewer) &&
               SPANSHADE_STATUS_NULL_ARGUMENT == int(Status::null_argument) &&
               SPANSHADE_STATUS_BAD_COUNT == int(Status::bad_count) &&
-              SPANSHADE_STATUS_BAD_SHADER == int(Status::bad_shader));
+              SPANSHADE_STATUS_BAD_SHADER == int(Status::bad_shader) &&
+              SPANSHADE_STATUS_BAD_FORMAT == int(Status::bad_format));
+static_assert(SPANSHADE_FORMAT_RGBA8 == int(PixelFormat::rgba8) && SPANSHADE_FORMAT_BGRA8 == int(PixelFormat::bgra8) &&
+              SPANSHADE_FORMAT_COUNT == kPixelFormatCount);
 static_assert(SPANSHADE_LIGHT_DIRECTIONAL == int(LightKind::directional) && SPANSHADE_LIGHT_POINT == int(LightKind::point));
 static_assert(SPANSHADE_VIEWER_INFINITE == int(ViewerKind::infinite) &&
               SPANSHADE_VIEWER_HALF_VECTOR == int(ViewerKind::half_vector) &&
@@ -49,7 +52,8 @@ static_assert(SPANSHADE_VIEWER_INFINITE == int(ViewerKind::infinite) &&
 static_assert(std::is_same_v<std::underlying_type_t<Method>, std::uint8_t> &&
               std::is_same_v<std::underlying_type_t<Isa>, std::uint8_t> &&
               std::is_same_v<std::underlying_type_t<LightKind>, std::uint8_t> &&
-              std::is_same_v<std::underlying_type_t<ViewerKind>, std::uint8_t>);
+              std::is_same_v<std::underlying_type_t<ViewerKind>, std::uint8_t> &&
+              std::is_same_v<std::underlying_type_t<PixelFormat>, std::uint8_t>);
 
 #define SPANSHADE_SAME_FIELD(C, Cxx, field) static_assert(offsetof(C, field) == offsetof(Cxx, field), #field)
 static_assert(sizeof(spanshade_material) == sizeof(Material));
@@ -76,6 +80,7 @@ SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, half_vectors);
 SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, method);
 SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, tolerance_lsb);
 SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, isa);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, format);
 static_assert(sizeof(spanshade_span) == sizeof(Span));
 SPANSHADE_SAME_FIELD(spanshade_span, Span, count);
 SPANSHADE_SAME_FIELD(spanshade_span, Span, n0);
@@ -224,6 +229,10 @@ int spanshade_method_from_name(const char* name, int* method) {
 
 int spanshade_method_uses_tolerance(int method) {
   return is_u8(method) && method_uses_tolerance(static_cast<Method>(method)) ? 1 : 0;
+}
+
+const char* spanshade_pixel_format_name(int format) {
+  return is_u8(format) ? pixel_format_name(static_cast<PixelFormat>(format)) : "unknown";
 }
 
 const char* spanshade_isa_name(int isa) { return is_u8(isa) ? isa_name(static_cast<Isa>(isa)) : "unknown"; }

@@ -28,6 +28,14 @@ bool method_from_name(const char* name, Method* out) noexcept {
 
 bool method_uses_tolerance(Method m) noexcept { return m == Method::adaptive; }
 
+const char* pixel_format_name(PixelFormat f) noexcept {
+  switch (f) {
+    case PixelFormat::rgba8: return "rgba8";
+    case PixelFormat::bgra8: return "bgra8";
+  }
+  return "unknown";
+}
+
 const char* isa_name(Isa isa) noexcept {
   if (isa == Isa::best) return "best";
   const auto i = static_cast<unsigned>(isa);
@@ -68,6 +76,7 @@ const char* status_message(Status s) noexcept {
     case Status::null_argument: return "a required pointer argument is null";
     case Status::bad_count: return "span count must be in [0, kMaxSpanPixels]";
     case Status::bad_shader: return "the Shader was not filled by prepare()";
+    case Status::bad_format: return "pixel format out of range (rgba8 or bgra8)";
   }
   return "unknown status";
 }

@@ -94,6 +94,7 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   if (static_cast<unsigned>(setup.method) >= static_cast<unsigned>(kMethodCount)) return Status::bad_method;
   Isa isa = Isa::scalar;
   if (const Status s = resolve_isa(setup.isa, &isa); s != Status::ok) return s;
+  if (static_cast<int>(setup.format) >= kPixelFormatCount) return Status::bad_format;
   const Material& mat = setup.material;
   if (!std::isfinite(setup.tolerance_lsb) || setup.tolerance_lsb < 0.0f) return Status::bad_tolerance;
   // 0 < n < 1: cos^n has an infinite slope at N.H = 0, so no float32 kernel can bound its error there.
@@ -148,7 +149,9 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   }
   for (int l = setup.light_count; l < kMaxLights; ++l) p.lights[l] = detail::PreparedLight{};
   p.ambient = mat.ambient;
-  for (int k = 0; k < 3; ++k) p.colour[k] = mat.colour[k];
+  // The kernels pack colour[c] into bits 8c; BGRA is RGBA with the R and B colours swapped, nothing else.
+  const bool bgra = setup.format == PixelFormat::bgra8;
+  for (int k = 0; k < 3; ++k) p.colour[k] = mat.colour[bgra ? 2 - k : k];
   p.exponent = mat.exponent;
   const bool integral = std::floor(mat.exponent) == mat.exponent;
   p.int_exponent = integral ? static_cast<std::int32_t>(mat.exponent) : -1;

@@ -86,7 +86,7 @@ static void test_names(void) {
   CHECK(spanshade_isa_from_name("best", &value) == 1 && value == SPANSHADE_ISA_BEST, "best");
   CHECK(strcmp(spanshade_isa_name(SPANSHADE_ISA_AVX512), "avx512") == 0, "avx512");
   CHECK(strcmp(spanshade_isa_name(SPANSHADE_ISA_BEST + 1), "unknown") == 0, "256 must not wrap to scalar");
-  for (i = 0; i <= SPANSHADE_STATUS_BAD_SHADER; ++i) {
+  for (i = 0; i <= SPANSHADE_STATUS_BAD_FORMAT; ++i) {
     CHECK(strcmp(spanshade_status_message(i), cxx_status_message(i)) == 0, "status %d", i);
   }
   CHECK(strcmp(spanshade_status_message(SPANSHADE_STATUS_OK), "ok") == 0, "ok");
@@ -278,6 +278,30 @@ static void test_span_queue(void) {
   CHECK(spanshade_span_queue_flush(&queue) == SPANSHADE_STATUS_BAD_SHADER, "flush, unprepared");
 }
 
+/* SPANSHADE_FORMAT_BGRA8: the RGBA8 pixels with the R and B bytes swapped; an unknown format is refused. */
+static void test_pixel_format(void) {
+  const float na[3] = {-0.4f, 0.5f, 0.75f}, nb[3] = {0.6f, -0.3f, 0.7f};
+  spanshade_setup setup = case_setup(SPANSHADE_METHOD_EXACT, SPANSHADE_ISA_BEST, 1);
+  spanshade_shader rgba, bgra;
+  spanshade_span span = spanshade_span_between(32, na, nb);
+  uint32_t a[32], b[32];
+  int i;
+  setup.material.colour[0] = 1.0f, setup.material.colour[1] = 0.5f, setup.material.colour[2] = 0.2f;
+  CHECK(spanshade_prepare(&setup, &rgba) == SPANSHADE_STATUS_OK, "prepare rgba8");
+  setup.format = SPANSHADE_FORMAT_BGRA8;
+  CHECK(spanshade_prepare(&setup, &bgra) == SPANSHADE_STATUS_OK, "prepare bgra8");
+  CHECK(spanshade_shade_span(&rgba, &span, NULL, a) == SPANSHADE_STATUS_OK, "rgba8 span");
+  CHECK(spanshade_shade_span(&bgra, &span, NULL, b) == SPANSHADE_STATUS_OK, "bgra8 span");
+  for (i = 0; i < 32; ++i) {
+    const uint32_t swapped = (a[i] & 0xFF00FF00u) | ((a[i] & 0xFFu) << 16) | ((a[i] >> 16) & 0xFFu);
+    CHECK(b[i] == swapped, "pixel %d: bgra8 %08x, rgba8 %08x", i, (unsigned)b[i], (unsigned)a[i]);
+  }
+  setup.format = SPANSHADE_FORMAT_COUNT;
+  CHECK(spanshade_prepare(&setup, &bgra) == SPANSHADE_STATUS_BAD_FORMAT, "format out of range");
+  CHECK(strcmp(spanshade_pixel_format_name(SPANSHADE_FORMAT_BGRA8), "bgra8") == 0, "bgra8 name");
+  CHECK(strcmp(spanshade_pixel_format_name(-1), "unknown") == 0, "format -1");
+}
+
 static void test_errors(void) {
   spanshade_setup setup;
   spanshade_shader shader;
@@ -328,6 +352,7 @@ int main(void) {
   test_batch_and_copy();
   test_triangle();
   test_span_queue();
+  test_pixel_format();
   test_errors();
   if (g_failures != 0) {
     fprintf(stderr, "test_c_api: %d check(s) failed\n", g_failures);

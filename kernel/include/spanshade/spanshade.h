@@ -14,7 +14,8 @@
 // Shading model (Blinn-Phong, directional lights, infinite viewer), per pixel with unit normal N:
 //   I = ambient + sum_l intensity_l * (diffuse * max(N.L_l, 0) + specular * max(N.H_l, 0)^exponent)
 //   intensity output = clamp(I, 0, 1);  rgba8 = round(255 * clamp(I * colour_c, 0, 1)) per channel, alpha 255,
-//   packed as r | g << 8 | b << 16 | a << 24 (bytes R, G, B, A in memory on little-endian machines);
+//   packed as r | g << 8 | b << 16 | a << 24 (bytes R, G, B, A in memory on little-endian machines), or with
+//   ShadingSetup::format = PixelFormat::bgra8 as b | g << 8 | r << 16 | a << 24 (the 32-bit 0xAARRGGBB word);
 //   round is to nearest, ties to even, in the default floating-point rounding mode.
 //   Specular is not gated by N.L (pure Phong term); 0^0 = 1.
 //
@@ -114,6 +115,7 @@ enum class Status : std::uint8_t {
   null_argument,        // a required pointer is null
   bad_count,            // span count < 0 or > kMaxSpanPixels
   bad_shader,           // shade_span() called with a Shader that prepare() did not fill
+  bad_format,           // ShadingSetup::format value out of range
 };
 SPANSHADE_API const char* status_message(Status s) noexcept;
 
@@ -153,6 +155,16 @@ struct Material {
   float colour[3] = {1.0f, 1.0f, 1.0f};
 };
 
+// How the packed 8-bit output (the uint32_t rgba pointers) is laid out. Both cost the same: prepare() only
+// permutes which channel's colour goes to which byte, the kernels are the same.
+enum class PixelFormat : std::uint8_t {
+  rgba8,  // r | g << 8 | b << 16 | a << 24: bytes R, G, B, A in memory (little-endian), OpenGL's GL_RGBA bytes
+  bgra8,  // b | g << 8 | r << 16 | a << 24: the word 0xAARRGGBB, bytes B, G, R, A in memory: SDL's XRGB8888/
+          //   ARGB8888 surfaces, Windows DIBs, most framebuffers
+};
+inline constexpr int kPixelFormatCount = 2;
+SPANSHADE_API const char* pixel_format_name(PixelFormat f) noexcept;  // "rgba8", "bgra8"
+
 struct ShadingSetup {
   Material material;
   Light lights[kMaxLights];
@@ -164,6 +176,7 @@ struct ShadingSetup {
   float tolerance_lsb = 0.5f;
   // Isa::best: the process default (see default_isa()); any other value forces that ISA or fails.
   Isa isa = Isa::best;
+  PixelFormat format = PixelFormat::rgba8;  // the packed output's byte order
 };
 
 namespace detail {
@@ -178,7 +191,7 @@ struct Prepared {
   PreparedLight lights[kMaxLights];
   std::int32_t light_count;
   float ambient;
-  float colour[3];
+  float colour[3];                // in the output's byte order (PixelFormat): colour[c] goes to bits 8c
   float exponent;
   std::int32_t int_exponent;      // exponent when it is an integer, else -1
   float tolerance_lsb;

@@ -82,8 +82,17 @@ enum {
   SPANSHADE_STATUS_UNSUPPORTED_VIEWER,
   SPANSHADE_STATUS_NULL_ARGUMENT,
   SPANSHADE_STATUS_BAD_COUNT,
-  SPANSHADE_STATUS_BAD_SHADER
+  SPANSHADE_STATUS_BAD_SHADER,
+  SPANSHADE_STATUS_BAD_FORMAT
 };
+
+/* ---- packed output layouts (spanshade::PixelFormat): names "rgba8", "bgra8" ---- */
+enum {
+  SPANSHADE_FORMAT_RGBA8 = 0, /* r | g<<8 | b<<16 | a<<24: bytes R, G, B, A in memory */
+  SPANSHADE_FORMAT_BGRA8 = 1  /* b | g<<8 | r<<16 | a<<24: the word 0xAARRGGBB (XRGB/ARGB surfaces, DIBs) */
+};
+#define SPANSHADE_FORMAT_COUNT 2
+SPANSHADE_API const char* spanshade_pixel_format_name(int format);
 
 enum { SPANSHADE_LIGHT_DIRECTIONAL = 0, SPANSHADE_LIGHT_POINT = 1 };
 enum { SPANSHADE_VIEWER_INFINITE = 0, SPANSHADE_VIEWER_HALF_VECTOR = 1, SPANSHADE_VIEWER_LOCAL = 2 };
@@ -119,6 +128,7 @@ typedef struct spanshade_setup {
   uint8_t method;                              /* SPANSHADE_METHOD_* */
   float tolerance_lsb;                         /* adaptive's error budget in 8-bit LSB; 0 means exact */
   uint8_t isa;                                 /* SPANSHADE_ISA_*; BEST or a forced ISA */
+  uint8_t format;                              /* SPANSHADE_FORMAT_*: the packed output's byte order */
 } spanshade_setup;
 
 /* Fills *setup with the defaults of the C++ ShadingSetup{} (ambient 0.1, diffuse 0.9, one light along +z,
