@@ -2,9 +2,9 @@
 // denormals to FLT_MAX, pixels by conditioning, and FTZ/DAZ on every input family. Each checks spanshade.h's
 // contract as stated: the exact methods within bounds.hpp's exact_bound (kappa capped at 12) of float64 Phong,
 // adaptive within its tolerance of it, and the caller's FTZ/DAZ changing no 8-bit output.
-#include <xmmintrin.h>
 
 #include "bounds.hpp"
+#include "fp_control.hpp"
 #include "support.hpp"
 #include <shader_state.hpp>
 
@@ -31,13 +31,13 @@ reference::Lighting lighting_of(const ShadingSetup& setup, const Shader& shader)
 
 // Shades with prepare() and shade_span() under FTZ+DAZ or not.
 Shaded shade_mxcsr(const ShadingSetup& setup, const Span& span, bool ftz, Shader* shader_out = nullptr) {
-  const unsigned saved = _mm_getcsr();
-  if (ftz) _mm_setcsr(saved | 0x8040u);
+  const std::uint64_t saved = test::fp_control();
+  if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
   Shader shader;
   const Status st = prepare(setup, &shader);
   Guarded g(span.count, 1);
   const Status shaded = st == Status::ok ? shade_span(shader, span, g.intensity(), g.rgba()) : st;
-  _mm_setcsr(saved);
+  test::set_fp_control(saved);
   EXPECT_EQ(shaded, Status::ok) << status_message(shaded);
   std::string where;
   EXPECT_TRUE(g.intact(&where)) << where;

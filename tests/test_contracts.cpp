@@ -1,10 +1,10 @@
 // The contracts an outside check broke (issue 14), one test per item, built from the issue's reproductions
 // (values copied exactly, as %a). Each fails without its fix. Every supported ISA is forced in turn.
-#include <xmmintrin.h>
 
 #include <limits>
 
 #include "bounds.hpp"
+#include "fp_control.hpp"
 #include "support.hpp"
 #include <shader_state.hpp>
 
@@ -48,14 +48,14 @@ reference::Lighting lighting_of(const ShadingSetup& setup) {
 Shaded shade_with(ShadingSetup setup, Method m, Isa isa, const Span& span, bool ftz = false) {
   setup.method = m;
   setup.isa = isa;
-  const unsigned saved = _mm_getcsr();
-  if (ftz) _mm_setcsr(saved | 0x8040u);
+  const std::uint64_t saved = test::fp_control();
+  if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
   Shader shader;
   const Status prepared = prepare(setup, &shader);
   EXPECT_EQ(prepared, Status::ok) << status_message(prepared);
   Guarded g(span.count, 0);
   const Status st = shade_span(shader, span, g.intensity(), g.rgba());
-  _mm_setcsr(saved);
+  test::set_fp_control(saved);
   EXPECT_EQ(st, Status::ok);
   Shaded out;
   out.intensity.assign(g.intensity(), g.intensity() + span.count);

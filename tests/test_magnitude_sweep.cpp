@@ -4,9 +4,9 @@
 // (or few-bit fractional) components, so every scaled copy is exactly representable down to the denormals:
 // nothing but the magnitude changes. Scale 1 is itself checked against float64 Phong. `floor` is left out (it
 // does not normalize: its output scales with the normal).
-#include <xmmintrin.h>
 
 #include "bounds.hpp"
+#include "fp_control.hpp"
 #include "support.hpp"
 #include "triangle_support.hpp"
 
@@ -61,14 +61,13 @@ std::vector<ShadingSetup> setups_for(const Span& span) {
 
 class MagnitudeSweep : public IsaTest {
  protected:
-  static constexpr unsigned kFtzDaz = 0x8040u;
-  // Shades the span (guarded) with or without FTZ/DAZ, restoring MXCSR.
+  // Shades the span (guarded) with or without FTZ/DAZ, restoring the caller's floating-point control.
   static Shaded shade(const Shader& shader, const Span& span, bool ftz, const std::string& label) {
-    const unsigned saved = _mm_getcsr();
-    if (ftz) _mm_setcsr(saved | kFtzDaz);
+    const std::uint64_t saved = test::fp_control();
+    if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
     Guarded g(span.count, 3);
     const Status st = shade_span(shader, span, g.intensity(), g.rgba());
-    _mm_setcsr(saved);
+    test::set_fp_control(saved);
     EXPECT_EQ(st, Status::ok) << label;
     std::string where;
     EXPECT_TRUE(g.intact(&where)) << label << ": wrote outside the output at " << where;
@@ -153,11 +152,11 @@ TEST_P(MagnitudeSweep, TrianglesGiveTheSameBitsAtEveryScale) {
           for (float& c : n) c = std::ldexp(c, k);
         }
         for (bool ftz : {false, true}) {
-          const unsigned saved = _mm_getcsr();
-          if (ftz) _mm_setcsr(saved | 0x8040u);
+          const std::uint64_t saved = test::fp_control();
+          if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
           TriangleRun run(runs);
           const Status st = run.shade(shader, t);
-          _mm_setcsr(saved);
+          test::set_fp_control(saved);
           ASSERT_EQ(st, Status::ok);
           const std::vector<Shaded> got = run.collect(what);
           for (std::size_t r = 0; r < runs.size(); ++r) {
