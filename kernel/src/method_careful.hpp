@@ -66,7 +66,7 @@ __attribute__((noinline)) void shade_exact_careful(const Prepared& p, const Span
     const F pz = broadcast<F>(r.nc[2]) + j * broadcast<F>(r.dn[2]);
     const F q = px * px + py * py + pz * pz;
     const auto live = q >= broadcast<F>(kCarefulMinLength2);
-    const F inv = broadcast<F>(1.0f) / vsqrt(vselect(live, q, broadcast<F>(1.0f)));
+    const F inv = vdiv(broadcast<F>(1.0f), vsqrt(vselect(live, q, broadcast<F>(1.0f))));
     const F nx = px * inv, ny = py * inv, nz = pz * inv;
     const F lit = shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
       const detail::PreparedLight& L = p.lights[l];

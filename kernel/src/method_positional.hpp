@@ -287,9 +287,9 @@ SPANSHADE_INLINE F light_factor(const detail::PreparedLight& L, F q_len, F inv_w
   F g = one;
   if (L.attenuated) {
     // The true distance d = |Q| / (1/w), capped so that k_q d^2 stays finite (1e36: g is 0 to float anyway).
-    const F d = vmin(q_len / inv_w, broadcast<F>(1e18f));
+    const F d = vmin(vdiv(q_len, inv_w), broadcast<F>(1e18f));
     const F den = broadcast<F>(L.att[0]) + d * (broadcast<F>(L.att[1]) + d * broadcast<F>(L.att[2]));
-    g = Ieee ? one / den : vrcp_nr(den);
+    g = Ieee ? vdiv(one, den) : vrcp_nr(den);
   }
   if (L.spot) {
     const F c = vmax(minus_ls, broadcast<F>(0.0f));
@@ -314,7 +314,7 @@ SPANSHADE_INLINE void pos_dot_loop(const Prepared& p, const SpanArgs& args, cons
     } else {
       const F safe = vmax(q, broadcast<F>(1e-30f));  // a vector of zero length: its dot products are 0 too
       if constexpr (Ieee) {
-        return broadcast<F>(1.0f) / vsqrt(safe);
+        return vdiv(broadcast<F>(1.0f), vsqrt(safe));
       } else {
         return vrsqrt_nr(safe);
       }
@@ -392,7 +392,7 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
     const F len = vsqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
     const auto live = len > zero;
     const F safe = vselect(live, len, one);
-    for (int c = 0; c < 3; ++c) out[c] = vselect(live, a[c] / safe, zero);
+    for (int c = 0; c < 3; ++c) out[c] = vselect(live, vdiv(a[c], safe), zero);
     return len;
   };
   const auto dot = [](const F* x, const F* y) SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
