@@ -93,10 +93,10 @@ else
 fi
 
 # ---- the cross-architecture check: the same spans on x86 (every ISA) and AArch64 (scalar, neon) ----
-if [ ! -x build/bin/spanshade_crossarch ]; then
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPANSHADE_WERROR=ON "${launcher[@]}" >/dev/null
-  cmake --build build -j"$(nproc)" --target spanshade_crossarch
-fi
+# Always (re)built: an x86 binary older than the sources would compare two different versions of the kernels.
+[ -f build/CMakeCache.txt ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPANSHADE_WERROR=ON \
+  "${launcher[@]}" >/dev/null
+cmake --build build -j"$(nproc)" --target spanshade_crossarch
 out=build-aarch64/crossarch
 mkdir -p "$out"
 build/bin/spanshade_crossarch write "$out/x86_64.bin"
