@@ -245,6 +245,9 @@ double stat_max(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::m
 void register_all() {
   for (int mi = 0; mi < kMethodCount; ++mi) {
     for (int ii = 0; ii < kIsaCount; ++ii) {
+      // Only the ISAs this build has and this CPU runs (no neon on x86-64, no avx512 on Zen 3): an entry that
+      // can only fail would read as a broken kernel in the JSON checks.
+      if (!isa_supported(static_cast<Isa>(ii))) continue;
       for (bool specular : {false, true}) {
         for (int length : kLengths) {
           for (int psi : kAnglesDeg) {
