@@ -14,10 +14,17 @@ packages=(
   python3-pil                                  # PNG decoding in tests/render_isa_check.py
 )
 
+# Installed for this machine's architecture (or arch-independent)? dpkg-query alone is not enough once the
+# AArch64 cross build (scripts/cross-aarch64.sh) has added the arm64 -dev packages beside the native ones: it
+# then prints one status per architecture ("installedinstalled").
+native=$(dpkg --print-architecture)
+installed_natively() {
+  dpkg-query -W -f='${Architecture} ${db:Status-Status}\n' "$1" 2>/dev/null | grep -q -E "^($native|all) installed$"
+}
+
 missing=()
 for p in "${packages[@]}"; do
-  status=$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)
-  [ "$status" = "installed" ] || missing+=("$p")
+  installed_natively "$p" || missing+=("$p")
 done
 sudo_cmd=()
 [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
@@ -35,8 +42,7 @@ fi
 optional=(libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri)
 missing=()
 for p in "${optional[@]}"; do
-  status=$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)
-  [ "$status" = "installed" ] || missing+=("$p")
+  installed_natively "$p" || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]} (optional: the llvmpipe comparison)" >&2
