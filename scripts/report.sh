@@ -99,7 +99,7 @@ for isa in avx512 avx2; do
 done
 
 # Mesa's llvmpipe on the same scenes as the bench's whole frames (view 0, 1024x1024 or the quick size, specular):
-# the 300-1500-triangle meshes a clean clone has (and the shared Spot meshes when ../shared is there), on one
+# the 300-1500-triangle meshes a clean clone has (and those of --extra-meshes DIR, e.g. the Spot meshes), on one
 # raster thread (pinned to one CPU) and on every CPU. About half a minute. Without the tool (no EGL/GL
 # development files at build time) or without a usable llvmpipe, the report says why instead.
 lp_size=1024
@@ -107,9 +107,11 @@ lp_rounds=15
 [ "$quick" -eq 1 ] && lp_size=512 && lp_rounds=3
 lp_meshes=(meshes/teapot.obj meshes/mushroom.off meshes/spider.obj procedural:sphere-960 procedural:torus-1024
            procedural:icosphere-1280)
-for f in spot_control_mesh.obj spot_1k.obj spot_1500.obj; do
-  if [ -f "../shared/meshes/$f" ]; then lp_meshes+=("../shared/meshes/$f"); fi
-done
+if [ -n "$extra_meshes" ]; then
+  for f in spot_control_mesh.obj spot_1k.obj spot_1500.obj; do
+    if [ -f "$extra_meshes/$f" ]; then lp_meshes+=("$extra_meshes/$f"); fi
+  done
+fi
 lp_files=()
 rm -f "$out"/llvmpipe_*.json
 cpus=$(nproc)
