@@ -192,7 +192,7 @@ inline float pow2_scale_for(float q) noexcept {
   std::int32_t bits;
   std::memcpy(&bits, &q, sizeof bits);
   const std::int32_t e = ((bits >> 23) & 0xFF) - 127;
-  const std::int32_t half = (((e + 136) >> 4) - 8) << 3;  // e + 136 >= 9: no negative shift
+  const std::int32_t half = (((e + 136) >> 4) - 8) * 8;  // e + 136 >= 9; a multiply: half may be negative
   const std::int32_t out = (127 - half) << 23;
   float r;
   std::memcpy(&r, &out, sizeof r);
