@@ -26,6 +26,12 @@ inline constexpr Method kAllMethods[] = {Method::exact_naive, Method::exact,    
                                          Method::gouraud,     Method::lyon,      Method::angular,
                                          Method::bisection,   Method::adaptive,  Method::floor};
 
+// Bit-for-bit equality of two float buffers (-0 != +0, NaN == the same NaN). Empty buffers are equal: memcmp
+// on an empty vector's data() would pass it a null pointer.
+inline bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0);
+}
+
 // The whole suite runs once per ISA; an ISA the CPU (or this build) lacks is skipped, never faked.
 class IsaTest : public ::testing::TestWithParam<Isa> {
  protected:

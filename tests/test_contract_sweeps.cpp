@@ -167,7 +167,7 @@ TEST_P(ContractSweeps, CarefulPathIgnoresFtzDaz) {
     for (Method m : kExactFamily) {
       setup.method = m;
       const Shaded plain = shade_mxcsr(setup, span, false), flushed = shade_mxcsr(setup, span, true);
-      ASSERT_EQ(std::memcmp(plain.intensity.data(), flushed.intensity.data(), sizeof(float) * plain.intensity.size()), 0)
+      ASSERT_TRUE(same_bits(plain.intensity, flushed.intensity))
           << label_of(isa(), m, "span " + std::to_string(k) + " at scale " + std::to_string(scale));
     }
   }

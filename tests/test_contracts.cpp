@@ -142,7 +142,7 @@ TEST(Contracts, AdaptiveAtToleranceZeroIsExact) {
       setup.tolerance_lsb = 0.0f;
       const Shaded exact = shade_with(setup, Method::exact, isa, c.span);
       const Shaded adaptive = shade_with(setup, Method::adaptive, isa, c.span);
-      ASSERT_EQ(std::memcmp(exact.intensity.data(), adaptive.intensity.data(), sizeof(float) * exact.intensity.size()), 0)
+      ASSERT_TRUE(same_bits(exact.intensity, adaptive.intensity))
           << label_of(isa, Method::adaptive, "tolerance 0, span " + std::to_string(k));
     }
   }
@@ -208,7 +208,7 @@ TEST(Contracts, FtzDazChangeNothingOnTinyNormals) {
     for (Method m : kShadingMethods) {
       const Shaded plain = shade_with(tiny, m, isa, span, false);
       const Shaded flushed = shade_with(tiny, m, isa, span, true);
-      EXPECT_EQ(std::memcmp(plain.intensity.data(), flushed.intensity.data(), sizeof(float) * plain.intensity.size()), 0)
+      EXPECT_TRUE(same_bits(plain.intensity, flushed.intensity))
           << label_of(isa, m, "denormal coefficients");
       EXPECT_EQ(plain.rgba, flushed.rgba) << label_of(isa, m, "denormal coefficients");
     }

@@ -101,7 +101,7 @@ TEST_P(MagnitudeSweep, SpansGiveTheSameBitsAtEveryScale) {
           const Span s = scaled_span(shape.span, k);
           for (bool ftz : {false, true}) {
             const Shaded got = shade(shader, s, ftz, what);
-            const bool same = std::memcmp(got.intensity.data(), base.intensity.data(), sizeof(float) * base.intensity.size()) == 0 &&
+            const bool same = same_bits(got.intensity, base.intensity) &&
                               got.rgba == base.rgba;
             ++checked;
             if (!same) {

@@ -23,10 +23,13 @@ EXACT_IEEE = 2                  # spanshade::Method::exact_ieee
 BITWISE_VARIANTS = (0, 1, 3, 4)  # kernel_table.hpp: diffuse and integer-exponent variants
 
 
-def scan(objdump, binary, isa):
-    """(number of exact-ieee kernels of `isa` scanned, their offending lines)."""
-    dis = subprocess.run([objdump, "-d", "--no-show-raw-insn", "-C", binary], check=True, capture_output=True,
-                         text=True).stdout
+def disassemble(objdump, binary):
+    return subprocess.run([objdump, "-d", "--no-show-raw-insn", "-C", binary], check=True, capture_output=True,
+                          text=True).stdout
+
+
+def scan(dis, objdump, isa):
+    """(number of exact-ieee kernels of `isa` in the disassembly `dis`, their offending lines)."""
     arch = "aarch64" if isa == "neon" or "aarch64" in objdump else "x86_64"
     bad, kernels, inside = [], 0, False
     for line in dis.splitlines():
@@ -50,8 +53,9 @@ def main():
     ap.add_argument("--isa", action="append", required=True)
     a = ap.parse_args()
     failed = False
+    dis = disassemble(a.objdump, a.binary)  # once: a large binary takes tens of seconds
     for isa in a.isa:
-        kernels, bad = scan(a.objdump, a.binary, isa)
+        kernels, bad = scan(dis, a.objdump, isa)
         print(f"exact_ieee_scan: {isa}: {kernels} exact-ieee kernels (diffuse, integer n), "
               f"{len(bad)} fused or estimated instructions" + "".join(f"\n  {b}" for b in bad[:5]))
         failed = failed or kernels == 0 or bool(bad)

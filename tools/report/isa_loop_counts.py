@@ -84,7 +84,8 @@ def main():
                                              "per_pixel": per_pixel, "count_n1": c1, "count_n2": c2})
                     print(f"isa_loop_counts: {isa:6} {method:12} {material:9} {per_pixel:7.3f} instructions/pixel",
                           file=sys.stderr)
-            kernels, bad = exact_ieee_scan.scan(tools["objdump"], binary, isa)
+            dis = exact_ieee_scan.disassemble(tools["objdump"], binary)
+            kernels, bad = exact_ieee_scan.scan(dis, tools["objdump"], isa)
             result["exact_ieee_scan"].append({"arch": arch, "isa": isa, "kernels": kernels, "forbidden": bad[:20]})
     with open(a.output, "w") as f:
         json.dump(result, f, indent=1)
