@@ -144,9 +144,8 @@ TEST_P(MagnitudeSweep, TrianglesGiveTheSameBitsAtEveryScale) {
       const Shader shader = must_prepare(setup);
       const std::string what = label_of(isa(), m, "triangle");
       const std::vector<Shaded> base = shade_runs(shader, tri, runs, what);
-      // Not yet below 2^-100: at 2^-149 the triangle's per-span fallback shaded a pixel 0.06 against 0.94 (left
-      // open; reported to the lead with issue 14).
-      for (int k = -100; k <= 123; ++k) {
+      // Down to 2^-149, where every component is a denormal (under DAZ the setup once read them as 0).
+      for (int k = -149; k <= 123; ++k) {
         Triangle t = tri;
         for (auto& n : t.normal) {
           for (float& c : n) c = std::ldexp(c, k);

@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace spanshade::detail {
 namespace {
@@ -35,6 +37,17 @@ double dot(const dvec3& a, const dvec3& b) noexcept { return a.x * b.x + a.y * b
 double length(const dvec3& a) noexcept { return std::sqrt(dot(a, a)); }
 dvec3 cross(const dvec3& a, const dvec3& b) noexcept {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+// The float's value in double, decided on its bits: under the caller's DAZ a float-to-double conversion reads
+// a denormal as 0, and a triangle whose vertex normals are all denormal (scaled by 2^-149, say) would shade
+// ambient only instead of the same as at scale 1.
+double exact_double(float x) noexcept {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  if ((bits & 0x7F800000u) != 0) return double(x);
+  const double magnitude = double(std::int32_t(bits & 0x007FFFFFu)) * 0x1p-149;  // integer conversion: no DAZ
+  return (bits >> 31) ? -magnitude : magnitude;
 }
 
 bool finite(const Triangle& t) noexcept {
@@ -157,7 +170,7 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
   dvec3 n[3];
   double big = 0.0;
   for (int v = 0; v < 3; ++v) {
-    n[v] = dvec3(t.normal[v][0], t.normal[v][1], t.normal[v][2]);
+    n[v] = dvec3(exact_double(t.normal[v][0]), exact_double(t.normal[v][1]), exact_double(t.normal[v][2]));
     big = std::max({big, std::fabs(n[v].x), std::fabs(n[v].y), std::fabs(n[v].z)});
   }
   // A common power of two changes no direction; it keeps float squares in range on the fast path, and the
@@ -252,9 +265,13 @@ void triangle_planes(const Triangle& t, TrianglePlanes* out) noexcept {
     gx = (d1 * ey2 - d2 * ey1) / det;
     gy = (d2 * ex1 - d1 * ex2) / det;
   };
-  for (int c = 0; c < 3; ++c) plane(t.normal[0][c], t.normal[1][c], t.normal[2][c], out->n[c], out->ngx[c], out->ngy[c]);
+  for (int c = 0; c < 3; ++c) {
+    plane(exact_double(t.normal[0][c]), exact_double(t.normal[1][c]), exact_double(t.normal[2][c]), out->n[c],
+          out->ngx[c], out->ngy[c]);
+  }
   for (int c = 0; c < 4; ++c) {
-    plane(t.position[0][c], t.position[1][c], t.position[2][c], out->w[c], out->wgx[c], out->wgy[c]);
+    plane(exact_double(t.position[0][c]), exact_double(t.position[1][c]), exact_double(t.position[2][c]), out->w[c],
+          out->wgx[c], out->wgy[c]);
   }
   if (!std::isfinite(det)) {
     for (int c = 0; c < 3; ++c) out->n[c] = NAN;
