@@ -30,6 +30,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bench_lean.hpp"
 #include "bench_support.hpp"
 #include "common.hpp"
 #include "reference.hpp"
@@ -321,6 +322,7 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("spanshade.adaptive_tolerance_lsb", buf);
 
   sb::register_all();
+  sb::register_lean();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

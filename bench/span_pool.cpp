@@ -34,4 +34,34 @@ std::vector<Span> make_span_pool(int length, double psi_deg, int spans, std::uin
   return pool;
 }
 
+std::vector<Span> make_unit_end_pool(int min_length, int max_length, double psi_deg, int pixels, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> length(min_length, max_length);
+  const double half = 0.5 * psi_deg * M_PI / 180.0, cap = std::cos(40.0 * M_PI / 180.0);
+  std::vector<Span> pool;
+  int total = 0;
+  while (total < pixels) {
+    const glm::dvec3 v(unit(rng), unit(rng), unit(rng));
+    const double len = glm::length(v);
+    if (len < 1e-3 || len > 1.0) continue;
+    const glm::dvec3 mid = v / len;  // uniform on the sphere; kept inside the cap around +z
+    if (mid.z < cap) continue;
+    const glm::dvec3 w(unit(rng), unit(rng), unit(rng));
+    const glm::dvec3 axis = glm::cross(mid, w);
+    if (glm::length(axis) < 1e-3) continue;
+    const glm::dvec3 t = glm::normalize(axis);  // unit, perpendicular to the bisector
+    const glm::dvec3 a = std::cos(half) * mid - std::sin(half) * t, b = std::cos(half) * mid + std::sin(half) * t;
+    Span s;
+    s.count = length(rng);
+    for (int c = 0; c < 3; ++c) {
+      s.n0[c] = static_cast<float>(a[c]);
+      s.dn[c] = static_cast<float>((b[c] - a[c]) / s.count);
+    }
+    pool.push_back(s);
+    total += s.count;
+  }
+  return pool;
+}
+
 }  // namespace spanshade::bench

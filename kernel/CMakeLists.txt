@@ -34,6 +34,10 @@ set(_isa_flags_neon "")  # Advanced SIMD is baseline AArch64
 # gcc 12 defines some AVX-512BW intrinsics as macros with C casts when __OPTIMIZE__ is unset (-O0); those casts
 # reject xsimd 8.1's batch<int> (xsimd::select, reached from xsimd::log). -Og keeps Debug builds debuggable.
 list(APPEND _isa_flags_avx512 "$<$<CONFIG:Debug>:-Og>")
+# The micro-benchmarks build their reference kernels with the same flags (bench/lean_loop_<isa>.cpp).
+foreach(isa sse41 avx2 avx512 neon)
+  set(SPANSHADE_ISA_FLAGS_${isa} "${_isa_flags_${isa}}" PARENT_SCOPE)
+endforeach()
 # scalar means one lane: left to the auto-vectorizer, some kernels (the one-light floor) became SSE2 code and
 # others did not, so the scalar rows compared different things.
 set_source_files_properties(src/isa_scalar.cpp PROPERTIES COMPILE_OPTIONS

@@ -7,6 +7,7 @@
 #endif
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "kernel_table.hpp"
@@ -20,7 +21,11 @@ using detail::kOneLight;
 using detail::kSpecular;
 
 #include "span_setup.hpp"
-#include "shade_tail.hpp"
+#if defined(__SSE4_1__)
+#include "span_single.hpp"
+#endif
+#include "shading_terms.hpp"
+#include "output_stage.hpp"
 #include "method_careful.hpp"
 #include "method_direct.hpp"
 #include "method_gouraud.hpp"
@@ -28,42 +33,81 @@ using detail::kSpecular;
 #include "method_adaptive.hpp"
 #include "method_positional.hpp"
 
-// Method M, specialized for variant V, on one span whose setup is lane s.k of a batch.
-template <class Arch, Method M, Variant V>
-SPANSHADE_INLINE void shade_one(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+// Method M, specialized for variant V, on one span whose setup is lane s.k of a batch, in any state but ambient
+// (near_zero tested here). Tight: the pixel loops compiled per kind of output (see for_each_vector), for the
+// common paths of the methods the reports time closely; the slerp methods and every rare path take the loop
+// that tests the outputs per vector.
+template <class Arch, Method M, Variant V, bool Tight>
+SPANSHADE_INLINE void shade_one(const Shading<Arch, V>& sh, const SpanArgs& args, const SpanSetup& s) noexcept {
+  constexpr bool kSlerp = M == Method::angular || M == Method::bisection;
   if constexpr (M == Method::exact) {
-    shade_exact<Arch, V, false>(p, args, s);
+    shade_exact<Arch, V, kExactMode<Arch, M>, Tight>(sh, args, s);
   } else if constexpr (M == Method::exact_ieee) {
-    shade_exact<Arch, V, true>(p, args, s);
+    shade_exact<Arch, V, RFrom::ieee, Tight>(sh, args, s);
   } else if constexpr (M == Method::exact_naive) {
-    shade_exact_naive<Arch, V>(p, args, s);
+    shade_exact_naive<Arch, V, Tight>(sh, args, s);
   } else if constexpr (M == Method::floor) {
-    shade_floor<Arch, V>(p, args, s);
+    shade_floor<Arch, V, Tight>(sh, args, s);
   } else if constexpr (M == Method::lyon) {
-    shade_lyon<Arch, V>(p, args, s);
+    shade_lyon<Arch, V, Tight>(sh, args, s);
   } else if constexpr (M == Method::gouraud) {
-    shade_gouraud<Arch, V>(p, args, s);
+    shade_gouraud<Arch, V>(sh.p, args, s);  // not timed closely: the loop that tests the outputs per vector
   } else {
     bool done = false;
-    if constexpr (M == Method::angular) done = shade_angular<Arch, V>(p, args, s);
-    if constexpr (M == Method::bisection) done = shade_bisection<Arch, V>(p, args, s);
-    if constexpr (M == Method::adaptive) done = shade_adaptive<Arch, V>(p, args, s);
-    if (!done) shade_exact<Arch, V, false>(p, args, s);  // the method's own fallback: exact per pixel
+    if constexpr (M == Method::angular) done = shade_angular<Arch, V>(sh.p, args, s);
+    if constexpr (M == Method::bisection) done = shade_bisection<Arch, V>(sh.p, args, s);
+    if constexpr (M == Method::adaptive) done = shade_adaptive<Arch, V, Tight>(sh, args, s);
+    // The method's own fallback: exact per pixel.
+    if (!done) shade_exact<Arch, V, RFrom::rsqrt_nr, Tight && !kSlerp>(sh, args, s);
   }
 }
 
-// Shades the spans in slots [0, n) of a setup batch; job(k) gives slot k's count and outputs.
+// Method M on a span in state kSpanOk: the common path, with no test of the state.
+template <class Arch, Method M, Variant V, class S>
+SPANSHADE_INLINE void shade_ok(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
+  if constexpr (M == Method::exact) {
+    dot_form_loop<Arch, V, kExactMode<Arch, M>>(sh, args, s);
+  } else if constexpr (M == Method::exact_ieee) {
+    dot_form_loop<Arch, V, RFrom::ieee>(sh, args, s);
+  } else if constexpr (M == Method::floor) {
+    shade_floor<Arch, V>(sh, args, s);
+  } else {
+    shade_one<Arch, M, V, true>(sh, args, s);
+  }
+}
+
+inline SpanArgs args_of(const SpanJob& j) noexcept { return SpanArgs{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba}; }
+
+// Shades the spans in slots [0, n) of a setup batch whose every span is in state kSpanOk; job(k) gives slot
+// k's count and outputs.
 template <class Arch, Method M, Variant V, class Job>
-SPANSHADE_INLINE void shade_batch(const Prepared& p, const SpanBatch& batch, int n, Job&& job) noexcept {
+SPANSHADE_INLINE void shade_batch(const Shading<Arch, V>& sh, const SpanBatch& batch, int n, Job&& job) noexcept {
   for (int k = 0; k < n; ++k) {
     const SpanArgs args = job(k);
+    shade_ok<Arch, M, V>(sh, args, SpanSetup{batch, k, args.count, args.count - 1});
+  }
+}
+
+// A batch whose common test failed (bad input, a rescale, a near-zero |P|): the careful setup, then each span
+// tested. Out of line, so that the common loop stays small (and its constants in registers: none escapes).
+// SetupArch: the lanes of the setup (ScalarArch for a single span, as in span_kernel).
+template <class SetupArch, class Arch, Method M, Variant V>
+__attribute__((noinline)) void shade_batch_careful(const Prepared& p, const SpanJob* part, int n, SpanBatch& batch) noexcept {
+  if constexpr (M == Method::adaptive) {
+    careful_setup<SetupArch, SetupNeeds<Arch, M, V>>(p, part, n, batch,
+                                                     [&](SpanBatch& b, int v) { classify_lanes<SetupArch, V, true>(p, b, v); });
+  } else {
+    careful_setup<SetupArch, SetupNeeds<Arch, M, V>>(p, part, n, batch, [](SpanBatch&, int) {});
+  }
+  const Shading<Arch, V> sh(p);
+  for (int k = 0; k < n; ++k) {
+    const SpanArgs args = args_of(part[k]);
     if (args.count <= 0) continue;
     if (batch.state[k] == kSpanAmbient) {
       shade_ambient<Arch>(p, args);
       continue;
     }
-    const SpanSetup s{batch, k, args.count, args.count - 1};
-    shade_one<Arch, M, V>(p, args, s);
+    shade_one<Arch, M, V, false>(sh, args, SpanSetup{batch, k, args.count, args.count - 1, true});
   }
 }
 
@@ -71,42 +115,79 @@ SPANSHADE_INLINE void shade_batch(const Prepared& p, const SpanBatch& batch, int
 // run the loop with r = 1 for all of them: one predictable branch per batch (smooth regions give whole
 // batches of tier 0) instead of an unpredictable one per span. Bit-identical to the mixed-batch loop.
 template <class Arch, Variant V, class Job>
-SPANSHADE_INLINE bool shade_batch_if_flat(const Prepared& p, const SpanBatch& batch, int n, Job&& job) noexcept {
+SPANSHADE_INLINE bool shade_batch_if_flat(const Shading<Arch, V>& sh, const SpanBatch& batch, int n, Job&& job) noexcept {
   for (int k = 0; k < n; ++k) {
     if (batch.tier[k] != 0) return false;
   }
   for (int k = 0; k < n; ++k) {
     const SpanArgs args = job(k);
-    if (args.count <= 0) continue;
-    const SpanSetup s{batch, k, args.count, args.count - 1};
-    dot_form_loop<Arch, V, RFrom::unit>(p, args, s);
+    dot_form_loop<Arch, V, RFrom::unit>(sh, args, SpanSetup{batch, k, args.count, args.count - 1});
   }
   return true;
 }
 
-// One entry of the kernel table: spans [0, n), kBatch at a time: the setup in SIMD lanes across spans,
-// then each span's pixels. Counts were validated by the caller (shade_span / shade_spans).
+// A single span (shade_span, a rasterizer's per-span hook): its setup in one scalar lane (the same IEEE
+// operations as a vector lane, so the same bits as in a batch) instead of a vector of lanes for one span.
+// Not adaptive (its decisions use estimates whose scalar and vector forms differ).
 template <class Arch, Method M, Variant V>
-void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
+__attribute__((noinline)) void shade_single(const Prepared& p, const SpanJob& job) noexcept {
+#if defined(__SSE4_1__)
+  if constexpr (M == Method::exact || M == Method::exact_ieee || M == Method::floor) {
+    SingleSetup s;
+    if (__builtin_expect(setup_single<SetupNeeds<Arch, M, V>>(p, job, s), 1)) {
+      const Shading<Arch, V> sh(p);
+      shade_ok<Arch, M, V>(sh, args_of(job), s);
+      return;
+    }
+    SpanBatch batch;
+    shade_batch_careful<ScalarArch, Arch, M, V>(p, &job, 1, batch);
+    return;
+  }
+#endif
+  SpanBatch batch;
+  if (__builtin_expect(!setup_batch<ScalarArch, SetupNeeds<Arch, M, V>>(p, &job, 1, batch, [](SpanBatch&, int) {}), 0)) {
+    shade_batch_careful<ScalarArch, Arch, M, V>(p, &job, 1, batch);
+    return;
+  }
+  const Shading<Arch, V> sh(p);
+  const SpanArgs args = args_of(job);
+  shade_ok<Arch, M, V>(sh, args, SpanSetup{batch, 0, args.count, args.count - 1});
+}
+
+// Spans [0, n), kBatch at a time: the setup in SIMD lanes across spans, then each span's pixels.
+template <class Arch, Method M, Variant V>
+__attribute__((noinline)) void shade_batches(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
+  using Needs = SetupNeeds<Arch, M, V>;
+  const Shading<Arch, V> sh(p);
   SpanBatch batch;
   for (std::int32_t first = 0; first < n; first += kBatch) {
     const int in_batch = n - first < kBatch ? static_cast<int>(n - first) : kBatch;
-    const auto job = [&](int k) {
-      const SpanJob& j = jobs[first + k];
-      return SpanArgs{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba};
-    };
+    const SpanJob* part = jobs + first;
+    const auto job = [part](int k) SPANSHADE_LAMBDA_INLINE { return args_of(part[k]); };
+    bool common;
     if constexpr (M == Method::adaptive) {
-      setup_batch<Arch>(p, jobs + first, in_batch, batch, [&](SpanBatch& b, int v) { classify_lanes<Arch, V>(p, b, v); });
-      if (shade_batch_if_flat<Arch, V>(p, batch, in_batch, job)) continue;
-    } else if (in_batch == 1) {
-      // A single span (shade_span): the setup in one scalar lane, the same IEEE operations as a vector lane,
-      // instead of a whole vector of lanes for one span (measured 3x the instructions of the span's setup).
-      setup_batch<ScalarArch>(p, jobs + first, 1, batch, [](SpanBatch&, int) {});
+      common = setup_batch<Arch, Needs>(p, part, in_batch, batch,
+                                        [&](SpanBatch& b, int v) { classify_lanes<Arch, V, false>(p, b, v); });
+      if (common && shade_batch_if_flat<Arch, V>(sh, batch, in_batch, job)) continue;
     } else {
-      setup_batch<Arch>(p, jobs + first, in_batch, batch, [](SpanBatch&, int) {});
+      common = setup_batch<Arch, Needs>(p, part, in_batch, batch, [](SpanBatch&, int) {});
     }
-    shade_batch<Arch, M, V>(p, batch, in_batch, job);
+    if (__builtin_expect(common, 1)) {
+      shade_batch<Arch, M, V>(sh, batch, in_batch, job);
+    } else {
+      shade_batch_careful<Arch, Arch, M, V>(p, part, in_batch, batch);
+    }
   }
+}
+
+// One entry of the kernel table. Counts were validated by the caller (shade_span / shade_spans). Only a branch
+// here: each path keeps its own stack frame and registers.
+template <class Arch, Method M, Variant V>
+void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
+  if constexpr (M != Method::adaptive) {
+    if (n == 1) return shade_single<Arch, M, V>(p, jobs[0]);
+  }
+  shade_batches<Arch, M, V>(p, jobs, n);
 }
 
 #include "triangle_kernel.hpp"

@@ -56,7 +56,8 @@ SPANSHADE_INLINE typename Lanes<Arch>::F state_of(const SpanBatch& s, int v) noe
 }
 
 // The tier of lanes [v, v + W) of the batch and the constants the tier needs (see the top of this file).
-template <class Arch, Variant V>
+// Careful: the batch went through careful_setup, whose lanes not in state kSpanOk keep the guarded exact path.
+template <class Arch, Variant V, bool Careful>
 inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   using F = typename Lanes<Arch>::F;
   const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f), half = broadcast<F>(0.5f);
@@ -175,7 +176,11 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     if constexpr (kSpecular<V>) fit(s.e[l], s.f[l], s.e2[l]);
   }
   // Spans that come near zero length (or are not shaded at all) keep the guarded exact path: tier 2.
-  store_codes<Arch>(&s.tier[v], vmax(tier, broadcast<F>(2.0f) * state_of<Arch>(s, v)));
+  if constexpr (Careful) {
+    store_codes<Arch>(&s.tier[v], vmax(tier, broadcast<F>(2.0f) * state_of<Arch>(s, v)));
+  } else {
+    store_codes<Arch>(&s.tier[v], tier);
+  }
 }
 
 // Tier 1 by segments, for long spans whose whole-span quadratic misses the budget: segments of L pixels (a
@@ -188,22 +193,11 @@ inline constexpr std::int32_t kMinSegment = 16;  // pixels: a multiple of every 
 // 0.45x exact, 256 px 0.80x, 512 px about even, 2048 px 1.29x).
 inline constexpr std::int32_t kSegmentMinPixels = 512;
 
-template <class Arch>
-struct SegmentCoef {  // one segment's quadratics, broadcast (the accessors fitted_pixel reads)
-  using F = typename Lanes<Arch>::F;
-  float c0[kMaxLights], c1[kMaxLights], c2[kMaxLights], h0[kMaxLights], h1[kMaxLights], h2[kMaxLights];
-  F a(int l) const noexcept { return broadcast<F>(c0[l]); }
-  F b(int l) const noexcept { return broadcast<F>(c1[l]); }
-  F a2(int l) const noexcept { return broadcast<F>(c2[l]); }
-  F e(int l) const noexcept { return broadcast<F>(h0[l]); }
-  F f(int l) const noexcept { return broadcast<F>(h1[l]); }
-  F e2(int l) const noexcept { return broadcast<F>(h2[l]); }
-};
-
 template <class Arch, Variant V, class S>
-SPANSHADE_INLINE bool shade_segments(const Prepared& p, const SpanArgs& args, const S& s) noexcept {
+SPANSHADE_INLINE bool shade_segments(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
+  const Prepared& p = sh.p;
   const float room = p.budget - kSegmentMargin;
   if (s.count < kSegmentMinPixels || !(room > 0.0f) || !(s.fit_error() > 0.0f) || !(s.fit_error() < 1e30f)) return false;
   // Largest L = kMinSegment 2^j with (L / m)^3 fit_error <= room (the same segments on every ISA).
@@ -220,35 +214,35 @@ SPANSHADE_INLINE bool shade_segments(const Prepared& p, const SpanArgs& args, co
     const float th = t0 + 0.5f * ms, tm = t0 + ms;
     const float rh = inv_len(th), rm = inv_len(tm);
     const float inv_m = n > 1 ? 1.0f / ms : 0.0f;
-    SegmentCoef<Arch> c{};  // zeroed: diffuse never fills h0-h2 (which gcc for AArch64 flags as uninitialized)
-    const auto fit = [&](float a, float b, float& k0, float& k1, float& k2) {
+    Coef<Arch, V, true> c{};  // the segment's quadratics, broadcast (zeroed: diffuse never fills e, f, e2)
+    const auto fit = [&](float a, float b, F& k0, F& k1, F& k2) {
       const float v0 = (a + t0 * b) * r_start, vh = (a + th * b) * rh, vm = (a + tm * b) * rm;
-      k2 = 2.0f * (v0 + vm - 2.0f * vh) * inv_m * inv_m;
-      k1 = (vm - v0) * inv_m - k2 * ms;
-      k0 = v0;
+      const float c2 = 2.0f * (v0 + vm - 2.0f * vh) * inv_m * inv_m;
+      k2 = broadcast<F>(c2);
+      k1 = broadcast<F>((vm - v0) * inv_m - c2 * ms);
+      k0 = broadcast<F>(v0);
     };
-    for (int l = 0; l < light_count<V>(p); ++l) {
-      fit(s.a(l), s.b(l), c.c0[l], c.c1[l], c.c2[l]);
-      if constexpr (kSpecular<V>) fit(s.e(l), s.f(l), c.h0[l], c.h1[l], c.h2[l]);
+    for (int l = 0; l < sh.count(); ++l) {
+      fit(s.a(l), s.b(l), c.a[l], c.b[l], c.a2[l]);
+      if constexpr (kSpecular<V>) fit(s.e(l), s.f(l), c.e[l], c.f[l], c.e2[l]);
     }
     for (std::int32_t base = 0; base < n; base += W) {
       const F idx = lanes + broadcast<F>(static_cast<float>(base));
-      emit<Arch>(p, args, first + base, n - base < W ? n - base : W, fitted_pixel<Arch, V>(p, c, idx));
+      emit<Arch, true>(sh, args, first + base, n - base < W ? n - base : W, fitted_pixel<Arch, V>(sh, c, idx));
     }
     r_start = inv_len(static_cast<float>(first + seg));
   }
   return true;
 }
 
+// Tier 2 of a span: segments or the paper's bisection where they pay, else false (exact per pixel). Out of line:
+// only spans of kBisectMinPixels or more get here.
 template <class Arch, Variant V>
-SPANSHADE_INLINE bool shade_adaptive(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+bool shade_adaptive_tier2(const Shading<Arch, V>& sh, const SpanArgs& args, const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
-  if (s.tier() <= 1) {
-    fitted_loop<Arch, V>(p, args, s);
-    return true;
-  }
-  if (s.tier() == 2 && !s.near_zero() && shade_segments<Arch, V>(p, args, s)) return true;
+  const Prepared& p = sh.p;
+  if (!s.near_zero() && shade_segments<Arch, V>(sh, args, s)) return true;
   if (s.count < kBisectMinPixels || s.m == 0 || !(p.gap_max > 0.0f)) return false;
   UnitEnds u;
   if (!unit_ends(p, s, u)) return false;
@@ -278,13 +272,23 @@ SPANSHADE_INLINE bool shade_adaptive(const Prepared& p, const SpanArgs& args, co
     }
     for (std::int32_t px = first; px <= last; px += W) {
       const F idx = lanes + broadcast<F>(static_cast<float>(px));
-      const F intensity = shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
+      const F intensity = shade_unit<Arch, V, true>(sh, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
         d = vfma(broadcast<F>(grad[l]), idx, broadcast<F>(base_v[l]));
         sp = vfma(broadcast<F>(grad[kMaxLights + l]), idx, broadcast<F>(base_v[kMaxLights + l]));
       });
-      emit<Arch>(p, args, px, last + 1 - px < W ? last + 1 - px : W, intensity);
+      emit<Arch, true>(sh, args, px, last + 1 - px < W ? last + 1 - px : W, intensity);
     }
   };
   tree.visit(0, 0, u.va, u.vb, leaf);
   return true;
+}
+
+template <class Arch, Variant V, bool Tight = true>
+SPANSHADE_INLINE bool shade_adaptive(const Shading<Arch, V>& sh, const SpanArgs& args, const SpanSetup& s) noexcept {
+  if (s.tier() <= 1) {
+    fitted_loop<Arch, V, Tight>(sh, args, s);
+    return true;
+  }
+  // Spans of fewer pixels never take segments or bisection: no call for them.
+  return s.count >= kBisectMinPixels && shade_adaptive_tier2<Arch, V>(sh, args, s);
 }

@@ -11,7 +11,7 @@
 // exact evaluates each dot product as a quadratic in i (P.P, P.Q, P.R, Q.Q, Q.R, R.R) and takes one inverse
 // square root per vector and one for H; exact-naive (and exact's careful path) normalizes N, L, V, H per
 // pixel with sqrt and divisions; floor takes every length as 1.
-// Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp, after shade_tail.hpp.
+// Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp, after output_stage.hpp.
 
 // The batch of spans' coefficients, structure of arrays: field[lane]. Quadratics c0 + i (c1 + i c2).
 struct PosBatch {

@@ -39,6 +39,7 @@ struct SpanSetup {
   int k;          // lane
   std::int32_t count;
   std::int32_t m;  // intervals between the first and last pixel (count - 1)
+  bool careful = false;  // set up by careful_setup: its state may be other than kSpanOk (else never read)
   float q0() const noexcept { return batch.q0[k]; }
   float q1() const noexcept { return batch.q1[k]; }
   float q2() const noexcept { return batch.q2[k]; }
@@ -51,31 +52,135 @@ struct SpanSetup {
   float dn(int c) const noexcept { return batch.dn[c][k]; }
   void first_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.n0[c][k]; }
   void last_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.nm[c][k]; }
-  bool near_zero() const noexcept { return batch.state[k] == kSpanNearZero; }
+  bool near_zero() const noexcept { return careful && batch.state[k] == kSpanNearZero; }
   int tier() const noexcept { return batch.tier[k]; }
   float fit_error() const noexcept { return batch.fit_error[k]; }
   float a2(int l) const noexcept { return batch.a2[l][k]; }
   float e2(int l) const noexcept { return batch.e2[l][k]; }
 };
 
+#include "span_records.hpp"
+
 inline float dot3(const float* x, const float* y) noexcept { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
 
 template <class F>
 inline F vabs(F x) noexcept { return vmax(x, broadcast<F>(0.0f) - x); }
 
-// The dot-form coefficients of lanes [v, v + W) of the batch (inputs n0, dn and mf already in place).
-// Returns the lanes that need a rescale (largest end component outside [2^-40, 2^40]).
+// How `exact` gets 1/|P|: IEEE sqrt and one division where that is faster than the estimate + Newton step,
+// else the estimate + Newton step, on x86 from |P|^2 stored times 4 (vrsqrt_nr_quad: kQuadQ).
 template <class Arch>
-inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
+inline constexpr bool kSqrtBeatsRsqrt = false;
+
+// What a method's per-span setup computes and keeps. Arch is the kernel's (the lanes of a setup may be
+// narrower: a single span is set up in one scalar lane).
+template <class Arch, Method M>
+inline constexpr bool kQuadQ = M == Method::exact && kHasQuadRsqrt && !kSqrtBeatsRsqrt<Arch>;
+template <class Arch, Method M, Variant V>
+struct SetupNeeds {
+  static constexpr bool q = M != Method::floor;  // |P|^2 and the near-zero test: the floor normalizes nothing
+  static constexpr bool quad_q = kQuadQ<Arch, M>;
+  static constexpr bool specular = kSpecular<V>;
+  // The last normal and its |P|^2, kept for the methods that read them (unit ends, lyon's scale, adaptive).
+  static constexpr bool nm = M != Method::floor && M != Method::exact && M != Method::exact_ieee &&
+                             M != Method::exact_naive;
+  // n0, dn and m kept in the batch for the methods that read them (the common paths of the dot-form methods
+  // read only the coefficients; the careful path loads the records again).
+  static constexpr bool records = M != Method::floor && M != Method::exact && M != Method::exact_ieee;
+  static int lights(const Prepared& p) noexcept { return kOneLight<V> ? 1 : p.light_count; }
+};
+
+// The near-zero test: |P|^2 is convex in i; its minimum over [0, m] is at an end unless the vertex -q1 / (2 q2)
+// lies inside, where it is q0 - q1^2 / (4 q2). Below 1/16 of the larger end (ends more than ~150 deg apart, or a
+// normal passing near zero), q0 + i (q1 + i q2) cancels by more than 64x, so such spans take the careful path
+// (|P|^2 from the components of P; see shade_exact). Tested without division: q2 > 0 scales both sides. The
+// vertex test multiplies squares, so it runs on q scaled by an exact power of two (pow2_scale_for): unscaled,
+// 4 q2 q0 underflowed or overflowed for spans this setup does not rescale (|n| ~ 2^-41 or 2^36), and the
+// choice of path, hence the bits, depended on the span's magnitude (test_magnitude_sweep.cpp).
+template <class F>
+SPANSHADE_INLINE auto near_zero_of(F q0, F q1, F q2, F qm, F mf) noexcept {
+  const F zero = broadcast<F>(0.0f);
+  const F floor_q = broadcast<F>(0.0625f) * vmax(q0, qm);
+  const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
+  const F shrink = pow2_scale_for(vmax(q0, qm)), shrink2 = shrink * shrink;
+  const F q0n = q0 * shrink2, q1n = q1 * shrink2, four_q2n = broadcast<F>(4.0f) * q2 * shrink2;
+  const auto dips = vertex_inside & !(four_q2n * q0n - q1n * q1n > four_q2n * (floor_q * shrink2));
+  return (!(vmin(q0, qm) > floor_q)) | dips;
+}
+
+// The bits of 2^-40 and 2^40: spans whose largest end component lies outside take the careful path's rescale.
+inline constexpr std::int32_t kSafeLowBits = 0x2B800000, kSafeHighBits = 0x53800000;
+
+// The dot-form coefficients of lanes [v, v + W) of the batch from their n0, dn and m (as load_records gave
+// them), and the one test every span pays: true lanes need the careful path (careful_setup), which sorts out
+// what (ambient, a rescale, near zero). The test, on the bits (so a denormal the caller's DAZ would read as zero
+// counts as tiny): the largest |component| of the ends in [2^-40, 2^40], dn finite, and (for the methods that
+// keep |P|^2) not near zero. A one-pixel span never uses its step (a finite but huge dn made |dn|^2 = Inf and
+// i * Inf = NaN at i = 0), so its step is zeroed, in these lanes only: the batch keeps the input, so that the
+// careful path still sees a NaN or Inf step. Plain IEEE operations, no FMA: the same bits on every ISA.
+template <class Arch, class Needs>
+SPANSHADE_INLINE auto setup_lanes(const Prepared& p, SpanBatch& s, int v, const typename Lanes<Arch>::F n0[3],
+                                  const typename Lanes<Arch>::F dn_in[3], typename Lanes<Arch>::F mf) noexcept {
+  using F = typename Lanes<Arch>::F;
+  using I = typename Lanes<Arch>::I;
+  const F zero = broadcast<F>(0.0f);
+  const auto stepping = mf > zero;
+  F dn[3], nm[3];
+  for (int c = 0; c < 3; ++c) {
+    dn[c] = vselect(stepping, dn_in[c], zero);
+    nm[c] = n0[c] + mf * dn[c];
+    if constexpr (Needs::nm) vstore(&s.nm[c][v], nm[c]);
+  }
+  I ends = vimax(abs_bits(n0[0]), abs_bits(nm[0]));
+  for (int c = 1; c < 3; ++c) ends = vimax(ends, vimax(abs_bits(n0[c]), abs_bits(nm[c])));
+  const I steps = vimax(abs_bits(dn_in[0]), vimax(abs_bits(dn_in[1]), abs_bits(dn_in[2])));
+  auto odd = (ends < I(kSafeLowBits)) | (ends > I(kSafeHighBits)) | (steps > I(0x7F7FFFFF));
+  const auto dot = [](const F* x, const F* y) SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  for (int l = 0; l < Needs::lights(p); ++l) {
+    const detail::PreparedLight& L = p.lights[l];
+    const F ld[3] = {broadcast<F>(L.l[0]), broadcast<F>(L.l[1]), broadcast<F>(L.l[2])};
+    vstore(&s.a[l][v], broadcast<F>(L.kd) * dot(ld, n0));
+    vstore(&s.b[l][v], broadcast<F>(L.kd) * dot(ld, dn));
+    if constexpr (Needs::specular) {
+      const F hd[3] = {broadcast<F>(L.h[0]), broadcast<F>(L.h[1]), broadcast<F>(L.h[2])};
+      vstore(&s.e[l][v], dot(hd, n0));
+      vstore(&s.f[l][v], dot(hd, dn));
+    }
+  }
+  if constexpr (Needs::q) {
+    const F q0 = dot(n0, n0), q1 = broadcast<F>(2.0f) * dot(n0, dn), q2 = dot(dn, dn), qm = dot(nm, nm);
+    const F quad = broadcast<F>(4.0f);  // exact: |P|^2 times 4 (a power of two: exact)
+    vstore(&s.q0[v], Needs::quad_q ? quad * q0 : q0);
+    vstore(&s.q1[v], Needs::quad_q ? quad * q1 : q1);
+    vstore(&s.q2[v], Needs::quad_q ? quad * q2 : q2);
+    if constexpr (Needs::nm) vstore(&s.qm[v], qm);
+    odd = odd | int_mask(near_zero_of(q0, q1, q2, qm, mf));
+  }
+  return odd;
+}
+
+// The same from the n0, dn and m the batch holds (the careful path, after the rescale changed some).
+template <class Arch, class Needs>
+SPANSHADE_INLINE auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
+  using F = typename Lanes<Arch>::F;
+  F n0[3], dn[3];
+  for (int c = 0; c < 3; ++c) {
+    n0[c] = vload_lanes<Arch>(&s.n0[c][v]);
+    dn[c] = vload_lanes<Arch>(&s.dn[c][v]);
+  }
+  return setup_lanes<Arch, Needs>(p, s, v, n0, dn, vload_lanes<Arch>(&s.mf[v]));
+}
+
+// The careful path's classification of lanes [v, v + W) from the n0, dn and m the batch holds: each lane's
+// state (s.state) and whether it needs a rescale (s.rescale); returns the lanes not in state kSpanOk. Every span
+// setup_lanes passes is ok here, with no rescale, so a span's result does not depend on its batch.
+template <class Arch>
+SPANSHADE_INLINE auto lane_states(const SpanBatch& s, int v, std::int32_t* state, std::int32_t* rescale) noexcept {
   using F = typename Lanes<Arch>::F;
   const F zero = broadcast<F>(0.0f);
   F n0[3], dn[3], nm[3];
   const F mf = vload_lanes<Arch>(&s.mf[v]);
-  // x - x == 0 only for finite x: one test catches NaN and Inf in the inputs. A one-pixel span never uses its
-  // step (a finite but huge dn made |dn|^2 = Inf and i * Inf = NaN at i = 0), so its step is zeroed here, in
-  // these lanes only: the batch keeps the input, so that a second pass (the rescale) still sees a NaN/Inf step
-  // (storing the zero made such a span lit in a batch that rescaled another span: shade_spans != shade_span,
-  // found by fuzz_span).
+  // x - x == 0 only for finite x: one test catches NaN and Inf in the inputs (the step's too, zeroed below for
+  // a one-pixel span as setup_lanes zeroes it).
   F probe = zero;
   const auto stepping = mf > zero;
   for (int c = 0; c < 3; ++c) {
@@ -84,48 +189,21 @@ inline auto setup_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     probe = probe + (n0[c] - n0[c]) + (dn[c] - dn[c]);
     dn[c] = vselect(stepping, dn[c], zero);
     nm[c] = n0[c] + mf * dn[c];
-    vstore(&s.nm[c][v], nm[c]);
   }
   F big = zero;
   for (int c = 0; c < 3; ++c) big = vmax(big, vmax(vabs(n0[c]), vabs(nm[c])));
-  const auto dot = [](const F* x, const F* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-  const F q0 = dot(n0, n0), q1 = broadcast<F>(2.0f) * dot(n0, dn), q2 = dot(dn, dn), qm = dot(nm, nm);
-  vstore(&s.q0[v], q0);
-  vstore(&s.q1[v], q1);
-  vstore(&s.q2[v], q2);
-  vstore(&s.qm[v], qm);
-  for (int l = 0; l < p.light_count; ++l) {
-    const detail::PreparedLight& L = p.lights[l];
-    const F ld[3] = {broadcast<F>(L.l[0]), broadcast<F>(L.l[1]), broadcast<F>(L.l[2])};
-    vstore(&s.a[l][v], broadcast<F>(L.kd) * dot(ld, n0));
-    vstore(&s.b[l][v], broadcast<F>(L.kd) * dot(ld, dn));
-    const F hd[3] = {broadcast<F>(L.h[0]), broadcast<F>(L.h[1]), broadcast<F>(L.h[2])};  // zero if no specular
-    vstore(&s.e[l][v], dot(hd, n0));
-    vstore(&s.f[l][v], dot(hd, dn));
-  }
-  // |P|^2 is convex in i; its minimum over [0, m] is at an end unless the vertex -q1 / (2 q2) lies inside,
-  // where it is q0 - q1^2 / (4 q2). Below 1/16 of the larger end (ends more than ~150 deg apart, or a normal
-  // passing near zero), q0 + i (q1 + i q2) cancels by more than 64x, so such spans take the careful path
-  // (|P|^2 from the components of P; see shade_exact). Tested without division: q2 > 0 scales both sides. The
-  // vertex test multiplies squares, so it runs on q scaled by an exact power of two (pow2_scale_for): unscaled,
-  // 4 q2 q0 underflowed or overflowed for spans this setup does not rescale (|n| ~ 2^-41 or 2^36), and the
-  // choice of path, hence the bits, depended on the span's magnitude (test_magnitude_sweep.cpp).
-  const F floor_q = broadcast<F>(0.0625f) * vmax(q0, qm);
-  const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
-  const F shrink = pow2_scale_for(vmax(q0, qm)), shrink2 = shrink * shrink;
-  const F q0n = q0 * shrink2, q1n = q1 * shrink2, four_q2n = broadcast<F>(4.0f) * q2 * shrink2;
-  const auto dips = vertex_inside & !(four_q2n * q0n - q1n * q1n > four_q2n * (floor_q * shrink2));
-  const auto near_zero = (!(vmin(q0, qm) > floor_q)) | dips;
+  const auto dot = [](const F* x, const F* y) SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const auto near_zero = near_zero_of(dot(n0, n0), broadcast<F>(2.0f) * dot(n0, dn), dot(dn, dn), dot(nm, nm), mf);
   const auto ambient = (!(probe == zero)) | (!(big > zero)) | (!(big <= broadcast<F>(0x1.fffffep127f)));
-  const F state = vselect(ambient, broadcast<F>(float(kSpanAmbient)),
-                          vselect(near_zero, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk))));
-  store_codes<Arch>(&s.state[v], state);
+  store_codes<Arch>(state, vselect(ambient, broadcast<F>(float(kSpanAmbient)),
+                                   vselect(near_zero, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk)))));
   // Finite lanes outside the safe range, including those that read as all-zero: under the caller's DAZ a
-  // denormal input reads as zero, so only a look at its bits (in setup_batch) can tell. An end n0 + m dn that
+  // denormal input reads as zero, so only a look at its bits (rescale_batch) can tell. An end n0 + m dn that
   // overflows (big = Inf) is huge too: every pixel's normal may still be representable (issue 14 item 3), and
   // the rescale brings the whole span into range.
   const auto tiny = big < broadcast<F>(0x1p-40f), huge = !(big <= broadcast<F>(0x1p40f));
-  return (probe == zero) & (tiny | huge);
+  store_codes<Arch>(rescale, vselect((probe == zero) & (tiny | huge), broadcast<F>(1.0f), zero));
+  return ambient | near_zero;
 }
 
 // Power-of-two scaling on the bits of a float, independent of DAZ/FTZ (rare path only).
@@ -165,55 +243,15 @@ inline int ceil_log2(std::int32_t count) noexcept {
   return j;
 }
 
-inline bool any_lane(bool m) noexcept { return m; }
-#if SPANSHADE_ISA_SIMD
-template <class A>
-inline bool any_lane(xsimd::batch_bool<float, A> m) noexcept { return xsimd::any(m); }
-#endif
-
-// Loads spans [0, n) of jobs (n <= kBatch) into the batch and computes their setup. Unused lanes get a
-// harmless unit normal and count 0.
-template <class Arch, class Classify>
-inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, Classify&& classify) noexcept {
+// Rare: spans whose normals are huge or tiny (lane_states flagged them in s.rescale). Scale their inputs by a
+// power of two so squares can neither overflow nor go denormal (exact: no direction and no ratio changes),
+// then redo their setup. Done on the bits, so that denormal inputs are scaled up the same whether or not the
+// caller runs with DAZ/FTZ. Only the lanes that asked change, so a span's result never depends on whether
+// another span of its batch needed this path (shade_spans == shade_span, bit for bit).
+template <class Arch, class Needs>
+void rescale_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s) noexcept {
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;
-  // Unused lanes get a harmless unit normal and m = 0: whole-vector stores (a loop over them becomes
-  // memset calls, which for a single span cost more than its setup).
-  using F = typename Lanes<Arch>::F;
-  for (int v = 0; v < lanes; v += W) {
-    for (int c = 0; c < 3; ++c) {
-      vstore(&s.n0[c][v], broadcast<F>(c == 2 ? 1.0f : 0.0f));
-      vstore(&s.dn[c][v], broadcast<F>(0.0f));
-    }
-    vstore(&s.mf[v], broadcast<F>(0.0f));
-  }
-  // Array of structures to structure of arrays: straight copies, no per-field branch (this loop is a large
-  // part of the per-span cost on short spans).
-  for (int k = 0; k < n; ++k) {
-    const Span& sp = jobs[k].span;
-    s.n0[0][k] = sp.n0[0];
-    s.n0[1][k] = sp.n0[1];
-    s.n0[2][k] = sp.n0[2];
-    s.dn[0][k] = sp.dn[0];
-    s.dn[1][k] = sp.dn[1];
-    s.dn[2][k] = sp.dn[2];
-    s.mf[k] = static_cast<float>(sp.count - 1);
-  }
-  bool rescale = false;
-  for (int v = 0; v < lanes; v += W) {
-    const auto needs = setup_lanes<Arch>(p, s, v);
-    // Remember which lanes asked: only those are rescaled below, so a span's result never depends on
-    // whether another span of its batch needed the rare path (shade_spans == shade_span, bit for bit).
-    store_codes<Arch>(&s.rescale[v], vselect(needs, broadcast<F>(1.0f), broadcast<F>(0.0f)));
-    rescale = any_lane(needs) || rescale;
-  }
-  if (__builtin_expect(!rescale, 1)) {
-    for (int v = 0; v < lanes; v += W) classify(s, v);
-    return;
-  }
-  // Rare: a span whose normals are huge or tiny. Scale its inputs by a power of two so squares can neither
-  // overflow nor go denormal (exact: no direction and no ratio changes), then redo the batch. Done on the
-  // bits, so that denormal inputs are scaled up the same whether or not the caller runs with DAZ/FTZ.
   for (int k = 0; k < n; ++k) {
     if (!s.rescale[k]) continue;
     const Span& sp = jobs[k].span;
@@ -232,8 +270,50 @@ inline void setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch
       s.dn[c][k] = sp.count > 1 ? scale_bits(sp.dn[c], -top) : 0.0f;
     }
   }
-  for (int v = 0; v < lanes; v += W) setup_lanes<Arch>(p, s, v);
+  alignas(64) std::int32_t again[kBatch];  // a rescaled span asks no more: these codes are not read
+  for (int v = 0; v < lanes; v += W) {
+    setup_lanes<Arch, Needs>(p, s, v);
+    lane_states<Arch>(s, v, &s.state[v], &again[v]);
+  }
+}
+
+// The careful path of a batch whose common test failed (setup_batch): the records loaded again and kept, each
+// lane's state, the rescale of the lanes that need one, and a method's own per-lane decisions (classify).
+template <class Arch, class Needs, class Classify>
+void careful_setup(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, Classify&& classify) noexcept {
+  using F = typename Lanes<Arch>::F;
+  constexpr int W = Lanes<Arch>::kWidth;
+  const int lanes = (n + W - 1) / W * W;
+  bool rescale = false;
+  for (int v = 0; v < lanes; v += W) {
+    F n0[3], dn[3], mf;
+    load_records<Arch>(jobs, n, v, s, n0, dn, mf);
+    setup_lanes<Arch, Needs>(p, s, v, n0, dn, mf);
+    lane_states<Arch>(s, v, &s.state[v], &s.rescale[v]);
+    for (int k = v; k < v + W; ++k) rescale = rescale || s.rescale[k] != 0;
+  }
+  if (rescale) rescale_batch<Arch, Needs>(p, jobs, n, s);
   for (int v = 0; v < lanes; v += W) classify(s, v);
+}
+
+// Loads spans [0, n) of jobs (n <= kBatch) into the batch and computes their setup; classify(s, v) then adds
+// a method's own per-lane decisions. Lanes past n repeat span n - 1 (never shaded). Returns false if any span
+// needs the careful path (bad input, a rescale, a near-zero |P|): the one test of the batch, so that a common
+// batch shades every span with no test of its state; the caller then runs careful_setup.
+template <class Arch, class Needs, class Classify>
+SPANSHADE_INLINE bool setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, Classify&& classify) noexcept {
+  using F = typename Lanes<Arch>::F;
+  constexpr int W = Lanes<Arch>::kWidth;
+  const int lanes = (n + W - 1) / W * W;
+  bool odd = false;
+  for (int v = 0; v < lanes; v += W) {
+    F n0[3], dn[3], mf;
+    load_records<Arch, Needs::records>(jobs, n, v, s, n0, dn, mf);
+    odd = any_lane(setup_lanes<Arch, Needs>(p, s, v, n0, dn, mf)) || odd;
+  }
+  if (__builtin_expect(odd, 0)) return false;
+  for (int v = 0; v < lanes; v += W) classify(s, v);
+  return true;
 }
 
 // Unit vector and length of v (IEEE sqrt and division; identical on every ISA).

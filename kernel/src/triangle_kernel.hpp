@@ -83,9 +83,12 @@ inline void triangle_batch(const Prepared& p, const TriangleState& t, const Tria
       }
       const auto dot = [](const F* x, const F* y) SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
       if constexpr (needs.q) {
-        vstore(&s.q0[v], dot(n0, n0));
-        vstore(&s.q1[v], broadcast<F>(2.0f) * dot(n0, gx));
-        vstore(&s.q2[v], broadcast<F>(t.q2));
+        // exact: times 4, as setup_lanes stores it (vrsqrt_nr_quad; a power of two: exact)
+        const F quad = broadcast<F>(kQuadQ<Arch, M> ? 4.0f : 1.0f);
+        const F q0 = dot(n0, n0), q1 = broadcast<F>(2.0f) * dot(n0, gx), q2 = broadcast<F>(t.q2);
+        vstore(&s.q0[v], kQuadQ<Arch, M> ? quad * q0 : q0);
+        vstore(&s.q1[v], kQuadQ<Arch, M> ? quad * q1 : q1);
+        vstore(&s.q2[v], kQuadQ<Arch, M> ? quad * q2 : q2);
       }
       if constexpr (needs.n) {
         F nm[3];
@@ -249,6 +252,7 @@ SPANSHADE_INLINE void shade_triangle_batch(const SpanBatch& b, const TriangleSta
 
 template <class Arch, Method M, Variant V>
 void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept {
+  const Shading<Arch, V> sh(p);
   TriangleState t;
   detail::triangle_state(p, tri, &t);
   SpanFallback<Arch, M, V> fallback{p};
@@ -269,7 +273,7 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
         // The whole triangle in tier 0: the constant is in the scaled planes; the pixels are the floor's.
         triangle_batch<Arch, Method::floor, V, true>(p, t, part, in_batch, true, batch);
         shade_triangle_batch(batch, t, part, in_batch, fallback, [&](const SpanArgs& args, const SpanSetup& s) SPANSHADE_LAMBDA_INLINE {
-          dot_form_loop<Arch, V, RFrom::unit>(p, args, s);
+          dot_form_loop<Arch, V, RFrom::unit>(sh, args, s);
         });
         continue;
       }
@@ -282,9 +286,9 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
         const SpanArgs args{ts.count, nullptr, nullptr, ts.intensity, ts.rgba};
         const SpanSetup s{batch, k, ts.count, ts.count - 1};
         if (batch.state[k] == kSpanOk) {
-          fitted_loop<Arch, V>(p, args, s);
+          fitted_loop<Arch, V>(sh, args, s);
         } else if (batch.state[k] == kSpanExact) {
-          dot_form_loop<Arch, V, RFrom::rsqrt_nr>(p, args, s);
+          dot_form_loop<Arch, V, RFrom::rsqrt_nr>(sh, args, s);
         } else {
           fallback.add(span_job_of(t, ts));
         }
@@ -292,7 +296,7 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
     } else {
       triangle_batch<Arch, M, V>(p, t, part, in_batch, false, batch);
       shade_triangle_batch(batch, t, part, in_batch, fallback, [&](const SpanArgs& args, const SpanSetup& s) SPANSHADE_LAMBDA_INLINE {
-        shade_one<Arch, M, V>(p, args, s);
+        shade_ok<Arch, M, V>(sh, args, s);
       });
     }
   }

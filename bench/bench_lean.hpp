@@ -1,0 +1,7 @@
+// The library against the reference design of issue 13 (bench_lean.cpp; lean_loop.hpp): lean/... and
+// lean-call/... benchmarks.
+#pragma once
+
+namespace spanshade::bench {
+void register_lean();
+}  // namespace spanshade::bench

@@ -1,0 +1,133 @@
+// The output stage every method ends in: a vector of W pixels' unclamped intensities written as float
+// intensity clamp(I, 0, 1), packed RGBA8 round(255 clamp(I c, 0, 1)) per channel (spanshade.h), or both, each
+// at the cost of what it writes (the loop is compiled once per kind of output, chosen per span), and the loop
+// over a span's vectors that feeds it.
+// Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
+
+// Which outputs a span writes (its non-null pointers).
+enum class Out { intensity, rgba, both };
+
+// Packed 8-bit RGBA of an unclamped intensity vector I >= 0, the clamp after the colour (a highlight on a
+// coloured material whitens). Each clamped channel x = min(I c 255, 255) lies in [0, 255], so x + 2^23 rounds it
+// to an integer (to nearest, ties to even, in the default rounding mode) and leaves that integer in the low
+// mantissa bits, under the exponent bits 0x4B000000: no float-to-int conversion. Blue adds 2^23 + 0xFF00
+// instead (an integer in the same binade: the same rounding), so its bits 8-15 are 0xFF, which the shift by 16
+// puts in the alpha byte. vpack_rgba's shifts push g's and b's exponent bits out of the word; alpha covers r's.
+// Fused (every method but exact-ieee): I c 255 + 2^23 in one FMA, one rounding of the exact product, then the
+// clamp on the rounded sum (the same where x <= 255, 255 above); exact-ieee rounds the product first and
+// clamps it, the same on every ISA.
+template <class Arch, bool Fused>
+SPANSHADE_INLINE auto rgba_of(const OutputLanes<Arch>& o, typename Lanes<Arch>::F intensity) noexcept {
+  if constexpr (Fused) {
+    const auto r = vbits(vmin(vfma(intensity, o.red, o.round), o.round_full));
+    const auto g = vbits(vmin(vfma(intensity, o.green, o.round), o.round_full));
+    const auto b = vbits(vmin(vfma(intensity, o.blue, o.round_alpha), o.full_alpha));
+    return vpack_rgba(r, g, b);
+  } else {
+    const auto r = vbits(vmin(intensity * o.red, o.full) + o.round);
+    const auto g = vbits(vmin(intensity * o.green, o.full) + o.round);
+    const auto b = vbits(vmin(intensity * o.blue, o.full) + o.round_alpha);
+    return vpack_rgba(r, g, b);
+  }
+}
+
+// Writes W pixels at [at, at + W) of the outputs O names.
+template <class Arch, Out O, bool Fused>
+SPANSHADE_INLINE void put(const OutputLanes<Arch>& o, const SpanArgs& args, std::int32_t at,
+                          typename Lanes<Arch>::F intensity) noexcept {
+  if constexpr (O != Out::rgba) vstore(args.intensity + at, vmin(intensity, o.one));
+  if constexpr (O != Out::intensity) vstore_u32(args.rgba + at, rgba_of<Arch, Fused>(o, intensity));
+}
+
+// Writes lanes [0, valid) to pixels [at, at + valid), touching nothing past them: a masked store (AVX2,
+// AVX-512) or a stack buffer (SSE4.1). The same arithmetic as a full vector, so a pixel's value does not
+// depend on where in the span it sits.
+template <class Arch, Out O, bool Fused>
+SPANSHADE_INLINE void put_first(const OutputLanes<Arch>& o, const SpanArgs& args, std::int32_t at, int valid,
+                                typename Lanes<Arch>::F intensity) noexcept {
+  if constexpr (O != Out::rgba) store_first<Arch>(args.intensity + at, vmin(intensity, o.one), valid);
+  if constexpr (O != Out::intensity) store_first<Arch>(args.rgba + at, rgba_of<Arch, Fused>(o, intensity), valid);
+}
+
+// The pixel loop: pixel(idx) for each vector of the span (idx: the lanes' pixel indices as floats, exact up
+// to 2^24), full vectors stored whole, the last partial one masked. No branch per pixel but the loop's own.
+template <class Arch, Out O, bool Fused, class PixelFn>
+SPANSHADE_INLINE void span_loop(const OutputLanes<Arch>& o, const SpanArgs& args, PixelFn&& pixel) noexcept {
+  using F = typename Lanes<Arch>::F;
+  constexpr int W = Lanes<Arch>::kWidth;
+  F idx = iota<Arch>();
+  const F step = broadcast<F>(static_cast<float>(W));
+  const std::int32_t full = args.count & -W;  // W is a power of two
+  for (std::int32_t at = 0; at < full; at += W) {
+    put<Arch, O, Fused>(o, args, at, pixel(idx));
+    idx = idx + step;
+  }
+  if constexpr (W > 1) {
+    if (full < args.count) put_first<Arch, O, Fused>(o, args, full, args.count - full, pixel(idx));
+  }
+}
+
+// Writes lanes [0, valid) of one vector at pixel `at`, for the methods that produce pixels in their own order
+// (segments, staged chunks): the outputs tested per call.
+template <class Arch, bool Fused>
+SPANSHADE_INLINE void emit(const OutputLanes<Arch>& o, const SpanArgs& args, std::int32_t at, std::int32_t valid,
+                           typename Lanes<Arch>::F intensity) noexcept {
+  constexpr int W = Lanes<Arch>::kWidth;
+  if (args.intensity) {
+    if (valid == W) {
+      put<Arch, Out::intensity, Fused>(o, args, at, intensity);
+    } else {
+      put_first<Arch, Out::intensity, Fused>(o, args, at, valid, intensity);
+    }
+  }
+  if (args.rgba) {
+    if (valid == W) {
+      put<Arch, Out::rgba, Fused>(o, args, at, intensity);
+    } else {
+      put_first<Arch, Out::rgba, Fused>(o, args, at, valid, intensity);
+    }
+  }
+}
+
+// The span's pixel loop for the outputs it has. Tight: a loop compiled for each kind of output, chosen by one
+// test per span (the common paths); else one loop that tests the outputs per vector (the rare paths, and the
+// methods no report times closely: a third of the code).
+template <class Arch, bool Fused, bool Tight = true, class PixelFn>
+SPANSHADE_INLINE void for_each_vector(const OutputLanes<Arch>& o, const SpanArgs& args, PixelFn&& pixel) noexcept {
+  if constexpr (!Tight) {
+    using F = typename Lanes<Arch>::F;
+    constexpr int W = Lanes<Arch>::kWidth;
+    F idx = iota<Arch>();
+    const F step = broadcast<F>(static_cast<float>(W));
+    for (std::int32_t at = 0; at < args.count; at += W) {
+      emit<Arch, Fused>(o, args, at, args.count - at < W ? args.count - at : W, pixel(idx));
+      idx = idx + step;
+    }
+  } else if (args.rgba == nullptr) {
+    if (args.intensity != nullptr) span_loop<Arch, Out::intensity, Fused>(o, args, pixel);
+  } else if (args.intensity == nullptr) {
+    span_loop<Arch, Out::rgba, Fused>(o, args, pixel);
+  } else {
+    span_loop<Arch, Out::both, Fused>(o, args, pixel);
+  }
+}
+
+// The same from Prepared, for the paths that take it (the careful path, the positional kernels): the loop
+// that tests the outputs per vector, two roundings per channel (the same on every ISA, as exact-ieee needs).
+template <class Arch, class PixelFn>
+SPANSHADE_INLINE void for_each_vector(const Prepared& p, const SpanArgs& args, PixelFn&& pixel) noexcept {
+  for_each_vector<Arch, false, false>(OutputLanes<Arch>(p), args, pixel);
+}
+template <class Arch>
+SPANSHADE_INLINE void emit(const Prepared& p, const SpanArgs& args, std::int32_t at, std::int32_t valid,
+                           typename Lanes<Arch>::F intensity) noexcept {
+  emit<Arch, false>(OutputLanes<Arch>(p), args, at, valid, intensity);
+}
+
+// Shades every pixel of the span with ambient only (bad input, see Span in spanshade.h). Unfused: exact-ieee
+// takes this path too, and the value is the same for every method.
+template <class Arch>
+SPANSHADE_INLINE void shade_ambient(const Prepared& p, const SpanArgs& args) noexcept {
+  const auto value = broadcast<typename Lanes<Arch>::F>(p.ambient);
+  for_each_vector<Arch>(p, args, [&](typename Lanes<Arch>::F) SPANSHADE_LAMBDA_INLINE { return value; });
+}
