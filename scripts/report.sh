@@ -18,7 +18,8 @@
 #   --extra-meshes DIR            add every mesh file in DIR to the default mesh set (configures build/
 #                                 with SPANSHADE_EXTRA_MESH_DIR=DIR; without it the set is the bundled meshes/
 #                                 and the procedural ones, whatever an earlier run configured)
-# Raw JSON goes to build/report/ (bench.json, bench_hires_<isa>.json, micro.json, stability.json, isa_loops.json).
+# Raw JSON goes to build/report/ (bench.json, bench_hires_<isa>.json, micro.json, lean.json, loop_instructions.json,
+# loop_static.json, stability.json, isa_loops.json).
 # The ARM section (NEON instructions per pixel beside SSE4.1's and AVX2's, counted under qemu) needs the AArch64
 # probe build-aarch64/bin/spanshade_crossarch: built here when the cross compiler is installed (as
 # ./scripts/cross-aarch64.sh installs it); otherwise the section says it was skipped and why.
@@ -59,6 +60,9 @@ if [ "$quick" -eq 1 ]; then
   bench_args=(--quick)
   hires_args=(--quick --size 256)
   micro_args=(--quick --benchmark_repetitions=2)
+  # The lean comparison at one light, float output, three lengths, and shade_span() per call at 4 px.
+  lean_args=("--benchmark_filter=^lean/[^/]+/[^/]+/[^/]+/lights:1/len:(1|16|2048)/out:float$|^lean-call/[^/]+/[^/]+/[^/]+/lights:1/len:4/out:float$"
+             --benchmark_min_time=0.01 --benchmark_repetitions=2)
 else
   out=$report_dir
   md=BENCHMARKS.md
@@ -67,9 +71,13 @@ else
   hires_args=(--size 2048 --rounds 7 --frame-rounds 1)
   # A moderate subset: every method, ISA, material and length at psi 10 and 30 deg, 5 interleaved repetitions.
   micro_args=("--benchmark_filter=^span/.*/psi:(10|30)$" --benchmark_min_time=0.03 --benchmark_repetitions=5)
+  # Every lean/ and lean-call/ cell (1632 on a 4-ISA AVX-512 machine; about three minutes).
+  lean_args=("--benchmark_filter=^lean(-call)?/" --benchmark_min_time=0.02 --benchmark_repetitions=3)
 fi
 micro_args+=(--benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
              --benchmark_format=json)
+lean_args+=(--benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+            --benchmark_format=json)
 mkdir -p "$out" "$images"
 
 echo "report: spanshade bench ${bench_args[*]} (progress on stderr)" >&2
@@ -143,6 +151,35 @@ fi
 echo "report: spanshade_bench_micro ${micro_args[*]}" >&2
 "$bin/spanshade_bench_micro" "${micro_args[@]}" > "$out/micro.json"
 
+# Issue 13's comparison: the library against its lean-loop variant (bench/bench_lean.cpp), and the instructions
+# per vector of each output: callgrind where valgrind runs (spanshade_loop_count, a few seconds), the
+# disassembly of every ISA's kernel objects in the full report (half a minute of objdump).
+echo "report: spanshade_bench_micro ${lean_args[*]}" >&2
+"$bin/spanshade_bench_micro" "${lean_args[@]}" > "$out/lean.json"
+lean_md_args=(--lean "$out/lean.json" --command "$bin/spanshade_bench_micro ${lean_args[*]}")
+rm -f "$out/loop_instructions.json" "$out/loop_static.json"
+if [ -x "$bin/spanshade_loop_count" ] && command -v valgrind >/dev/null; then
+  echo "report: tools/report/loop_instructions.py (callgrind)" >&2
+  if "$py" tools/report/loop_instructions.py --bin "$bin" -o "$out/loop_instructions.json" >/dev/null; then
+    lean_md_args+=(--loop-counts "$out/loop_instructions.json"
+                   --command "$py tools/report/loop_instructions.py --bin $bin -o $out/loop_instructions.json")
+  else
+    echo "report: loop_instructions.py failed (above)" >&2
+  fi
+else
+  echo "report: no callgrind counts (spanshade_loop_count not built: valgrind/callgrind.h missing, or no valgrind)" >&2
+fi
+if [ "$quick" -eq 0 ]; then
+  objects=$(dirname "$bin")
+  echo "report: tools/report/loop_static_count.py --objects $objects" >&2
+  if "$py" tools/report/loop_static_count.py --objects "$objects" -o "$out/loop_static.json" >/dev/null; then
+    lean_md_args+=(--loop-static "$out/loop_static.json"
+                   --command "$py tools/report/loop_static_count.py --objects $objects -o $out/loop_static.json")
+  else
+    echo "report: loop_static_count.py failed (above)" >&2
+  fi
+fi
+
 echo "report: spanshade stability ${bench_args[*]}" >&2
 rm -f "$out/stability.json"
 "$bin/spanshade" stability "${bench_args[@]}" --json "$out/stability.json" > "$out/stability_summary.txt" ||
@@ -193,7 +230,7 @@ done
   --command "$bin/spanshade bench ${bench_args[*]} --json $out/bench.json" \
   "${hires_commands[@]}" \
   --command "$bin/spanshade_bench_micro ${micro_args[*]}" \
-  "${hires_files[@]}" "${stability_args[@]}" "${lp_files[@]}" "${isa_loop_args[@]}" -o "$md"
+  "${hires_files[@]}" "${stability_args[@]}" "${lp_files[@]}" "${isa_loop_args[@]}" "${lean_md_args[@]}" -o "$md"
 echo "report: wrote $md" >&2
 # The first screen of the report: its summary table and verdict, on the terminal.
 awk '/^## Summary/ {on = 1; print; next} on && /^## / {exit} on' "$md"

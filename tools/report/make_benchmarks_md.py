@@ -8,8 +8,8 @@
 Every number in the document is computed from the JSON files (or copied from their metadata); the only
 constants are the paper's claim (20-30 %, 300-1500 triangles) and the project's thresholds used to
 classify results, which are stated where they are used. The sections live in summary_section.py,
-claim_sections.py, goal_section.py, frame_section.py, hires_section.py, hosts_section.py, pointlight_section.py, stability_section.py, isa_loop_section.py and
-micro_table.py; the rest are here.
+claim_sections.py, goal_section.py, frame_section.py, hires_section.py, hosts_section.py, pointlight_section.py, stability_section.py, isa_loop_section.py,
+lean_section.py and micro_table.py; the rest are here.
 
 Layout: BENCHMARKS.md opens with the summary table, the error-against-time plots and the verdict, then the
 short sections a reader needs, then the list of appendices, then machine and commands. The long tables are
@@ -28,6 +28,7 @@ import hires_section  # noqa: E402
 import hosts_section  # noqa: E402
 import pointlight_section  # noqa: E402
 import isa_loop_section  # noqa: E402
+import lean_section  # noqa: E402
 import micro_table  # noqa: E402
 import stability_section  # noqa: E402
 import summary_section  # noqa: E402
@@ -50,7 +51,8 @@ def section_machine(meta, micro_ctx, commands):
         lines.append(f"| micro-benchmarks | commit `{micro_ctx.get('spanshade.commit', '?')}`, "
                      f"{micro_ctx.get('date', '?')}, pinned to CPU {micro_ctx.get('spanshade.pinned_cpu', '?')} |")
     for c in commands:
-        lines.append(f"| command | `{c}` |")
+        # A pipe in a command (a benchmark filter's alternation) would end the table cell.
+        lines.append(f"| command | `{c.replace('|', chr(92) + '|')}` |")
     lines.append("")
     return lines
 
@@ -180,6 +182,8 @@ APPENDICES = [
     ("per-mesh.md", "`adaptive` per mesh, 300-1500 triangles", lambda a, records: section_claim_meshes(records)),
     ("all-methods.md", "All methods, all frames", lambda a, records: section_all_methods(records)),
     ("micro.md", "Micro-benchmarks and cycles per pixel", lambda a, records: section_micro(a.micro)),
+    ("lean.md", "Lean kernels against the reference design (issue 13)",
+     lambda a, records: lean_section.appendix(a.lean, a.loop_counts, a.loop_static)),
     ("stability.md", "Stability", lambda a, records: stability_section.section(a.stability) if a.stability else []),
 ]
 
@@ -216,6 +220,9 @@ def main():
                          "{\"skipped\": reason}; feeds the llvmpipe part of the Whole frames section")
     ap.add_argument("--isa-loops", help="tools/report/isa_loop_counts.py output: the ARM (NEON) section")
     ap.add_argument("--isa-loops-skipped", help="why there is no --isa-loops file (said in the ARM section)")
+    ap.add_argument("--lean", help="spanshade_bench_micro's lean/ and lean-call/ JSON: the lean kernels section")
+    ap.add_argument("--loop-counts", help="tools/report/loop_instructions.py output (callgrind counts)")
+    ap.add_argument("--loop-static", help="tools/report/loop_static_count.py output (disassembly counts)")
     ap.add_argument("--images", default="docs/images")
     ap.add_argument("--command", action="append", default=[])
     ap.add_argument("-o", "--output", default="BENCHMARKS.md")
@@ -244,6 +251,8 @@ def main():
     lines += section_directions()
     lines += hosts_section.section(bd.load(a.bench, host_entries=True)[1])
     lines += isa_loop_section.section(a.isa_loops, a.isa_loops_skipped)
+    lines += lean_section.section(a.lean, "[appendix](" + os.path.relpath(os.path.join(appendix_dir, "lean.md"), out_dir)
+                                  + ")")
     lines += section_method(meta, records)
     lines += write_appendices(a, records, appendix_dir, out_dir)
     lines += section_machine(meta, micro_ctx, a.command)
