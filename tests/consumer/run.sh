@@ -12,6 +12,10 @@ jobs=${SPANSHADE_JOBS:-2}
 cxx=${CXX:-c++}
 cc=${CC:-cc}
 say() { echo "consumer: $*"; }
+# The static build compiles every ISA; the shared and add_subdirectory builds one SIMD ISA: what they check
+# (relocation, exports, the parent's options) does not depend on the ISA set, and each all-ISA kernel build
+# costs minutes of CI.
+one_isa=(-DSPANSHADE_ISAS=sse41)
 fail() { echo "consumer: FAIL: $*" >&2; exit 1; }
 # Runs a command with its output in a log that is shown only if it fails.
 quiet() {
@@ -81,7 +85,7 @@ consume_package static
 consume_pkgconfig static ""
 consume_pkgconfig static --static
 
-install_library shared -DBUILD_SHARED_LIBS=ON
+install_library shared -DBUILD_SHARED_LIBS=ON "${one_isa[@]}"
 consume_package shared
 consume_pkgconfig shared ""
 # Visibility: the shared library exports the C++ API (namespace spanshade) and the C API (spanshade_*) only.
@@ -93,7 +97,7 @@ say "shared: $(nm -D --defined-only "$lib" | wc -l) exported symbols, all spansh
 # add_subdirectory of the source tree: the parent's options must switch off tests, tools and benchmarks.
 rm -rf "$work/subdir-consumer"
 cmake -S "$src/tests/consumer" -B "$work/subdir-consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DSPANSHADE_CONSUMER_MODE=subdir -DSPANSHADE_SOURCE="$src" >/dev/null
+  -DSPANSHADE_CONSUMER_MODE=subdir -DSPANSHADE_SOURCE="$src" "${one_isa[@]}" >/dev/null
 if ninja -C "$work/subdir-consumer" -t targets all | grep -E '^spanshade_[a-z0-9_]+: phony'; then
   fail "add_subdirectory built spanshade's own tests/tools/benchmarks"
 fi
