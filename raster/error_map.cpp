@@ -18,10 +18,7 @@ std::vector<float> error_lsb(const Frame& frame, const ShadedFrame& shaded, cons
   std::vector<float> error(shaded.intensity.size(), kNoPixel);
   const std::size_t w = static_cast<std::size_t>(frame.width);
   for (const SpanRecord& run : frame.visible) {
-    Span span;
-    span.count = run.count;
-    std::copy(run.n0, run.n0 + 3, span.n0);
-    std::copy(run.dn, run.dn + 3, span.dn);
+    const Span span = to_span(run);
     const std::size_t row = static_cast<std::size_t>(run.y) * w + static_cast<std::size_t>(run.x0);
     for (int i = 0; i < run.count; ++i) {
       const double truth = reference::phong_pixel(lit, span, i);
@@ -36,18 +33,10 @@ std::vector<float> error_lsb_triangles(const Frame& frame, const float* intensit
   const std::size_t w = static_cast<std::size_t>(frame.width);
   std::vector<float> error(w * static_cast<std::size_t>(frame.height), kNoPixel);
   for (const SpanRecord& run : frame.visible) {
-    const Triangle& tri = frame.plane_triangles[run.triangle];
-    glm::dvec3 n[3];
-    for (int v = 0; v < 3; ++v) n[v] = glm::dvec3(tri.normal[v][0], tri.normal[v][1], tri.normal[v][2]);
-    const double ex1 = double(tri.x[1]) - tri.x[0], ey1 = double(tri.y[1]) - tri.y[0];
-    const double ex2 = double(tri.x[2]) - tri.x[0], ey2 = double(tri.y[2]) - tri.y[0];
-    const double det = ex1 * ey2 - ex2 * ey1;
-    const glm::dvec3 gx = ((n[1] - n[0]) * ey2 - (n[2] - n[0]) * ey1) / det;
-    const glm::dvec3 gy = ((n[2] - n[0]) * ex1 - (n[1] - n[0]) * ex2) / det;
+    const reference::TrianglePlanes planes(frame.plane_triangles[run.triangle]);
     const std::size_t row = static_cast<std::size_t>(run.y) * w + static_cast<std::size_t>(run.x0);
     for (int i = 0; i < run.count; ++i) {
-      const glm::dvec3 p = n[0] + (run.x0 + i + 0.5 - tri.x[0]) * gx + (run.y + 0.5 - tri.y[0]) * gy;
-      const double truth = reference::shade_unit(lit, glm::normalize(p));
+      const double truth = planes.phong(lit, run.x0 + i + 0.5, run.y + 0.5);
       error[row + i] = static_cast<float>(std::abs(double(intensity[row + i]) - truth) * 255.0);
     }
   }

@@ -254,21 +254,27 @@ struct FrameContext::Impl {
     clear_band(r0, r1, false, ts);
     depth_pass(b, r0, r1, ts);
     auto record = [&](const PreparedTriangle& t, int y, int x, int n) {
-      // The normal field of the kernel's triangle, in double, at the first pixel centre, and its x step.
+      // The normal and position fields of the kernel's triangle, in double, at the first pixel centre, and
+      // their x steps.
       const Triangle& tri = t.shading;
       const double ex1 = double(tri.x[1]) - tri.x[0], ey1 = double(tri.y[1]) - tri.y[0];
       const double ex2 = double(tri.x[2]) - tri.x[0], ey2 = double(tri.y[2]) - tri.y[0];
       const double det = ex1 * ey2 - ex2 * ey1;
+      const double cx = x + 0.5 - tri.x[0], cy = y + 0.5 - tri.y[0];
+      const auto plane = [&](double v0, double v1, double v2, float* at, float* step) {
+        const double d1 = v1 - v0, d2 = v2 - v0;
+        const double gx = (d1 * ey2 - d2 * ey1) / det, gy = (d2 * ex1 - d1 * ex2) / det;
+        *at = static_cast<float>(v0 + cx * gx + cy * gy);
+        *step = static_cast<float>(gx);
+      };
       SpanRecord r;
       r.y = y;
       r.x0 = x;
       r.count = n;
       r.triangle = t.index;
-      for (int c = 0; c < 3; ++c) {
-        const double n0 = tri.normal[0][c], d1 = tri.normal[1][c] - n0, d2 = double(tri.normal[2][c]) - n0;
-        const double gx = (d1 * ey2 - d2 * ey1) / det, gy = (d2 * ex1 - d1 * ex2) / det;
-        r.n0[c] = static_cast<float>(n0 + (x + 0.5 - tri.x[0]) * gx + (y + 0.5 - tri.y[0]) * gy);
-        r.dn[c] = static_cast<float>(gx);
+      for (int c = 0; c < 3; ++c) plane(tri.normal[0][c], tri.normal[1][c], tri.normal[2][c], &r.n0[c], &r.dn[c]);
+      for (int c = 0; c < 4; ++c) {
+        plane(tri.position[0][c], tri.position[1][c], tri.position[2][c], &r.p0[c], &r.dp[c]);
       }
       return r;
     };

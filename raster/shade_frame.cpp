@@ -28,9 +28,7 @@ ShadedFrame shade_frame(const Frame& frame, const Shader& shader, int threads) {
       const int y = it->y;
       for (; it != end && it->y == y; ++it) {
         SpanJob job;
-        job.span.count = it->count;
-        std::copy(it->n0, it->n0 + 3, job.span.n0);
-        std::copy(it->dn, it->dn + 3, job.span.dn);
+        job.span = to_span(*it);
         const std::size_t at = static_cast<std::size_t>(y) * w + static_cast<std::size_t>(it->x0);
         job.intensity = out.intensity.data() + at;
         job.rgba = out.image.rgba.data() + at;

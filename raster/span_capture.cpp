@@ -13,7 +13,7 @@
 namespace spanshade::raster {
 namespace {
 
-constexpr std::uint64_t kRecordBytes = 40;
+constexpr std::uint64_t kRecordBytes = 72;
 constexpr std::uint64_t kTriangleBytes = 36;
 constexpr std::uint64_t kFrameHeaderBytes = 32;
 
@@ -37,6 +37,8 @@ class Writer {
     u32(static_cast<std::uint32_t>(r.count));
     for (float f : r.n0) f32(f);
     for (float f : r.dn) f32(f);
+    for (float f : r.p0) f32(f);
+    for (float f : r.dp) f32(f);
     u32(r.triangle);
   }
   std::string out;
@@ -91,6 +93,9 @@ void check_records(const std::vector<SpanRecord>& records, const Frame& f, const
     if (r.triangle >= f.triangle_count) fail(what, at + " names triangle " + std::to_string(r.triangle) + " of " + std::to_string(f.triangle_count));
     for (int c = 0; c < 3; ++c) {
       if (!std::isfinite(r.n0[c]) || !std::isfinite(r.dn[c])) fail(what, at + " has a NaN or infinite normal");
+    }
+    for (int c = 0; c < 4; ++c) {
+      if (!std::isfinite(r.p0[c]) || !std::isfinite(r.dp[c])) fail(what, at + " has a NaN or infinite position");
     }
     if (i > 0 && r.y < records[i - 1].y) fail(what, at + " is out of row order");
   }
@@ -168,6 +173,8 @@ std::vector<Frame> decode_capture(const std::string& bytes, const std::string& w
         r.count = static_cast<std::int32_t>(in.u32());
         for (float& v : r.n0) v = in.f32();
         for (float& v : r.dn) v = in.f32();
+        for (float& v : r.p0) v = in.f32();
+        for (float& v : r.dp) v = in.f32();
         r.triangle = in.u32();
       }
     };

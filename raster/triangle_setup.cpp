@@ -217,9 +217,9 @@ bool TriangleSetup::setup(std::uint32_t t, PreparedTriangle* out) const {
     out->shading.y[k] = p[k]->sy;
     for (int c = 0; c < 3; ++c) {
       out->shading.normal[k][c] = p[k]->normal[c] * inv_w;
-      out->position[k][c] = p[k]->view[c] * inv_w;
+      out->shading.position[k][c] = p[k]->view[c] * inv_w;
     }
-    out->position[k][3] = inv_w;
+    out->shading.position[k][3] = inv_w;
   }
   const double x1 = double(p[1]->sx) - p[0]->sx, y1 = double(p[1]->sy) - p[0]->sy;
   const double x2 = double(p[2]->sx) - p[0]->sx, y2 = double(p[2]->sy) - p[0]->sy;

@@ -45,12 +45,11 @@ struct PreparedTriangle {
   // z_dy (py - y_base).
   float x_base = 0.0f, y_base = 0.0f, z_base = 0.0f, z_dx = 0.0f, z_dy = 0.0f;
   // What the kernel takes: screen positions of three points of the triangle's plane (the triangle itself, or
-  // the clipped polygon's largest fan triangle) and their normals divided by clip w, which the kernel's affine
-  // interpolation and normalization turn into the perspective-correct unit normal.
+  // the clipped polygon's largest fan triangle), their normals divided by clip w, which the kernel's affine
+  // interpolation and normalization turn into the perspective-correct unit normal, and their view-space
+  // positions in homogeneous form (X/w, Y/w, Z/w, 1/w): affine in screen space, so that the kernel's
+  // light * (1/w) - (X/w, Y/w, Z/w) has the direction of the perspective-correct L (and the same for V).
   spanshade::Triangle shading;
-  // The same three points' view-space positions in homogeneous form (X/w, Y/w, Z/w, 1/w): affine in screen
-  // space, so their interpolation divided by the last component is the perspective-correct position.
-  float position[3][4] = {};
   glm::vec3 unit_normals[3];  // the view-space unit normals of the mesh triangle (after the two-sided flip)
 };
 

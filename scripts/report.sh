@@ -58,7 +58,7 @@ if [ "$quick" -eq 1 ]; then
   md=$out/BENCHMARKS.md
   images=$out/images
   bench_args=(--quick)
-  hires_args=(--quick --size 256)
+  hires_args=(--quick --size 256 --viewer infinite)
   micro_args=(--quick --benchmark_repetitions=2)
   # The lean comparison at one light, float output, three lengths, and shade_span() per call at 4 px.
   lean_args=("--benchmark_filter=^lean/[^/]+/[^/]+/[^/]+/lights:1/len:(1|16|2048)/out:float$|^lean-call/[^/]+/[^/]+/[^/]+/lights:1/len:4/out:float$"
@@ -68,7 +68,8 @@ else
   md=BENCHMARKS.md
   images=docs/images
   bench_args=()
-  hires_args=(--size 2048 --rounds 7 --frame-rounds 1)
+  # --viewer infinite: the directional scene only (the point-light scene sets are the main bench's).
+  hires_args=(--size 2048 --rounds 7 --frame-rounds 1 --viewer infinite)
   # A moderate subset: every method, ISA, material and length at psi 10 and 30 deg, 5 interleaved repetitions.
   micro_args=("--benchmark_filter=^span/.*/psi:(10|30)$" --benchmark_min_time=0.03 --benchmark_repetitions=5)
   # Every lean/ and lean-call/ cell (1632 on a 4-ISA AVX-512 machine; about three minutes).

@@ -187,6 +187,31 @@ TEST(MeshBad, CliBadOptions) {
   expect_cli_fails("procedural:cube-100", "cube-100", "unknown procedural mesh");
 }
 
+// --light and --viewer (tools/cli/scene_options.cpp): each malformed value is a one-line error naming it.
+TEST(MeshBad, CliBadLightsAndViewer) {
+  const std::string usage = "expected dir:X,Y,Z, point:X,Y,Z or spot:X,Y,Z:DX,DY,DZ:CUTOFF_DEG:EXPONENT";
+  expect_cli_fails("--light lamp:0,1,0", "--light 'lamp:0,1,0'", usage);
+  expect_cli_fails("--light point:1,2", "--light 'point:1,2'", usage);
+  expect_cli_fails("--light point:1,2,3,4", "--light 'point:1,2,3,4'", usage);
+  expect_cli_fails("--light point:1,2,x", "--light 'point:1,2,x'", usage);
+  expect_cli_fails("--light point:1,2,nan", "--light 'point:1,2,nan'", usage);
+  expect_cli_fails("--light point:1,2,1e39", "--light 'point:1,2,1e39'", usage);
+  expect_cli_fails("--light point:0,1,0:0,-1,0", "--light 'point:0,1,0:0,-1,0'", usage);
+  expect_cli_fails("--light dir:0,0,0", "--light 'dir:0,0,0'", "the direction is zero");
+  expect_cli_fails("--light spot:0,1,0:0,-1,0:30", "--light 'spot:0,1,0:0,-1,0:30'", usage);
+  expect_cli_fails("--light spot:0,1,0:0,0,0:30:2", "--light 'spot:0,1,0:0,0,0:30:2'", "the spot axis is zero");
+  expect_cli_fails("--light spot:0,1,0:0,-1,0:95:2", "--light 'spot:0,1,0:0,-1,0:95:2'", "CUTOFF_DEG must be in [0, 90] or 180");
+  expect_cli_fails("--light spot:0,1,0:0,-1,0:-1:2", "--light 'spot:0,1,0:0,-1,0:-1:2'", "CUTOFF_DEG");
+  expect_cli_fails("--light spot:0,1,0:0,-1,0:30:5000", "--light 'spot:0,1,0:0,-1,0:30:5000'", "EXPONENT must be in [0, 4096]");
+  expect_cli_fails("--light spot:0,1,0:0,-1,0:30:-1", "--light 'spot:0,1,0:0,-1,0:30:-1'", "EXPONENT");
+  expect_cli_fails("--light dir:0,0,1 --light dir:0,0,1 --light dir:0,0,1 --light dir:0,0,1 --light point:0,2,0",
+                   "--light given 5 times", "at most 4");
+  expect_cli_fails("--viewer far", "--viewer 'far'", "expected infinite or local");
+  expect_cli_fails("--viewer ''", "--viewer ''", "expected infinite or local");
+  // A method that does not shade positional scenes is refused by prepare(), with the methods that do.
+  expect_cli_fails("--method lyon --light point:0,2,0", "cannot prepare the shader", "exact");
+}
+
 TEST(MeshBad, CliUnwritableOutputLeavesNothing) {
   TempDir out;
   std::string err;

@@ -64,13 +64,15 @@ TEST(RasterCapture, DamageIsRefused) {
   const std::string good = raster::encode_capture({f});
   const std::size_t frame_at = 16, normals_at = frame_at + 32;
   const std::size_t spans_at = normals_at + 36 * f.triangle_count;
-  const std::size_t visible_at = spans_at + 40 * f.spans.size();
+  const std::size_t record = 72;
+  const std::size_t visible_at = spans_at + record * f.spans.size();
   std::string s;
 
   expect_refused("", "bad magic");
   s = good, s[0] = 'X', expect_refused(s, "bad magic");
-  s = good, put_u32(&s, 8, 2), expect_refused(s, "capture version 2");
-  for (std::size_t cut : {std::size_t{20}, normals_at + 5, spans_at + 39, good.size() - 1}) {
+  s = good, put_u32(&s, 8, 1), expect_refused(s, "capture version 1");  // no positions
+  s = good, put_u32(&s, 8, 3), expect_refused(s, "capture version 3");
+  for (std::size_t cut : {std::size_t{20}, normals_at + 5, spans_at + record - 1, good.size() - 1}) {
     expect_refused(good.substr(0, cut), "truncated capture");
   }
   s = good + "x", expect_refused(s, "unexpected bytes after the last frame");
@@ -80,13 +82,15 @@ TEST(RasterCapture, DamageIsRefused) {
   s = good, put_u32(&s, spans_at, 40), expect_refused(s, "lies outside");               // y = height
   s = good, put_u32(&s, spans_at + 8, 0), expect_refused(s, "lies outside");            // count 0
   s = good, put_u32(&s, spans_at + 8, 0x7fffffff), expect_refused(s, "lies outside");   // x0 + count overflows
-  s = good, put_u32(&s, spans_at + 36, f.triangle_count), expect_refused(s, "names triangle");
+  s = good, put_u32(&s, spans_at + 68, f.triangle_count), expect_refused(s, "names triangle");
   s = good, put_u32(&s, spans_at + 12, 0x7fc00000u), expect_refused(s, "NaN or infinite normal");
+  s = good, put_u32(&s, spans_at + 36, 0x7f800000u), expect_refused(s, "NaN or infinite position");  // p0.x
+  s = good, put_u32(&s, spans_at + 64, 0x7fc00000u), expect_refused(s, "NaN or infinite position");  // dp.w
   s = good, put_u32(&s, normals_at, 0x7f800000u), expect_refused(s, "NaN or infinite");
-  s = good, put_u32(&s, spans_at + 40, 0), expect_refused(s, "out of row order");
+  s = good, put_u32(&s, spans_at + record, 0), expect_refused(s, "out of row order");
   // Two visible runs on the same pixels.
   s = good;
-  s.replace(visible_at + 40, 40, good.substr(visible_at, 40));
+  s.replace(visible_at + record, record, good.substr(visible_at, record));
   expect_refused(s, "overlap");
   EXPECT_THROW(raster::read_capture("/nonexistent/capture.bin"), raster::Error);
 }

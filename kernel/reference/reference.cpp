@@ -75,15 +75,28 @@ bool finite4(const float* v) {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]);
 }
 
+PositionalPixel positional_at(const Lighting& lit, const double h[4], const glm::dvec3& n);
+
 PositionalPixel positional_pixel(const Lighting& lit, const Span& span, int i, const glm::dvec3& n) {
-  PositionalPixel px;
-  px.n = n;
   if (!finite4(span.p0) || !finite4(span.dp)) {
+    PositionalPixel px;
+    px.n = n;
     px.ambient_only = true;
     return px;
   }
   double h[4];
   for (int c = 0; c < 4; ++c) h[c] = double(span.p0[c]) + double(i) * double(span.dp[c]);
+  return positional_at(lit, h, n);
+}
+
+// The pixel at homogeneous position h = (X/w, Y/w, Z/w, 1/w).
+PositionalPixel positional_at(const Lighting& lit, const double h[4], const glm::dvec3& n) {
+  PositionalPixel px;
+  px.n = n;
+  if (!(std::isfinite(h[0]) && std::isfinite(h[1]) && std::isfinite(h[2]) && std::isfinite(h[3]))) {
+    px.ambient_only = true;
+    return px;
+  }
   const double inv_w = h[3];
   if (!(inv_w > 0.0)) {
     px.ambient_only = true;
@@ -164,6 +177,41 @@ double phong_pixel_unclamped(const Lighting& lit, const Span& span, int i) {
   }
   if (lit.positional) return shade_positional(lit, positional_pixel(lit, span, i, unit_or_zero(p)));
   return shade_unit_unclamped(lit, unit_or_zero(p));
+}
+
+double phong_at(const Lighting& lit, const glm::dvec3& n, const double position[4]) {
+  const glm::dvec3 unit = finite(n) ? unit_or_zero(n) : glm::dvec3(0.0);
+  if (!lit.positional) return shade_unit(lit, unit);
+  if (unit == glm::dvec3(0.0)) return std::clamp(lit.ambient, 0.0, 1.0);
+  return std::clamp(shade_positional(lit, positional_at(lit, position, unit)), 0.0, 1.0);
+}
+
+TrianglePlanes::TrianglePlanes(const Triangle& tri) : x0(tri.x[0]), y0(tri.y[0]) {
+  const double ex1 = double(tri.x[1]) - tri.x[0], ey1 = double(tri.y[1]) - tri.y[0];
+  const double ex2 = double(tri.x[2]) - tri.x[0], ey2 = double(tri.y[2]) - tri.y[0];
+  const double det = ex1 * ey2 - ex2 * ey1;
+  // The gradient of the plane through (0, a), (e1, b), (e2, c) relative to vertex 0.
+  const auto gradient = [&](double a, double b, double c, double* gx, double* gy) {
+    const double d1 = b - a, d2 = c - a;
+    *gx = (d1 * ey2 - d2 * ey1) / det;
+    *gy = (d2 * ex1 - d1 * ex2) / det;
+  };
+  for (int c = 0; c < 3; ++c) {
+    n0[c] = tri.normal[0][c];
+    gradient(tri.normal[0][c], tri.normal[1][c], tri.normal[2][c], &n_dx[c], &n_dy[c]);
+  }
+  for (int c = 0; c < 4; ++c) {
+    p0[c] = tri.position[0][c];
+    gradient(tri.position[0][c], tri.position[1][c], tri.position[2][c], &p_dx[c], &p_dy[c]);
+  }
+}
+
+double TrianglePlanes::phong(const Lighting& lit, double x, double y) const {
+  const double dx = x - x0, dy = y - y0;
+  const glm::dvec3 n = n0 + dx * n_dx + dy * n_dy;
+  double p[4];
+  for (int c = 0; c < 4; ++c) p[c] = p0[c] + dx * p_dx[c] + dy * p_dy[c];
+  return phong_at(lit, n, p);
 }
 
 void phong_span(const Lighting& lit, const Span& span, double* out) {

@@ -46,6 +46,19 @@ double phong_pixel_unclamped(const Lighting& lit, const Span& span, int i);
 // pixel within float rounding of a cone's edge may fall on either side of it in float: tests skip those).
 // Returns 1 when the scene has no spot light.
 double spot_edge_distance(const Lighting& lit, const Span& span, int i);
+// Standard Phong of an unnormalized normal n at the homogeneous position (X/w, Y/w, Z/w, 1/w), both in double
+// (a triangle's planes evaluated at a pixel centre): shade_unit() of n's direction in directional scenes,
+// the positional pixel (as phong_pixel) otherwise. A zero or non-finite normal gives ambient only. Clamped.
+double phong_at(const Lighting& lit, const glm::dvec3& n, const double position[4]);
+// A screen-space Triangle's normal and homogeneous position fields (shade_triangle()'s input) as planes in
+// double: standard Phong at any point (x, y) of the screen (pixel centres at integer + 0.5).
+struct TrianglePlanes {
+  explicit TrianglePlanes(const Triangle& tri);
+  double phong(const Lighting& lit, double x, double y) const;  // phong_at() of the fields at (x, y)
+  double x0 = 0.0, y0 = 0.0;
+  glm::dvec3 n0{0.0}, n_dx{0.0}, n_dy{0.0};
+  double p0[4] = {}, p_dx[4] = {}, p_dy[4] = {};
+};
 // Phong for every pixel of the span (out: span.count values).
 void phong_span(const Lighting& lit, const Span& span, double* out);
 // Slerp between the unit ends, t = i / (count - 1) (out: span.count values).

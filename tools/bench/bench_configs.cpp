@@ -18,6 +18,9 @@ bool make_configs(const ShadingSetup& material, const std::vector<Isa>& isas, co
         if (!std::isnan(tol)) s.tolerance_lsb = tol;
         Config c{method, isa, tol, Shader{}, Entry::spans};
         const Status st = prepare(s, &c.shader);
+        // Methods that mean nothing for point and spot lights or a local viewer (gouraud, lyon, angular,
+        // bisection) are refused by prepare(): such a scene times the others.
+        if (st == Status::unsupported_method) continue;
         if (st != Status::ok) {
           *error = "prepare(" + config_label(c) + "): " + status_message(st);
           return false;

@@ -18,16 +18,6 @@
 namespace spanshade::bench {
 namespace {
 
-Span to_span(const raster::SpanRecord& r) {
-  Span s;
-  s.count = r.count;
-  for (int k = 0; k < 3; ++k) {
-    s.n0[k] = r.n0[k];
-    s.dn[k] = r.dn[k];
-  }
-  return s;
-}
-
 // The visible runs as shade_spans() jobs, grouped into one batch per row.
 struct Batches {
   std::vector<SpanJob> jobs;
@@ -43,7 +33,7 @@ Batches make_batches(const raster::Frame& frame, std::uint32_t* rgba) {
     const raster::SpanRecord& r = frame.visible[k];
     if (k == 0 || r.y != frame.visible[k - 1].y) b.row_begin.push_back(k);
     SpanJob j;
-    j.span = to_span(r);
+    j.span = raster::to_span(r);
     j.rgba = rgba + static_cast<std::size_t>(r.y) * static_cast<std::size_t>(frame.width) + static_cast<std::size_t>(r.x0);
     b.jobs.push_back(j);
     b.pixel_offset.push_back(b.pixels);
@@ -94,24 +84,16 @@ void shade_triangles(const Shader& shader, const raster::Frame& frame, const Tri
   }
 }
 
-// float64 standard Phong of the pixels of the triangle entry: the normal field of the plane triangle (the
-// affine interpolation of its float vertex data, in double) at each pixel centre.
+// float64 standard Phong of the pixels of the triangle entry: the normal and position fields of the plane
+// triangle (the affine interpolation of its float vertex data, in double) at each pixel centre.
 void phong_triangle_runs(const reference::Lighting& lit, const raster::Frame& frame, const TriangleBatches& t,
                          double* out) {
   for (std::size_t g = 0; g + 1 < t.begin.size(); ++g) {
-    const Triangle& tri = frame.plane_triangles[t.triangle[g]];
-    glm::dvec3 n[3];
-    for (int v = 0; v < 3; ++v) n[v] = glm::dvec3(tri.normal[v][0], tri.normal[v][1], tri.normal[v][2]);
-    const double ex1 = double(tri.x[1]) - tri.x[0], ey1 = double(tri.y[1]) - tri.y[0];
-    const double ex2 = double(tri.x[2]) - tri.x[0], ey2 = double(tri.y[2]) - tri.y[0];
-    const double det = ex1 * ey2 - ex2 * ey1;
-    const glm::dvec3 gx = ((n[1] - n[0]) * ey2 - (n[2] - n[0]) * ey1) / det;
-    const glm::dvec3 gy = ((n[2] - n[0]) * ex1 - (n[1] - n[0]) * ex2) / det;
+    const reference::TrianglePlanes planes(frame.plane_triangles[t.triangle[g]]);
     for (std::size_t k = t.begin[g]; k < t.begin[g + 1]; ++k) {
       const TriangleSpan& s = t.spans[k];
       for (int i = 0; i < s.count; ++i) {
-        const glm::dvec3 p = n[0] + (s.x + i + 0.5 - tri.x[0]) * gx + (s.y + 0.5 - tri.y[0]) * gy;
-        out[t.pixel_offset[k] + static_cast<std::size_t>(i)] = reference::shade_unit(lit, glm::normalize(p));
+        out[t.pixel_offset[k] + static_cast<std::size_t>(i)] = planes.phong(lit, s.x + i + 0.5, s.y + 0.5);
       }
     }
   }
@@ -199,7 +181,8 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
   std::vector<double> phong(batches.pixels), slerp(batches.pixels);
   for (std::size_t k = 0; k < batches.jobs.size(); ++k) {
     reference::phong_span(lit, batches.jobs[k].span, phong.data() + batches.pixel_offset[k]);
-    reference::slerp_span(lit, batches.jobs[k].span, slerp.data() + batches.pixel_offset[k]);
+    // (slerp-based methods do not shade positional scenes: prepare() refuses them)
+    if (!lit.positional) reference::slerp_span(lit, batches.jobs[k].span, slerp.data() + batches.pixel_offset[k]);
   }
 
   bool any_triangles = false;

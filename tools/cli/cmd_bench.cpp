@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -56,8 +57,11 @@ void usage() {
       "  --pass P         the whole frame's shading pass: visible (each covered pixel shaded once) or forward\n"
 
       "  --light L        dir:X,Y,Z | point:X,Y,Z | spot:X,Y,Z:DX,DY,DZ:CUTOFF_DEG:EXPONENT in the mesh's normalized\n"
-      "                   frame (repeatable, up to 4; default: one directional light along the view axis)\n"
+      "                   frame (repeatable, up to 4)\n"
       "  --viewer V       infinite or local (the camera's position) (infinite)\n"
+      "Without --light and --viewer every case runs three scene sets: one directional light along the view axis\n"
+      "with an infinite viewer; point:0.4,2.0,0.6 with a local viewer; point:0.4,2.0,0.6 + point:-1.6,1.4,0.4 +\n"
+      "spot:0,2.4,0:0,-1,0:35:8 with a local viewer.\n"
       "Every JSON record names its scene: `lights` (e.g. \"dir\", \"point+point+spot\") and `viewer`.\n");
 }
 
@@ -76,8 +80,30 @@ struct Plan {
   int cpu = -1;
   int threads = 0;  // 0: every allowed CPU
   std::string json_path;
-  SceneSpec scene;
+  std::vector<SceneSpec> scenes;  // the lights and viewer of each case
 };
+
+// The default scene sets (mesh frame: the bounding sphere's centre at the origin, radius 1): the directional
+// light along the view axis with an infinite viewer; one point light about the object's size from its centre
+// with a local viewer; two point lights plus a spot light, local viewer. The lights sit above the object,
+// where every view (elevation 20-50 degrees) sees their lit side and never looks along L = -V (no half
+// vector there); the spot's cone (35 degrees, from 2.4 radii away) holds the whole object, whose bounding sphere
+// subtends 25 degrees from there, so that no cone edge, a step no float kernel can place exactly, crosses it.
+std::vector<SceneSpec> default_scenes() {
+  const auto scene = [](std::vector<const char*> lights, bool local) {
+    SceneSpec s;
+    for (const char* text : lights) {
+      LightSpec l;
+      std::string error;
+      if (!parse_light(text, &l, &error)) throw std::logic_error(error);
+      s.lights.push_back(l);
+    }
+    s.local_viewer = local;
+    return s;
+  };
+  return {scene({}, false), scene({"point:0.4,2.0,0.6"}, true),
+          scene({"point:0.4,2.0,0.6", "point:-1.6,1.4,0.4", "spot:0,2.4,0:0,-1,0:35:8"}, true)};
+}
 
 bool parse_count(const Options& opt, const char* flag, int* out, std::string* error) {
   const auto v = opt.value(flag);
@@ -109,12 +135,12 @@ bool make_plan(const Args& args, Plan* plan, std::string* error) {
     *error = "--viewer expects infinite or local";
     return false;
   }
-  if (!parse_scene(opt.values("--light"), viewer ? &*viewer : nullptr, &plan->scene, error)) return false;
-  if (plan->scene.positional()) {
-    // The kernels shade them from per-pixel positions (Span::p0, dp), which this rasterizer's frames lack.
-    *error = "--light point/spot and --viewer local need per-pixel positions, which this build's rasterizer does not "
-             "produce yet";
-    return false;
+  if (opt.has("--light") || opt.has("--viewer")) {
+    SceneSpec scene;
+    if (!parse_scene(opt.values("--light"), viewer ? &*viewer : nullptr, &scene, error)) return false;
+    plan->scenes = {scene};
+  } else {
+    plan->scenes = default_scenes();
   }
   plan->quick = opt.has("--quick");
   plan->views = plan->quick ? std::vector<int>{0} : std::vector<int>{0, 1, 2};
@@ -229,7 +255,7 @@ void print_summary(const std::vector<bench::Record>& records) {
       label += buf;
     }
     if (r.entry != "spans") label += "/" + r.entry;
-    const std::string key = r.material + " " + r.isa + " " + label;
+    const std::string key = r.lights + "/" + r.viewer + " " + r.material + " " + r.isa + " " + label;
     if (acc.find(key) == acc.end()) order.push_back(key);
     Acc& a = acc[key];
     a.time_ns += r.ns_per_pixel_median * double(r.pixels);
@@ -238,12 +264,13 @@ void print_summary(const std::vector<bench::Record>& records) {
     a.max_err = std::max(a.max_err, r.max_err_lsb);
     ++a.n;
   }
-  std::printf("%-9s %-7s %-26s %10s %12s %12s\n", "material", "isa", "method", "ns/pixel", "vs exact", "max err LSB");
+  std::printf("%-24s %-9s %-7s %-26s %10s %12s %12s\n", "lights/viewer", "material", "isa", "method", "ns/pixel",
+              "vs exact", "max err LSB");
   for (const auto& key : order) {
     const Acc& a = acc[key];
-    char material[16], isa[16], label[48];
-    std::sscanf(key.c_str(), "%15s %15s %47s", material, isa, label);
-    std::printf("%-9s %-7s %-26s %10.3f %11.2fx %12.4g\n", material, isa, label, a.time_ns / a.pixels,
+    char scene[64], material[16], isa[16], label[48];
+    std::sscanf(key.c_str(), "%63s %15s %15s %47s", scene, material, isa, label);
+    std::printf("%-24s %-9s %-7s %-26s %10.3f %11.2fx %12.4g\n", scene, material, isa, label, a.time_ns / a.pixels,
                 std::exp(a.log_speedup / a.n), a.max_err);
   }
 }
@@ -295,7 +322,7 @@ int run(const Args& args) {
 
   const double t_start = bench::now_seconds();
   std::vector<bench::Record> records;
-  const std::size_t total_cases = plan.meshes.size() * plan.views.size() * plan.sizes.size() * 2;
+  const std::size_t total_cases = plan.meshes.size() * plan.views.size() * plan.sizes.size() * plan.scenes.size() * 2;
   std::size_t case_no = 0;
   try {
     for (const auto& source : plan.meshes) {
@@ -305,55 +332,57 @@ int run(const Args& args) {
         for (int size : plan.sizes) {
           const raster::Scene scene = raster::make_scene(mesh, raster::View{view}, size, size);
           const raster::Frame frame = raster::rasterize(scene, size, size);
-          for (bool specular : {false, true}) {
-            ++case_no;
-            bench::CaseInfo ci{source.name, static_cast<long long>(mesh.triangles.size()), view,
-                               specular ? "specular" : "diffuse", size, size};
-            char head[192];
-            std::snprintf(head, sizeof head, "bench [%zu/%zu] %s (%lld tris) view %d %dx%d %s, %zu px:", case_no,
-                          total_cases, ci.mesh.c_str(), ci.triangles, view, size, size, ci.material.c_str(),
-                          static_cast<std::size_t>(frame.visible_pixels()));
-            std::fprintf(stderr, "%s checking and timing\n", head);
-            plan.options.progress = [&](const std::string& what) { std::fprintf(stderr, "%s %s\n", head, what.c_str()); };
-            plan.options.seed = static_cast<std::uint32_t>(case_no);
-            ShadingSetup material = material_setup(specular);
-            glm::dvec3 centre;
-            double radius = 1.0;
-            mesh_frame(mesh.positions, &centre, &radius);
-            apply_scene(plan.scene, scene.camera.view, centre, radius,
-                        &material);
-            std::vector<bench::Config> configs;
-            if (!bench::make_configs(material, plan.isas, kTolerances, &configs, &error)) return fail(kName, error);
-            if (frame.visible.empty()) {
-              std::fprintf(stderr, "%s nothing visible, skipped\n", head);
-              continue;
-            }
-            std::vector<bench::Record> shade = bench::bench_shading(ci, frame, configs, material, plan.options);
-            for (const auto& r : shade) {
-              if (!r.within_contract) {
-                std::fprintf(stderr, "%s warning: %s/%s max error %.4g LSB exceeds the header's bound\n", head,
-                             r.method.c_str(), r.isa.c_str(), r.max_err_lsb);
+          for (const SceneSpec& lighting : plan.scenes) {
+            for (bool specular : {false, true}) {
+              ++case_no;
+              bench::CaseInfo ci{source.name, static_cast<long long>(mesh.triangles.size()), view,
+                                 specular ? "specular" : "diffuse", size, size};
+              char head[256];
+              std::snprintf(head, sizeof head, "bench [%zu/%zu] %s (%lld tris) view %d %dx%d %s, %s/%s, %zu px:", case_no,
+                            total_cases, ci.mesh.c_str(), ci.triangles, view, size, size, ci.material.c_str(),
+                            lighting.lights_label().c_str(), lighting.viewer_label().c_str(),
+                            static_cast<std::size_t>(frame.visible_pixels()));
+              std::fprintf(stderr, "%s checking and timing\n", head);
+              plan.options.progress = [&](const std::string& what) { std::fprintf(stderr, "%s %s\n", head, what.c_str()); };
+              plan.options.seed = static_cast<std::uint32_t>(case_no);
+              ShadingSetup material = material_setup(specular);
+              glm::dvec3 centre;
+              double radius = 1.0;
+              mesh_frame(mesh.positions, &centre, &radius);
+              apply_scene(lighting, scene.camera.view, centre, radius, &material);
+              std::vector<bench::Config> configs;
+              if (!bench::make_configs(material, plan.isas, kTolerances, &configs, &error)) return fail(kName, error);
+              if (frame.visible.empty()) {
+                std::fprintf(stderr, "%s nothing visible, skipped\n", head);
+                continue;
               }
-            }
-            // One configuration per method and ISA (the frame shades through shade_triangle() whatever the
-            // config's entry).
-            std::vector<const bench::Config*> frame_configs;
-            for (const auto& c : configs) {
-              if (c.entry == bench::Entry::spans && (c.method != Method::adaptive || c.tolerance_lsb == kFrameTolerance)) {
-                frame_configs.push_back(&c);
+              std::vector<bench::Record> shade = bench::bench_shading(ci, frame, configs, material, plan.options);
+              for (const auto& r : shade) {
+                if (!r.within_contract) {
+                  std::fprintf(stderr, "%s warning: %s/%s max error %.4g LSB exceeds the header's bound\n", head,
+                               r.method.c_str(), r.isa.c_str(), r.max_err_lsb);
+                }
               }
-            }
-            plan.options.progress("whole-frame rounds");
-            std::vector<bench::Record> whole =
-                bench::bench_whole_frame(ci, scene, frame, frame_configs, contexts, shade, plan.options);
-            for (auto* part : {&shade, &whole}) {
-              for (bench::Record& r : *part) {
-                r.lights = plan.scene.lights_label();
-                r.viewer = plan.scene.viewer_label();
+              // One configuration per method and ISA (the frame shades through shade_triangle() whatever the
+              // config's entry).
+              std::vector<const bench::Config*> frame_configs;
+              for (const auto& c : configs) {
+                if (c.entry == bench::Entry::spans && (c.method != Method::adaptive || c.tolerance_lsb == kFrameTolerance)) {
+                  frame_configs.push_back(&c);
+                }
               }
+              plan.options.progress("whole-frame rounds");
+              std::vector<bench::Record> whole =
+                  bench::bench_whole_frame(ci, scene, frame, frame_configs, contexts, shade, plan.options);
+              for (auto* part : {&shade, &whole}) {
+                for (bench::Record& r : *part) {
+                  r.lights = lighting.lights_label();
+                  r.viewer = lighting.viewer_label();
+                }
+              }
+              records.insert(records.end(), shade.begin(), shade.end());
+              records.insert(records.end(), whole.begin(), whole.end());
             }
-            records.insert(records.end(), shade.begin(), shade.end());
-            records.insert(records.end(), whole.begin(), whole.end());
           }
         }
       }

@@ -110,12 +110,6 @@ int run(const Args& args) {
   SceneSpec lighting;
   const auto viewer = opt.value("--viewer");
   if (!parse_scene(opt.values("--light"), viewer ? &*viewer : nullptr, &lighting, &error)) return fail(kName, error);
-  if (lighting.positional()) {
-    // The kernels shade point and spot lights and a local viewer from per-pixel positions (Span::p0, dp,
-    // Triangle::position); this rasterizer does not pass them yet.
-    return fail(kName, "--light point/spot and --viewer local need per-pixel positions, which this build's "
-                       "rasterizer does not pass yet");
-  }
 
   try {
     raster::check_image_size(width, height);

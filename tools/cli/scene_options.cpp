@@ -1,6 +1,7 @@
 #include "scene_options.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include <glm/geometric.hpp>
@@ -18,7 +19,7 @@ bool parse_vec3(const std::string& text, glm::dvec3* out) {
     const bool last = k == 2;
     if (last != (comma == std::string::npos)) return false;
     float v = 0.0f;
-    if (!parse_float(text.substr(start, last ? std::string::npos : comma - start), &v)) return false;
+    if (!parse_float(text.substr(start, last ? std::string::npos : comma - start), &v) || !std::isfinite(v)) return false;
     (*out)[k] = v;
     start = comma + 1;
   }

@@ -56,9 +56,10 @@ def entries_in(records):
 
 
 def frame_key(r):
-    """One captured frame at one ISA and kind: the unit every per-frame ratio is taken over."""
+    """One captured frame at one ISA and kind, in one scene (lights, viewer): the unit every per-frame ratio is
+    taken over."""
     return (r.get("kind", "shade"), r["mesh"], r["view"], r["material"], r["width"], r["height"], r["isa"],
-            r.get("threads", 1))
+            r.get("threads", 1), r.get("lights", "dir"), r.get("viewer", "infinite"))
 
 
 def faster_entry(records):

@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """Checks that benchmark JSON output is complete (for CI; never looks at a timing's value).
 
-  check_bench_json.py --bench BENCH.json [--micro MICRO.json]
+  check_bench_json.py --bench BENCH.json [--micro MICRO.json] [--scenes LIGHTS/VIEWER,...]
 
 bench: metadata present; records present; every required field in every record; "lights" names 1-4 light kinds
-(dir, point, spot, '+'-joined) and "viewer" is infinite or local; "entry" is "spans",
+(dir, point, spot, '+'-joined) and "viewer" is infinite or local; a run without --light and --viewer has the
+default scene sets (dir/infinite, point/local, point+point+spot/local); the method checks below hold per scene,
+with the methods that shade it (positional scenes: exact-naive, exact, exact-ieee, adaptive, floor); "entry" is "spans",
 "triangles", "span" or "queue", "triangles" only on "shade" records of the methods shade_triangle() serves, "span"
 and "queue" only on "shade" records of exact and adaptive, and when present, both for both on every frame; every method of
 the metadata's method list present for every ISA listed, as a "shade" record, and `adaptive` at every
@@ -12,6 +14,7 @@ listed tolerance; "frame" records for every method on every thread count of meta
 runs: exact-naive, exact and adaptive); when the run has triangle-entry
 records, every shaded frame and ISA has `exact` through both entries (the speedups are against the faster
 one); errors finite for every method (a NaN or Inf error is a broken kernel, not noise).
+--scenes: the bench records' scenes are exactly these (e.g. "spot/infinite").
 micro: at least one span benchmark per method, none reported an error, counters present.
 Exits 1 with one line per problem.
 """
@@ -30,7 +33,7 @@ TRIANGLE_METHODS = {"exact-naive", "exact", "exact-ieee", "lyon", "adaptive", "f
 META_FIELDS = ["cpu_model", "compiler", "flags", "commit", "date", "command_line", "isas", "methods", "tolerances_lsb"]
 
 
-def check_bench(path):
+def check_bench(path, scenes=None):
     problems = []
     with open(path) as f:
         doc = json.load(f)
@@ -49,29 +52,73 @@ def check_bench(path):
         return problems
     problems += check_entries(path, records)
     problems += check_scenes(path, records)
+    if problems:
+        return problems
+    problems += check_default_scenes(path, meta, records)
+    if scenes is not None:
+        want = {tuple(s.split("/", 1)) for s in scenes.split(",")}
+        got = {scene_of(r) for r in records}
+        if got != want:
+            problems.append(f"{path}: scenes {sorted(got)}, expected {sorted(want)}")
+    # Per scene (lights, viewer): every method that shades it (all of them for directional lights and an infinite
+    # viewer; those prepare() takes for point and spot lights or a local viewer otherwise), for every ISA.
+    for scene in sorted({scene_of(r) for r in records}):
+        in_scene = [r for r in records if scene_of(r) == scene]
+        shade = [r for r in in_scene if r.get("kind") == "shade"]
+        label = f"{scene[0]}/{scene[1]}"
+        methods = [m for m in meta["methods"] if not is_positional(scene) or m in POSITIONAL_METHODS]
+        for isa in meta["isas"]:
+            for method in methods:
+                got = [r for r in shade if r["isa"] == isa and r["method"] == method]
+                if not got:
+                    problems.append(f"{path}: no shade record for {method}/{isa} in scene {label}")
+                if method == "adaptive":
+                    tols = {r["tolerance_lsb"] for r in got}
+                    problems += [f"{path}: no adaptive@{t:g}/{isa} record in scene {label}"
+                                 for t in meta["tolerances_lsb"] if t not in tols]
+            # Whole frames: every method on every thread count the run lists (older runs: exact-naive, exact and
+            # adaptive on one thread).
+            frame_methods = methods if "frame_threads" in meta else ("exact-naive", "exact", "adaptive")
+            for threads in meta.get("frame_threads", [1]):
+                for method in frame_methods:
+                    if not any(r.get("kind") == "frame" and r["isa"] == isa and r["method"] == method
+                               and r.get("threads", 1) == threads for r in in_scene):
+                        problems.append(f"{path}: no frame record for {method}/{isa} on {threads} thread(s) in "
+                                        f"scene {label}")
+        problems += [f"{path}: {r['method']}/{r['isa']} in scene {label}: a method prepare() refuses for "
+                     f"positional scenes" for r in shade if is_positional(scene) and r["method"] not in POSITIONAL_METHODS]
     shade = [r for r in records if r.get("kind") == "shade"]
-    for isa in meta["isas"]:
-        for method in meta["methods"]:
-            got = [r for r in shade if r["isa"] == isa and r["method"] == method]
-            if not got:
-                problems.append(f"{path}: no shade record for {method}/{isa}")
-            if method == "adaptive":
-                tols = {r["tolerance_lsb"] for r in got}
-                problems += [f"{path}: no adaptive@{t:g}/{isa} record" for t in meta["tolerances_lsb"] if t not in tols]
-        # Whole frames: every method on every thread count the run lists (older runs: exact-naive, exact and
-        # adaptive on one thread).
-        frame_methods = meta["methods"] if "frame_threads" in meta else ("exact-naive", "exact", "adaptive")
-        for threads in meta.get("frame_threads", [1]):
-            for method in frame_methods:
-                if not any(r.get("kind") == "frame" and r["isa"] == isa and r["method"] == method
-                           and r.get("threads", 1) == threads for r in records):
-                    problems.append(f"{path}: no frame record for {method}/{isa} on {threads} thread(s)")
     for r in shade:
         for k in ("max_err_lsb", "p999_err_lsb", "ns_per_pixel_median", "speedup_vs_exact", "speedup_vs_exact_naive"):
             v = r[k]
             if v is None or not math.isfinite(v):
                 problems.append(f"{path}: {r['method']}/{r['isa']} on {r['mesh']} view {r['view']}: {k} = {v}")
     return problems
+
+
+# The methods that shade point and spot lights and a local viewer (spanshade.h); prepare() refuses the others.
+POSITIONAL_METHODS = ("exact-naive", "exact", "exact-ieee", "adaptive", "floor")
+# `spanshade bench` without --light and --viewer runs these scene sets (tools/cli/cmd_bench.cpp).
+DEFAULT_SCENES = [("dir", "infinite"), ("point", "local"), ("point+point+spot", "local")]
+
+
+def scene_of(r):
+    return r["lights"], r["viewer"]
+
+
+def is_positional(scene):
+    lights, viewer = scene
+    return viewer == "local" or any(k != "dir" for k in lights.split("+"))
+
+
+def check_default_scenes(path, meta, records):
+    """A run without --light and --viewer has every default scene set (each in its own records)."""
+    words = str(meta.get("command_line", "")).split()
+    if "--light" in words or "--viewer" in words:
+        return []
+    present = {scene_of(r) for r in records}
+    return [f"{path}: no records of the default scene {lights}/{viewer} (the run gave no --light or --viewer)"
+            for lights, viewer in DEFAULT_SCENES if (lights, viewer) not in present]
 
 
 def check_scenes(path, records):
@@ -148,10 +195,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bench")
     ap.add_argument("--micro")
+    ap.add_argument("--scenes")
     a = ap.parse_args()
     if not a.bench and not a.micro:
         ap.error("give --bench and/or --micro")
-    problems = (check_bench(a.bench) if a.bench else []) + (check_micro(a.micro) if a.micro else [])
+    problems = (check_bench(a.bench, a.scenes) if a.bench else []) + (check_micro(a.micro) if a.micro else [])
     for p in problems:
         print(p, file=sys.stderr)
     if problems:

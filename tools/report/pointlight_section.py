@@ -35,23 +35,28 @@ def _in_goal_range(r):
 
 def section(records):
     lines = [TITLE, ""]
-    recs = [r for r in bd.shade_records(records) if not is_directional(r) and _in_goal_range(r)]
+    # The batch entry points only (shade_spans() by row, shade_triangle() by triangle), each its own row: the
+    # per-span host entries (span, queue) are timed for hosts, not for the goal.
+    recs = [r for r in bd.shade_records(records) if not is_directional(r) and _in_goal_range(r)
+            and bd.entry_of(r) in ("spans", "triangles")]
     if not recs:
         return lines + ["Not measured in this report: the `spanshade bench` run had no point-light or local-viewer "
-                        "scene on the 300-1500-triangle meshes (the bench shades those scenes only when the "
-                        "rasterizer's frames carry per-pixel positions).", ""]
+                        "scene on the 300-1500-triangle meshes (`spanshade bench` without `--light` runs them).", ""]
     lines += [f"`adaptive` at {PRIMARY_TOLERANCE:g} LSB against the strongest exact kernel (`exact`, never weakened), "
               f"`exact-naive` and the no-normalization `floor`, same frame and ISA: geometric mean [min-max] over "
               f"frames. Goal: >= {GOAL_VS_EXACT:g}x exact, >= {GOAL_VS_NAIVE:g}x exact-naive, within "
-              f"{GOAL_FLOOR_RATIO:g}x of floor, max error <= the tolerance.", "",
-              "| lights | viewer | material | isa | frames | vs exact | vs exact-naive | time / floor | max err (LSB) | goal |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
+              f"{GOAL_FLOOR_RATIO:g}x of floor (through the same entry point), max error <= the tolerance. "
+              f"Each entry point (shade_spans() by row; shade_triangle() by triangle) is its own row; the exact "
+              f"baselines are taken through their faster entry on each frame.", "",
+              "| lights | viewer | material | isa | method | frames | vs exact | vs exact-naive | time / floor | "
+              "max err (LSB) | goal |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
     groups = {}
     for r in recs:
-        groups.setdefault((scene_of(r), r["material"], r["isa"]), []).append(r)
+        groups.setdefault((scene_of(r), r["material"], r["isa"], bd.entry_of(r)), []).append(r)
     verdicts = []
-    for (scene, material, isa), group in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1],
-                                                                              bd.ISA_ORDER.index(kv[0][2]))):
+    for (scene, material, isa, entry), group in sorted(
+            groups.items(), key=lambda kv: (kv[0][0], kv[0][1], bd.ISA_ORDER.index(kv[0][2]), kv[0][3])):
         adaptive = [r for r in group if r["method"] == "adaptive" and r.get("tolerance_lsb") == PRIMARY_TOLERANCE]
         floors = {bd.frame_key(r): r for r in group if r["method"] == "floor"}
         if not adaptive:
@@ -66,7 +71,8 @@ def section(records):
                g_f is not None and g_f <= GOAL_FLOOR_RATIO and max_err <= PRIMARY_TOLERANCE)
         verdicts.append((scene, material, isa, g_e, met))
         floor_cell = "n/a" if g_f is None else f"{g_f:.2f} [{min(floor_ratios):.2f}-{max(floor_ratios):.2f}]"
-        lines.append(f"| {scene[0]} | {scene[1]} | {material} | {isa} | {n} | {fx(g_e)} [{mn_e:.2f}-{mx_e:.2f}] | "
+        method = bd.entry_label(f"adaptive@{PRIMARY_TOLERANCE:g}", entry)
+        lines.append(f"| {scene[0]} | {scene[1]} | {material} | {isa} | {method} | {n} | {fx(g_e)} [{mn_e:.2f}-{mx_e:.2f}] | "
                      f"{fx(g_n)} [{mn_n:.2f}-{mx_n:.2f}] | {floor_cell} | {fmt(max_err)} | {'met' if met else 'not met'} |")
     met_all = verdicts and all(v[4] for v in verdicts)
     claim = [v for v in verdicts if v[3] is not None and v[3] >= PAPER_CLAIM]
