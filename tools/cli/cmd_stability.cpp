@@ -3,7 +3,9 @@
 // drift of the sphere-angle recurrence and of the linear normal against span length (table 2,
 // tools/stability/drift.*), beside the independent check's figures docs/MATH.md §7.3-§7.4 quotes, where the sweeps
 // overlap; and every method's max error by the decade of the normals' magnitude and by the pixels' condition
-// number (tables 3 and 4, tools/stability/sweeps.*).
+// number (tables 3 and 4, tools/stability/sweeps.*); and the hostile positional inputs (point lights and a local
+// viewer: a light on the surface, behind it, 1/w crossing or tending to 0, positions scaled by 2^+-60, the viewer
+// on the surface) for every method that shades them (table 5, positional_hostile.*).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include "drift.hpp"
 #include "families.hpp"
 #include "json_writer.hpp"
+#include "positional_hostile.hpp"
 #include "reference.hpp"
 #include "sweeps.hpp"
 
@@ -99,6 +102,78 @@ FamilyResult measure(const stability::Family& fam, Isa isa) {
     }
   }
   return r;
+}
+
+// Table 5: one cell per hostile family and positional method.
+struct HostileCell {
+  double max_lsb = 0.0, bound_lsb = -1.0;  // bound: negative where the family or method has none
+  long long pixels = 0, skipped = 0, bad = 0, over_bound = 0;
+};
+struct HostileResult {
+  const HostileFamily* family;
+  std::vector<HostileCell> cells;  // one per kHostileMethods
+};
+
+HostileResult measure_hostile(const HostileFamily& fam, Isa isa) {
+  constexpr std::size_t kMethods = sizeof kHostileMethods / sizeof kHostileMethods[0];
+  HostileResult r{&fam, std::vector<HostileCell>(kMethods)};
+  std::vector<float> out;
+  for (const HostileCase& c : fam.cases) {
+    const reference::Lighting lit = reference::lighting_from(c.setup);
+    const auto n = static_cast<std::size_t>(c.span.count);
+    for (std::size_t mi = 0; mi < kMethods; ++mi) {
+      ShadingSetup s = c.setup;
+      s.method = kHostileMethods[mi];
+      s.isa = isa;
+      HostileCell& cell = r.cells[mi];
+      const double bound = fam.bounded ? hostile_bound_lsb(s.method, s) : -1.0;
+      cell.bound_lsb = bound;
+      Shader shader;
+      out.assign(n, std::numeric_limits<float>::quiet_NaN());
+      if (prepare(s, &shader) != Status::ok || shade_span(shader, c.span, out.data(), nullptr) != Status::ok) {
+        cell.bad += std::max<long long>(1, c.span.count);
+        continue;
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const float v = out[i];
+        if (!(v >= 0.0f && v <= 1.0f)) {
+          ++cell.bad;
+          continue;
+        }
+        if (skipped_pixel(c.span, static_cast<int>(i))) {
+          ++cell.skipped;
+          continue;
+        }
+        const double err = 255.0 * std::abs(double(v) - reference::phong_pixel(lit, c.span, static_cast<int>(i)));
+        cell.max_lsb = std::max(cell.max_lsb, err);
+        if (bound >= 0.0 && err > bound) ++cell.over_bound;
+      }
+      cell.pixels += c.span.count;
+    }
+  }
+  return r;
+}
+
+void print_table5(const std::vector<HostileResult>& results, Isa isa) {
+  std::printf("\nTable 5: point lights and a local viewer on hostile geometry, max error (LSB) against float64 "
+              "standard Phong, isa %s, adaptive at 0.5 LSB\n(bounded families: exact methods <= %.3g LSB, adaptive <= "
+              "its tolerance; pixels with 1/w within float rounding of 0 skipped)\n\n", isa_name(isa), 2e-5 * 255.0);
+  std::printf("%-42s %7s", "family", "pixels");
+  for (Method m : kHostileMethods) std::printf(" %11s", method_name(m));
+  std::printf(" %7s %5s %5s\n", "bounded", "over", "bad");
+  for (const HostileResult& r : results) {
+    long long bad = 0, over = 0;
+    std::printf("%-42s %7lld", r.family->name.c_str(), r.cells[0].pixels);
+    for (const HostileCell& c : r.cells) {
+      std::printf(" %11.4g", c.max_lsb);
+      bad += c.bad;
+      over += c.over_bound;
+    }
+    std::printf(" %7s %5lld %5lld%s\n", r.family->bounded ? "yes" : "no", over, bad,
+                bad + over ? "  <-- VIOLATION" : "");
+  }
+  std::printf("\nDocumented behaviour per family:\n");
+  for (const HostileResult& r : results) std::printf("  %-42s %s\n", r.family->name.c_str(), r.family->behaviour.c_str());
 }
 
 struct DriftRow {
@@ -217,7 +292,7 @@ void write_sweep(bench::JsonWriter& w, const char* key, const char* field, const
 // Every table as records; the MATH.md figures as separate, labelled fields (null where they do not overlap).
 void write_json(std::FILE* f, Isa isa, bool quick, int trials, const std::vector<FamilyResult>& results,
                 const std::vector<DriftRow>& rows, const std::vector<stability::SweepRow>& magnitude,
-                const std::vector<stability::SweepRow>& conditioning) {
+                const std::vector<stability::SweepRow>& conditioning, const std::vector<HostileResult>& hostile) {
   bench::JsonWriter w(f);
   auto num_or_null = [&w](const double* v) { v ? w.value(*v) : w.null(); };
   w.begin_object();
@@ -312,6 +387,34 @@ void write_json(std::FILE* f, Isa isa, bool quick, int trials, const std::vector
   w.end_array();
   write_sweep(w, "by_magnitude", "decade", magnitude);
   write_sweep(w, "by_conditioning", "kappa_decade", conditioning);
+  w.key("positional");
+  w.begin_array();
+  for (const HostileResult& r : hostile) {
+    for (std::size_t mi = 0; mi < r.cells.size(); ++mi) {
+      const HostileCell& c = r.cells[mi];
+      w.begin_object();
+      w.key("family");
+      w.value(r.family->name);
+      w.key("behaviour");
+      w.value(r.family->behaviour);
+      w.key("method");
+      w.value(method_name(kHostileMethods[mi]));
+      w.key("max_err_lsb");
+      w.value(c.max_lsb);
+      w.key("bound_lsb");
+      c.bound_lsb >= 0.0 ? w.value(c.bound_lsb) : w.null();
+      w.key("pixels");
+      w.value(c.pixels);
+      w.key("skipped_pixels");
+      w.value(c.skipped);
+      w.key("over_bound");
+      w.value(c.over_bound);
+      w.key("nan_or_out_of_range");
+      w.value(c.bad);
+      w.end_object();
+    }
+  }
+  w.end_array();
   w.end_object();
 }
 
@@ -326,7 +429,9 @@ int run(const Args& args) {
         "           against float64 slerp) and of the linear normal (N += dN and N0 + i dN, against float64 lerp);\n"
         "  table 3: every method's max error (LSB) by the decade of the normals' magnitude, 1e-45 .. 1e38;\n"
         "  table 4: every method's max error (LSB) by the decade of the pixel's condition number\n"
-        "           kappa = (|n0| + i |dn|) / |P_i|, 1 .. >= 1e7.\n"
+        "           kappa = (|n0| + i |dn|) / |P_i|, 1 .. >= 1e7;\n"
+        "  table 5: point lights and a local viewer on hostile geometry (a light on the surface, behind it, 1/w\n"
+        "           crossing or tending to 0, positions x 2^+-60, the viewer on the surface), every positional method.\n"
         "  --isa I      scalar sse41 avx2 avx512 best (table 1; default best)\n"
         "  --quick      a smaller sweep (CI)\n"
         "  --json FILE  both tables as records\n");
@@ -379,6 +484,13 @@ int run(const Args& args) {
   print_sweep("Table 4: max error (LSB) against float64 standard Phong by the decade of the pixel's condition number "
               "kappa = (|n0| + i |dn|) / |P_i| (spans ending, starting or passing near zero, and benign ones)",
               "kappa", conditioning, true);
+  std::vector<HostileResult> hostile;
+  const std::vector<HostileFamily> hostile_fams = hostile_families(quick);
+  for (const HostileFamily& fam : hostile_fams) {
+    hostile.push_back(measure_hostile(fam, isa));
+    for (const HostileCell& c : hostile.back().cells) violations += c.bad + c.over_bound;
+  }
+  print_table5(hostile, isa);
   for (const auto* sweep : {&magnitude, &conditioning}) {
     for (const stability::SweepRow& r : *sweep) {
       for (const stability::SweepCell& c : r.cells) violations += c.bad;
@@ -386,7 +498,7 @@ int run(const Args& args) {
   }
 
   if (json) {
-    write_json(json, isa, quick, trials, results, rows, magnitude, conditioning);
+    write_json(json, isa, quick, trials, results, rows, magnitude, conditioning, hostile);
     const bool ok = std::fclose(json) == 0;
     if (!ok) return fail(kName, "error writing '" + *opt.value("--json") + "'");
   }

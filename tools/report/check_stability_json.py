@@ -11,7 +11,10 @@
 - the stable recurrence stays below 1e-5 rad and direct evaluation N0 + i dN below 1e-6 everywhere;
 - the magnitude table (by_magnitude) has every decade -45..38 and the conditioning table (by_conditioning) every
   kappa decade 0..7, each for every method, with pixels, finite errors and no NaN / out-of-[0, 1] output; the
-  exact methods stay below EXACT_MAX_LSB in both (float32 rounding at any magnitude and conditioning).
+  exact methods stay below EXACT_MAX_LSB in both (float32 rounding at any magnitude and conditioning);
+- the positional table (point lights and a local viewer on hostile geometry) has every family of
+  POSITIONAL_FAMILIES for every positional method, with pixels, finite errors, no NaN / out-of-[0, 1] output, and
+  no pixel over the bound where the record has one (bound_lsb).
 Exits 1 with one line per problem.
 """
 import json
@@ -37,6 +40,12 @@ EXACT_METHODS = ["exact-naive", "exact", "exact-ieee"]
 # kd 0.5, ks 0.4, n = 32 specular): 255 * ((0.5 + 32 * 0.4) * 4e-5 + 1e-6) = 0.136 LSB.
 EXACT_MAX_LSB = 0.14
 STABLE_MAX_RAD = 1e-5
+# tools/cli/positional_hostile.cpp's families and the methods that shade positional scenes.
+POSITIONAL_FAMILIES = [
+    "light on the surface (d = 0 at a pixel)", "light behind the surface", "1/w crosses zero",
+    "1/w -> 0 (positions x 2^-100)", "positions x 2^60", "positions x 2^-60", "viewer at the surface",
+]
+POSITIONAL_METHODS = ["exact-naive", "exact", "exact-ieee", "adaptive", "floor"]
 DIRECT_MAX_ERR = 1e-6
 
 
@@ -89,6 +98,22 @@ def check(doc):
             if form == limit_form and finite(r.get(field)) and not r[field] < limit:
                 if length not in LENGTHS or psi not in PSIS:
                     problems.append(f"{table} l = {length}, psi = {psi:g}, {form}: {field} {r[field]:.3g} >= {limit:g}")
+    positional = {(r.get("family"), r.get("method")): r for r in doc.get("positional", [])}
+    for fam in POSITIONAL_FAMILIES:
+        for m in POSITIONAL_METHODS:
+            r = positional.get((fam, m))
+            if r is None:
+                problems.append(f"positional: no record for {fam} / {m}")
+                continue
+            if not finite(r.get("max_err_lsb")):
+                problems.append(f"positional {fam} / {m}: max_err_lsb {r.get('max_err_lsb')} is not a finite number")
+            if not (isinstance(r.get("pixels"), int) and r["pixels"] > 0):
+                problems.append(f"positional {fam} / {m}: no pixels shaded")
+            if r.get("nan_or_out_of_range") != 0:
+                problems.append(f"positional {fam} / {m}: {r.get('nan_or_out_of_range')} NaN or out-of-[0, 1] outputs")
+            if r.get("bound_lsb") is not None and (r.get("over_bound") != 0 or not r["max_err_lsb"] <= r["bound_lsb"]):
+                problems.append(f"positional {fam} / {m}: {r.get('over_bound')} pixels over the bound "
+                                f"{r['bound_lsb']:.3g} LSB (max {r.get('max_err_lsb')})")
     for key, field, decades in (("by_magnitude", "decade", MAGNITUDE_DECADES),
                                 ("by_conditioning", "kappa_decade", KAPPA_DECADES)):
         recs = {(r.get(field), r.get("method")): r for r in doc.get(key, [])}

@@ -76,6 +76,35 @@ def _sweep_table(doc, key, field, label):
     return lines
 
 
+def _positional_table(doc):
+    methods = []
+    for r in doc["positional"]:
+        if r["method"] not in methods:
+            methods.append(r["method"])
+    families = []
+    for r in doc["positional"]:
+        if r["family"] not in families:
+            families.append(r["family"])
+    cells = {(r["family"], r["method"]): r for r in doc["positional"]}
+    lines = ["| family | bounded | pixels | " + " | ".join(f"`{m}`" for m in methods) +
+             " | over bound | NaN / out of [0, 1] |", "|---|---|---|" + "---|" * (len(methods) + 2)]
+    for fam in families:
+        recs = [cells.get((fam, m)) for m in methods]
+        bounded = any(r and r.get("bound_lsb") is not None for r in recs)
+        over = sum(r.get("over_bound", 0) for r in recs if r)
+        bad = sum(r["nan_or_out_of_range"] for r in recs if r)
+        pixels = recs[0]["pixels"] if recs[0] else 0
+        row = [fam, "yes" if bounded else "no", str(pixels)] + [_g(r["max_err_lsb"]) if r else "missing" for r in recs]
+        lines.append("| " + " | ".join(row + [str(over), str(bad)]) + " |")
+    lines += ["", "Documented behaviour:", ""]
+    seen = set()
+    for r in doc["positional"]:
+        if r["family"] not in seen:
+            seen.add(r["family"])
+            lines.append(f"- {r['family']}: {r['behaviour']}")
+    return lines
+
+
 def section(path):
     doc = load(path)
     table1, total_bad = _error_table(doc)
@@ -112,5 +141,12 @@ def section(path):
                   "\\|P_i\\| (spans that end, start or pass near zero, and benign ones; each pixel in the decade of "
                   "its kappa). The exact methods take a recentred path on such spans, so kappa should not show.", ""]
         lines += _sweep_table(doc, "by_conditioning", "kappa_decade", "kappa")
+    if doc.get("positional"):
+        lines += ["", "**Point lights and a local viewer on hostile geometry**: max error (LSB) against float64 standard "
+                  "Phong of every method that shades positional scenes (adaptive at 0.5 LSB). Bounded families are "
+                  "held to float32 rounding (exact methods) or the tolerance (adaptive); in the others the float64 "
+                  "reference itself turns on a cancellation of rounded positions (d -> 0, L = -V, V -> 0), and only "
+                  "finite outputs in [0, 1] are required.", ""]
+        lines += _positional_table(doc)
     lines.append("")
     return lines
