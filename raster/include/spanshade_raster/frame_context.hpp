@@ -3,7 +3,8 @@
 //
 // Per frame: float vertex transform; per triangle, back-face culling (closed meshes) or two-sided lighting
 // (open ones), clipping against the near and far planes and a guard band (the viewport itself is scissored
-// per row, exactly), edges, depth plane and the kernel's Triangle with perspective-correct normals (n / w).
+// per row, exactly), edges, depth plane and the kernel's Triangle with perspective-correct normals (n / w) and
+// view-space positions in homogeneous form (X/w, Y/w, Z/w, 1/w: what point and spot lights and a local viewer need).
 // Triangles are binned into bands of rows; threads take bands. Per band, in cache:
 //   ShadingPass::visible: a SIMD depth pass writes depth and triangle ids, then each triangle's visible runs
 //     (its row spans where the id buffer holds it) go to shade_triangle(): every covered pixel shaded once;
