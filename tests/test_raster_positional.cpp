@@ -178,7 +178,8 @@ ShadingSetup frame_setup(const FrameScene& fs, const Mesh& mesh, const raster::S
 // Every positional method, every ISA this CPU runs, diffuse and specular n = 32, four scenes, two meshes and
 // views: each visible pixel of the whole frame within the method's bound of float64 Phong (exact, exact-ieee,
 // exact-naive: float32 rounding of the inputs, doubled for the triangle planes' rounding; adaptive: its
-// tolerance), through shade_triangle() (the frame context) and shade_spans() (shade_frame). floor has no
+// tolerance), through shade_triangle() (the frame context) and shade_spans() (shade_frame); exact-ieee's frames
+// bit-identical on every ISA (n = 32 is an integer exponent). floor has no
 // bound; its frame must still cover the same pixels. (Quick mode: view 0 and the default ISA only.)
 TEST(RasterPositional, WholeFramesWithinEachMethodsBound) {
   const Mesh meshes[] = {raster::load_mesh(std::string(SPANSHADE_SOURCE_DIR) + "/meshes/teapot.obj"),
@@ -192,6 +193,8 @@ TEST(RasterPositional, WholeFramesWithinEachMethodsBound) {
       const raster::Frame frame = raster::rasterize(scene, w, h);
       for (const FrameScene& fs : kFrameScenes) {
         for (bool specular : {false, true}) {
+          // exact-ieee's frames, from the first ISA: every other ISA must give the same bits (spanshade.h).
+          std::vector<float> ieee_frame, ieee_spans;
           for (Isa isa : kAllIsas) {
             if (!isa_supported(isa) || (quick_mode() && isa != default_isa())) continue;
             for (Method m : methods) {
@@ -222,6 +225,16 @@ TEST(RasterPositional, WholeFramesWithinEachMethodsBound) {
                 EXPECT_LE(run.max_lsb, bound) << label << ", shade_spans()";
                 tally.add(std::string(method_name(m)) + "@" + std::to_string(tol) + ", " + fs.name,
                           std::max(tri.max_lsb, run.max_lsb) / 255.0, bound / 255.0);
+                if (m == Method::exact_ieee) {
+                  const std::vector<float> frame_px(ctx.intensity(), ctx.intensity() + w * h);
+                  if (ieee_frame.empty()) {
+                    ieee_frame = frame_px;
+                    ieee_spans = spans.intensity;
+                  } else {
+                    EXPECT_TRUE(same_bits(frame_px, ieee_frame)) << label << ": not the first ISA's bits (frame)";
+                    EXPECT_TRUE(same_bits(spans.intensity, ieee_spans)) << label << ": not the first ISA's bits (spans)";
+                  }
+                }
               }
             }
           }
