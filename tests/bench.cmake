@@ -17,7 +17,7 @@ if(SPANSHADE_PYTHON3 AND TARGET spanshade_cli AND TARGET spanshade_raster)
   # Scene options: without --light the JSON holds the default scene sets (directional, point with a local viewer,
   # point+point+spot with a local viewer); one --light/--viewer scene replaces them; a bad one is an error.
   add_test(NAME bench_cli_scenes
-    COMMAND sh -c "for run in default spot; do if [ $run = default ]; then scene=; want=dir/infinite,point/local,point+point+spot/local; else scene='--light spot:0,2,0:0,-1,0:40:2'; want=spot/infinite; fi; ${SPANSHADE_TEST_RUNNER} \"$0\" bench --quick --size 64 --isa scalar --mesh procedural:icosphere-80 --rounds 1 --frame-rounds 1 $scene --json \"$1.$run.json\" >/dev/null && \"$2\" \"$3\" --bench \"$1.$run.json\" --scenes $want || exit 1; done"
+    COMMAND sh -c "for run in default spot; do if [ $run = default ]; then scene=; want=dir/infinite,point/local,point+point+spot/local; else scene='--light spot:0,2,0:0,-1,0:40:2'; want=spot/infinite; fi; ${SPANSHADE_TEST_RUNNER} \"$0\" bench --quick --size 64 --isa scalar --mesh procedural:icosphere-320 --rounds 1 --frame-rounds 1 $scene --json \"$1.$run.json\" >/dev/null && \"$2\" \"$3\" --bench \"$1.$run.json\" --scenes $want || exit 1; done"
       $<TARGET_FILE:spanshade_cli> ${CMAKE_CURRENT_BINARY_DIR}/bench_scenes
       ${SPANSHADE_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/report/check_bench_json.py)
   set_tests_properties(bench_cli_scenes PROPERTIES TIMEOUT 300)

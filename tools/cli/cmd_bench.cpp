@@ -61,7 +61,8 @@ void usage() {
       "  --viewer V       infinite or local (the camera's position) (infinite)\n"
       "Without --light and --viewer every case runs three scene sets: one directional light along the view axis\n"
       "with an infinite viewer; point:0.4,2.0,0.6 with a local viewer; point:0.4,2.0,0.6 + point:-1.6,1.4,0.4 +\n"
-      "spot:0,2.4,0:0,-1,0:35:8 with a local viewer.\n"
+      "spot:0,2.4,0:0,-1,0:35:8 with a local viewer. The two point-light sets run on a budget: meshes of 300-1500\n"
+      "triangles, the first view only, at most 7 shading and 3 whole-frame rounds (each record says its rounds).\n"
       "Every JSON record names its scene: `lights` (e.g. \"dir\", \"point+point+spot\") and `viewer`.\n");
 }
 
@@ -81,7 +82,15 @@ struct Plan {
   int threads = 0;  // 0: every allowed CPU
   std::string json_path;
   std::vector<SceneSpec> scenes;  // the lights and viewer of each case
+  // Whether scenes[k] is a default point-light scene set, run on the budget below.
+  std::vector<bool> budgeted;
 };
+
+// The default point-light scene sets are the goal cells, on a budget (the full report runs them in
+// a few minutes): the meshes of 300-1500 triangles, view 0 only (every size), at most 7 shading and 3
+// whole-frame rounds. A scene given by --light / --viewer runs on every case of the plan instead.
+constexpr long long kBudgetMinTriangles = 300, kBudgetMaxTriangles = 1500;
+constexpr int kBudgetRounds = 7, kBudgetFrameRounds = 3;
 
 // The default scene sets (mesh frame: the bounding sphere's centre at the origin, radius 1): the directional
 // light along the view axis with an infinite viewer; one point light about the object's size from its centre
@@ -139,8 +148,11 @@ bool make_plan(const Args& args, Plan* plan, std::string* error) {
     SceneSpec scene;
     if (!parse_scene(opt.values("--light"), viewer ? &*viewer : nullptr, &scene, error)) return false;
     plan->scenes = {scene};
+    plan->budgeted = {false};
   } else {
     plan->scenes = default_scenes();
+    plan->budgeted.assign(plan->scenes.size(), true);
+    plan->budgeted[0] = false;  // the directional set: every case
   }
   plan->quick = opt.has("--quick");
   plan->views = plan->quick ? std::vector<int>{0} : std::vector<int>{0, 1, 2};
@@ -322,7 +334,11 @@ int run(const Args& args) {
 
   const double t_start = bench::now_seconds();
   std::vector<bench::Record> records;
-  const std::size_t total_cases = plan.meshes.size() * plan.views.size() * plan.sizes.size() * plan.scenes.size() * 2;
+  std::size_t budgeted_sets = 0;
+  for (bool b : plan.budgeted) budgeted_sets += b ? 1 : 0;
+  // (at most: the budgeted sets skip meshes outside their triangle range)
+  const std::size_t total_cases =
+      plan.meshes.size() * plan.sizes.size() * 2 * ((plan.scenes.size() - budgeted_sets) * plan.views.size() + budgeted_sets);
   std::size_t case_no = 0;
   try {
     for (const auto& source : plan.meshes) {
@@ -332,19 +348,27 @@ int run(const Args& args) {
         for (int size : plan.sizes) {
           const raster::Scene scene = raster::make_scene(mesh, raster::View{view}, size, size);
           const raster::Frame frame = raster::rasterize(scene, size, size);
-          for (const SceneSpec& lighting : plan.scenes) {
+          for (std::size_t set = 0; set < plan.scenes.size(); ++set) {
+            const SceneSpec& lighting = plan.scenes[set];
+            const long long triangles = static_cast<long long>(mesh.triangles.size());
+            bench::CaseOptions options = plan.options;
+            if (plan.budgeted[set]) {
+              if (view != plan.views.front() || triangles < kBudgetMinTriangles || triangles > kBudgetMaxTriangles) continue;
+              options.rounds = std::min(options.rounds, kBudgetRounds);
+              options.frame_rounds = std::min(options.frame_rounds, kBudgetFrameRounds);
+            }
             for (bool specular : {false, true}) {
               ++case_no;
               bench::CaseInfo ci{source.name, static_cast<long long>(mesh.triangles.size()), view,
                                  specular ? "specular" : "diffuse", size, size};
               char head[256];
-              std::snprintf(head, sizeof head, "bench [%zu/%zu] %s (%lld tris) view %d %dx%d %s, %s/%s, %zu px:", case_no,
+              std::snprintf(head, sizeof head, "bench [%zu/<=%zu] %s (%lld tris) view %d %dx%d %s, %s/%s, %zu px:", case_no,
                             total_cases, ci.mesh.c_str(), ci.triangles, view, size, size, ci.material.c_str(),
                             lighting.lights_label().c_str(), lighting.viewer_label().c_str(),
                             static_cast<std::size_t>(frame.visible_pixels()));
               std::fprintf(stderr, "%s checking and timing\n", head);
-              plan.options.progress = [&](const std::string& what) { std::fprintf(stderr, "%s %s\n", head, what.c_str()); };
-              plan.options.seed = static_cast<std::uint32_t>(case_no);
+              options.progress = [&](const std::string& what) { std::fprintf(stderr, "%s %s\n", head, what.c_str()); };
+              options.seed = static_cast<std::uint32_t>(case_no);
               ShadingSetup material = material_setup(specular);
               glm::dvec3 centre;
               double radius = 1.0;
@@ -356,7 +380,7 @@ int run(const Args& args) {
                 std::fprintf(stderr, "%s nothing visible, skipped\n", head);
                 continue;
               }
-              std::vector<bench::Record> shade = bench::bench_shading(ci, frame, configs, material, plan.options);
+              std::vector<bench::Record> shade = bench::bench_shading(ci, frame, configs, material, options);
               for (const auto& r : shade) {
                 if (!r.within_contract) {
                   std::fprintf(stderr, "%s warning: %s/%s max error %.4g LSB exceeds the header's bound\n", head,
@@ -371,9 +395,9 @@ int run(const Args& args) {
                   frame_configs.push_back(&c);
                 }
               }
-              plan.options.progress("whole-frame rounds");
+              options.progress("whole-frame rounds");
               std::vector<bench::Record> whole =
-                  bench::bench_whole_frame(ci, scene, frame, frame_configs, contexts, shade, plan.options);
+                  bench::bench_whole_frame(ci, scene, frame, frame_configs, contexts, shade, options);
               for (auto* part : {&shade, &whole}) {
                 for (bench::Record& r : *part) {
                   r.lights = lighting.lights_label();

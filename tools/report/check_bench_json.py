@@ -5,7 +5,8 @@
 
 bench: metadata present; records present; every required field in every record; "lights" names 1-4 light kinds
 (dir, point, spot, '+'-joined) and "viewer" is infinite or local; a run without --light and --viewer has the
-default scene sets (dir/infinite, point/local, point+point+spot/local); the method checks below hold per scene,
+default scene sets (dir/infinite; point/local and point+point+spot/local where a mesh has 300-1500 triangles);
+the method checks below hold per scene,
 with the methods that shade it (positional scenes: exact-naive, exact, exact-ieee, adaptive, floor); "entry" is "spans",
 "triangles", "span" or "queue", "triangles" only on "shade" records of the methods shade_triangle() serves, "span"
 and "queue" only on "shade" records of exact and adaptive, and when present, both for both on every frame; every method of
@@ -117,8 +118,11 @@ def check_default_scenes(path, meta, records):
     if "--light" in words or "--viewer" in words:
         return []
     present = {scene_of(r) for r in records}
+    # The point-light sets run on the meshes of 300-1500 triangles only (the bench's budget).
+    in_range = any(300 <= r["triangles"] <= 1500 for r in records)
     return [f"{path}: no records of the default scene {lights}/{viewer} (the run gave no --light or --viewer)"
-            for lights, viewer in DEFAULT_SCENES if (lights, viewer) not in present]
+            for lights, viewer in DEFAULT_SCENES
+            if (lights, viewer) not in present and (in_range or (lights, viewer) == DEFAULT_SCENES[0])]
 
 
 def check_scenes(path, records):
