@@ -22,15 +22,12 @@ foreach(isa IN LISTS SPANSHADE_ISAS)
   target_compile_definitions(spanshade_lean_loop PRIVATE SPANSHADE_LEAN_${_upper}=1)
 endforeach()
 
-add_executable(spanshade_bench_micro
-  bench_span.cpp
-  bench_lean.cpp
-  ${PROJECT_SOURCE_DIR}/tools/bench/bench_support.cpp
-  ${PROJECT_SOURCE_DIR}/tools/cli/common.cpp)  # material_setup(): the same materials as the CLI
-target_include_directories(spanshade_bench_micro PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/bench ${PROJECT_SOURCE_DIR}/tools/cli)
+# The tools' support library: pinning, the TSC and order statistics (bench_support.hpp) and the CLI's
+# materials (common.hpp), so the micro-benchmarks time the same materials as `spanshade bench`.
+add_executable(spanshade_bench_micro bench_span.cpp bench_lean.cpp)
+target_include_directories(spanshade_bench_micro PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spanshade_bench_micro PRIVATE
-  spanshade spanshade_lean_loop spanshade_reference benchmark::benchmark spanshade_warnings)
+  spanshade spanshade_lean_loop spanshade_tool_support spanshade_reference benchmark::benchmark spanshade_warnings)
 spanshade_bench_build_info(spanshade_bench_micro)
 
 # Instruction counts under callgrind (tools/report/loop_instructions.py runs it); needs valgrind's client

@@ -21,8 +21,10 @@ add_library(spanshade
   src/triangle_state.cpp
   src/isa_scalar.cpp)
 add_library(spanshade::spanshade ALIAS spanshade)
-# The kernel's internal headers (kernel/src/shader_state.hpp: what a Shader holds), for this project's own
-# tests and tools only; never installed or exported.
+# The kernel's internals for this project's own tests and tools, never installed or exported: what a Shader
+# holds (shader_state.hpp, for the kernel's tests), the methods' facts (method_traits.hpp) and the recurrences'
+# source (chebyshev.inl) for the tools. These three are all another directory may include from kernel/src
+# (scripts/check_include_graph.py, ctest include_graph).
 add_library(spanshade_internal INTERFACE)
 target_include_directories(spanshade_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(spanshade_internal INTERFACE spanshade)

@@ -96,7 +96,7 @@ RawMesh import_with_assimp(const std::string& path, const std::string& ext, cons
   Assimp::Importer importer;
   // Validate indices; no normal generation (build_mesh() welds first). Polygons are fanned below rather than
   // by aiProcess_Triangulate: Debian's assimp 5.2.5 asserts (abort()) in that step on some malformed PLY files
-  // (a NaN coordinate, a garbage face line: fuzz/regressions/fuzz_mesh/), which would kill the process.
+  // (a NaN coordinate, a garbage face line: tests/data/fuzz_mesh/), which would kill the process.
   const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), aiProcess_ValidateDataStructure,
                                                      ext.c_str());
   if (!range_error.empty()) fail(path, "malformed mesh: " + range_error);

@@ -64,7 +64,7 @@ cmake -S . -B build-aarch64 -G Ninja -DCMAKE_TOOLCHAIN_FILE="$PWD/cmake/aarch64-
   -DCMAKE_BUILD_TYPE=Release -DSPANSHADE_WERROR=ON -DSPANSHADE_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
 targets=()
 # The quick run builds what its tests need: the library, the test binaries and the CLI.
-[ "$mode" = quick ] && targets=(--target spanshade_tests spanshade_c_api_test spanshade_cli spanshade_crossarch)
+[ "$mode" = quick ] && targets=(--target spanshade_kernel_tests spanshade_c_api_test spanshade_cli spanshade_crossarch)
 [ "$mode" = probe ] && targets=(--target spanshade_crossarch)
 cmake --build build-aarch64 -j"$(nproc)" "${targets[@]}"
 if [ "$mode" = build ] || [ "$mode" = probe ]; then exit 0; fi

@@ -5,8 +5,8 @@
 #   scripts/fuzz.sh [seconds-per-fuzzer (default 45)] [fuzzer names... (default: all built)]
 # Exit status is non-zero if any fuzzer found a failing input; replay one with
 #   build-fuzz/bin/<name> build-fuzz/crashes/<name>/crash-...
-# and turn it into a regression test in tests/ (see tests/test_fuzz_regressions.cpp and
-# tests/test_mesh_fuzz_regressions.cpp; an unfixed one can wait in fuzz/regressions/, kept out of the corpus).
+# and turn it into a regression test in tests/ (see tests/kernel/test_fuzz_regressions.cpp and
+# tests/raster/test_mesh_fuzz_regressions.cpp; an unfixed one can wait in fuzz/regressions/, kept out of the corpus).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh

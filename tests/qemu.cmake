@@ -19,7 +19,7 @@ elseif(SPANSHADE_QEMU_X86_64)
       continue()  # e.g. a scalar-only build: dispatch cannot pick what was not compiled
     endif()
     add_test(NAME qemu_${_model}
-             COMMAND ${SPANSHADE_QEMU_X86_64} -cpu ${_model} $<TARGET_FILE:spanshade_tests>
+             COMMAND ${SPANSHADE_QEMU_X86_64} -cpu ${_model} $<TARGET_FILE:spanshade_kernel_tests>
                      --gtest_filter=${_qemu_filter})
     set_tests_properties(qemu_${_model} PROPERTIES
       TIMEOUT 300

@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "kernel_table.hpp"
+#include "method_traits.hpp"
 #include "ops.hpp"
 #include "triangle_state.hpp"
 

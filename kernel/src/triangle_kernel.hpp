@@ -120,11 +120,8 @@ inline SpanJob span_job_of(const TriangleState& t, const TriangleSpan& ts) noexc
 }
 
 
-// Methods whose per-span work is all in the dot products or in P itself; the slerp methods and gouraud
-// need the span's unit ends and run through the span kernels.
 template <Method M>
-inline constexpr bool kRunsOnPlanes = M == Method::exact || M == Method::exact_ieee || M == Method::exact_naive ||
-                                      M == Method::floor || M == Method::lyon || M == Method::adaptive;
+inline constexpr bool kRunsOnPlanes = detail::runs_on_triangle_planes(M);  // method_traits.hpp
 
 // Spans that leave the plane path (outside the triangle, or a triangle the fast path cannot take), a batch
 // of the span kernel at a time.

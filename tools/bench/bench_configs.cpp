@@ -1,5 +1,7 @@
 #include "bench_configs.hpp"
 
+#include <method_traits.hpp>
+
 #include <cstdio>
 
 namespace spanshade::bench {
@@ -66,10 +68,7 @@ const char* entry_name(Entry e) {
 
 bool timed_per_span(Method m) { return m == Method::exact || m == Method::adaptive; }
 
-bool runs_on_triangle_planes(Method m) {
-  return m == Method::exact_naive || m == Method::exact || m == Method::exact_ieee || m == Method::lyon ||
-         m == Method::adaptive || m == Method::floor;
-}
+bool runs_on_triangle_planes(Method m) { return detail::runs_on_triangle_planes(m); }
 
 double contract_lsb(Method m, float tolerance_lsb, double exponent) {
   switch (m) {

@@ -26,7 +26,7 @@ struct Config {
   Entry entry = Entry::spans;
 };
 
-// Methods whose shade_triangle() runs on the triangle's planes (kRunsOnPlanes in triangle_kernel.hpp).
+// Methods whose shade_triangle() runs on the triangle's planes (the kernel's own list: method_traits.hpp).
 bool runs_on_triangle_planes(Method m);
 // Methods timed through the per-span entries too ("span", "queue"): exact, the baseline, and adaptive.
 bool timed_per_span(Method m);

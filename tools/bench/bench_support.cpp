@@ -11,7 +11,7 @@
 #include <ctime>
 #include <fstream>
 
-// Set by tools/bench/build_info.cmake for every target that compiles this file.
+// Set by tools/bench/build_info.cmake for spanshade_tool_support, the one target that compiles this file.
 #ifndef SPANSHADE_BUILD_FLAGS
 #define SPANSHADE_BUILD_FLAGS "unknown"
 #endif

@@ -4,7 +4,7 @@ reciprocal (square root) estimate in the exact-ieee kernels of the diffuse and i
 
   exact_ieee_scan.py --objdump OBJDUMP --binary FILE --isa I [--isa I]...
 
-FILE is any binary holding the statically linked library (spanshade_crossarch, spanshade_tests). gcc contracts
+FILE is any binary holding the statically linked library (spanshade_crossarch, spanshade_kernel_tests). gcc contracts
 a * b + c into an FMA by default on AArch64 (clang within expressions on every target), which the library's
 -ffp-contract=off forbids; an explicit vfma (ops.hpp) or a rsqrt/rcp estimate in an exact-ieee path would change
 its bits on some ISA. A non-integer exponent goes through xsimd's exp/log, whose FMAs the contract exempts, so

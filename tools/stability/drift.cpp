@@ -8,10 +8,11 @@
 #include <glm/vec3.hpp>
 
 namespace spanshade::stability {
-// The kernel's recurrences, verbatim; the file is meant to be included inside the includer's namespace
-// (the kernel's own copy is compiled once per ISA, this one with the CLI's flags).
+// The kernel's recurrences, the very source the kernels compile (exported by spanshade_internal); a fragment
+// included inside the includer's namespace, so this copy is compiled with the tools' flags and the kernel's
+// own once per ISA, and no two of them are one symbol.
 namespace rec {
-#include "../../kernel/src/chebyshev.inl"
+#include <chebyshev.inl>
 }  // namespace rec
 
 namespace {

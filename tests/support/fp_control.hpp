@@ -25,7 +25,7 @@ inline std::uint64_t fp_control() {
 }
 inline void set_fp_control(std::uint64_t control) { __asm__ volatile("msr fpcr, %0" : : "r"(control) : "memory"); }
 #else
-#error "tests/fp_control.hpp: no floating-point control register known for this architecture"
+#error "tests/support/fp_control.hpp: no floating-point control register known for this architecture"
 #endif
 
 }  // namespace spanshade::test

@@ -19,7 +19,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "common.hpp"
+#include "materials.hpp"
 
 namespace spanshade::test {
 namespace {
@@ -29,7 +29,7 @@ using raster::Mesh;
 using raster::Scene;
 
 Shader shader_for(Method method, bool specular, Isa isa = Isa::best) {
-  ShadingSetup setup = cli::material_setup(specular);
+  ShadingSetup setup = frame_material(specular);
   setup.method = method;
   setup.isa = isa;
   Shader s;
@@ -63,7 +63,7 @@ raster::RenderOptions with_intensity(raster::ShadingPass pass = raster::ShadingP
 TEST(RasterRender, CoversExactlyTheCapturesVisibleRunsWithinContract) {
   const Mesh meshes[] = {teapot(), raster::make_sphere(960), raster::make_torus(1024)};
   const Shader exact = shader_for(Method::exact, true);
-  ShadingSetup setup = cli::material_setup(true);
+  ShadingSetup setup = frame_material(true);
   for (const Mesh& mesh : meshes) {
     for (int view = 0; view < raster::kViewCount; view += 3) {
       const Scene scene = raster::make_scene(mesh, raster::View{view}, 211, 163);

@@ -1,7 +1,7 @@
 // Every method against the float64 references (kernel/reference) over seeded random spans, once per ISA:
 // lengths 0-2048, psi 0-179 deg, unit, edge-interpolated and arbitrarily scaled ends, diffuse only and
 // specular n = 1, 8, 32, 128. Each pixel's error must lie within the bound derived for its method
-// (tests/bounds.hpp, docs/MATH.md §6), computed from the span; the worst error/bound ratio is printed.
+// (tests/support/bounds.hpp, docs/MATH.md §6), computed from the span; the worst error/bound ratio is printed.
 #include <cstdio>
 #include <map>
 

@@ -16,7 +16,7 @@
 #include <cstring>
 #include <random>
 
-#include "common.hpp"
+#include "materials.hpp"
 
 namespace spanshade::test {
 namespace {
@@ -111,7 +111,7 @@ bool same_records(const std::vector<raster::SpanRecord>& a, const std::vector<ra
 
 TEST(RasterThreads, FrameAndImageIndependentOfThreadCount) {
   const Mesh mesh = raster::load_mesh(std::string(SPANSHADE_SOURCE_DIR) + "/meshes/teapot.obj");
-  ShadingSetup setup = cli::material_setup(true);
+  ShadingSetup setup = frame_material(true);
   setup.method = Method::adaptive;
   Shader shader;
   ASSERT_EQ(prepare(setup, &shader), Status::ok);
@@ -135,7 +135,7 @@ TEST(RasterSphere, ExactImageMatchesFloat64PhongWithinOneLsb) {
   const int w = 160, h = 120;
   const Frame frame = raster::capture_frame(sphere, raster::View{0}, w, h);
   for (bool specular : {false, true}) {
-    ShadingSetup setup = cli::material_setup(specular);
+    ShadingSetup setup = frame_material(specular);
     setup.method = Method::exact;
     Shader shader;
     ASSERT_EQ(prepare(setup, &shader), Status::ok);

@@ -107,7 +107,7 @@ void check_scene(const std::string& label, const Scene& s, const std::vector<Sha
   }
 }
 
-// lyon, angular, bisection: the bounds tests/test_accuracy.cpp uses for a span of the same end normals (the
+// lyon, angular, bisection: the bounds tests/kernel/test_accuracy.cpp uses for a span of the same end normals (the
 // equivalent Span), plus the plane rounding.
 double span_method_bound(Method m, const Scene& s, const Field& f, std::size_t k, int i) {
   const Span span = equivalent_span(f, s.runs[k]);
