@@ -1,4 +1,4 @@
-# The SIMD issue's "Done when" on rendered images: `spanshade render --isa I` for every ISA the CPU
+# The cross-ISA contract (spanshade.h) on rendered images: `spanshade render --isa I` for every ISA the CPU
 # supports, default mesh and meshes/teapot.obj, both materials, every method, 128x128: exact-ieee PNGs
 # byte-identical, every other method within 1 per channel (tests/render_isa_check.py; PNGs via python3-pil).
 find_program(SPANSHADE_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The SIMD issue's "Done when", checked on whole rendered images:
+"""Every ISA renders the same picture: the cross-ISA contract (spanshade.h) checked on whole rendered images:
 
   render_isa_check.py --cli SPANSHADE --outdir DIR [--size 128x128] [--mesh M|default]... [--runner CMD]
 

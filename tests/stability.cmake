@@ -1,4 +1,4 @@
-# `spanshade stability --quick` end to end: its JSON must hold every issue family x method, no NaN or
+# `spanshade stability --quick` end to end: its JSON must hold every input family x method, no NaN or
 # out-of-[0, 1] output, the stable recurrence below 1e-5 rad and direct evaluation below 1e-6
 # (tools/report/check_stability_json.py). Properties only, no timing.
 find_program(SPANSHADE_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

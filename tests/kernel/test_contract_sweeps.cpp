@@ -1,4 +1,4 @@
-// The widened contract suite (issue 14), per ISA: exponents up to kMaxExponent, coefficients from 0 and the
+// The contract swept over its whole input domain, per ISA: exponents up to kMaxExponent, coefficients from 0 and the
 // denormals to FLT_MAX, pixels by conditioning, and FTZ/DAZ on every input family. Each checks spanshade.h's
 // contract as stated: the exact methods within bounds.hpp's exact_bound (kappa capped at 12) of float64 Phong,
 // adaptive within its tolerance of it, and the caller's FTZ/DAZ changing no 8-bit output.

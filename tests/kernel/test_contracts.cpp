@@ -1,5 +1,7 @@
-// The contracts an outside check broke (issue 14), one test per item, built from the issue's reproductions
-// (values copied exactly, as %a). Each fails without its fix. Every supported ISA is forced in turn.
+// The kernel's contract on hostile single spans, one test per way of breaking it: tiny and huge magnitudes,
+// large exponents, overflowing ends, FTZ/DAZ, zero-length pixels, huge coefficients, ill-conditioned pixels,
+// gouraud's bound, lyon across ISAs. The spans are exact reproductions (values as %a; the failures they
+// reproduced are in docs/EXPERIMENTS.md). Every supported ISA is forced in turn.
 
 #include <limits>
 
@@ -75,7 +77,8 @@ void expect_phong(const ShadingSetup& setup, Method m, Isa isa, const Span& span
   }
 }
 
-// Item 1: adaptive at small normal magnitudes (area-weighted normals of small triangles): 20.7 LSB at pixel 4.
+// adaptive at small normal magnitudes (area-weighted normals of small triangles): its budget must not depend
+// on |P|, only on direction.
 TEST(Contracts, AdaptiveWithinToleranceAtSmallMagnitudes) {
   const Span span = span_of(21, {0x1p-30f, 0.0f, 0.0f}, {-0x1.99999ap-35f, 0.0f, 0x1.99999ap-35f});
   for (Isa isa : supported_isas()) {
@@ -83,7 +86,7 @@ TEST(Contracts, AdaptiveWithinToleranceAtSmallMagnitudes) {
       ShadingSetup setup;
       setup.tolerance_lsb = tol;
       expect_phong(setup, Method::adaptive, isa, span, tol / 255.0 + 1e-5, "tolerance " + std::to_string(tol));
-      // The same shape at every magnitude the issue names (2^-40..2^-21, 2^35..2^37) and between.
+      // The same shape at small and large magnitudes (2^-40..2^-21, 2^35..2^37) and between.
       for (int k = -45; k <= 40; ++k) {
         Span s = span;
         for (int c = 0; c < 3; ++c) {
@@ -113,7 +116,7 @@ ShadingSetup ghost_setup() {
   return setup;
 }
 
-// Item 2: a ghost highlight at exponent 4096 (pixels 49-51: 0.4926 against 0.1176, 95.6 LSB).
+// adaptive at exponent 4096: a fit between the nodes must not raise a highlight no pixel has.
 TEST(Contracts, AdaptiveNoGhostHighlightAtLargeExponents) {
   const Span span = span_of(52, {-0x1.ebfb6cp-2f, 0x1.70b414p-3f, -0x1.902532p-2f},
                             {-0x1.6cb8bap-9f, -0x1.83aae4p-10f, -0x1.98d8cap-11f});
@@ -126,8 +129,8 @@ TEST(Contracts, AdaptiveNoGhostHighlightAtLargeExponents) {
   }
 }
 
-// Item 2, second part: tolerance 0 shades like exact, bit for bit (it had given 0.1813 against exact's 0.1 at
-// exponent 4096 with two lights and a half-vector viewer).
+// Tolerance 0 leaves adaptive no budget: it must shade like exact, bit for bit, at any exponent, any lights
+// and viewer.
 TEST(Contracts, AdaptiveAtToleranceZeroIsExact) {
   std::mt19937 rng(14002);
   for (Isa isa : supported_isas()) {
@@ -148,8 +151,8 @@ TEST(Contracts, AdaptiveAtToleranceZeroIsExact) {
   }
 }
 
-// Item 3: a span whose end n0 + m dn (and m dn) overflows float, though every pixel's normal is representable,
-// was shaded ambient only (0.1 0.1 0.1 against 0.3846 1.0 0.3846); span_between gave dn.x = -inf.
+// A span whose end n0 + m dn (and m dn) overflows float, though every pixel's normal is representable, shades
+// as Phong (the setup rescales it first), and span_between gives a finite step for such ends.
 TEST(Contracts, OverflowingEndsShadeRight) {
   const Span span = span_of(3, {3e38f, 0.0f, 1e38f}, {-3e38f, 0.0f, 0.0f});
   const float na[3] = {3e38f, 0.0f, 1.0f}, nb[3] = {-3e38f, 0.0f, 1.0f};
@@ -179,7 +182,8 @@ TEST(Contracts, OverflowingEndsShadeRight) {
   }
 }
 
-// Item 4: under FTZ+DAZ pixel 0 (|P|^2 denormal: 2^-25 below the span's largest normal) was 0.1, not 0.995766.
+// FTZ+DAZ change nothing when a pixel's |P|^2 would be denormal (pixel 0: 2^-25 below the span's largest
+// normal): the setup's rescale keeps every square normal.
 TEST(Contracts, FtzDazChangeNothingOnTinyNormals) {
   const Span span = span_of(44, {-0x1.308bf6p-67f, -0x1.a45c1p-70f, 0x1.8cd866p-64f},
                             {0x1.72142p-44f, 0x1.18f566p-73f, 0x1.937e62p-82f});
@@ -215,8 +219,8 @@ TEST(Contracts, FtzDazChangeNothingOnTinyNormals) {
   }
 }
 
-// Item 5: a zero-length pixel with exponent 0 (0^0 = 1) shaded ambient + ks = 0.6, not ambient 0.1; gouraud
-// interpolated across it (0.418).
+// A zero-length pixel is ambient only, also at exponent 0 (where 0^0 = 1 would add ks), and gouraud does not
+// interpolate across it.
 TEST(Contracts, ZeroLengthPixelIsAmbientEvenAtExponentZero) {
   ShadingSetup setup;
   setup.material.specular = 0.5f;
@@ -235,8 +239,8 @@ TEST(Contracts, ZeroLengthPixelIsAmbientEvenAtExponentZero) {
   }
 }
 
-// Item 6: coefficients prepare() accepted overflowed the dot-form kernels (float64 1 1 1 1 0 0; exact scalar
-// 1 1 1 0 0 0, avx2 1 1 1 1 1 1). Products above kMaxCoefficient are now refused; up to it they shade right.
+// Coefficient products above kMaxCoefficient would overflow the dot-form kernels: prepare() refuses them, and
+// up to it every method shades right.
 TEST(Contracts, HugeCoefficientsRefusedOrShadedRight) {
   ShadingSetup setup;
   setup.material.ambient = 0.0f;
@@ -276,8 +280,8 @@ TEST(Contracts, HugeCoefficientsRefusedOrShadedRight) {
   }
 }
 
-// Item 7: ill-conditioned pixels (|P_i| << |n0| + i |dn|, kappa 2e6 at pixel 3): 0.736396 against 0.755071
-// (4.8 LSB) for every exact method and adaptive. The exact bound now holds at any conditioning.
+// Ill-conditioned pixels (|P_i| << |n0| + i |dn|, kappa 2e6 at pixel 3): the exact bound holds at any
+// conditioning, for every exact method and adaptive (the careful path recentres the span).
 TEST(Contracts, IllConditionedPixelsAreExact) {
   ShadingSetup setup;
   setup.lights[0].direction[0] = -1.0f;
@@ -300,8 +304,8 @@ TEST(Contracts, IllConditionedPixelsAreExact) {
   }
 }
 
-// Item 8: gouraud's documented bound was sin(psi/2)/2; above psi ~ 106 deg the shortfall 1 - cos(psi/2) of the
-// interpolated normal's length dominates (psi 140 deg, unit ends at +-70 deg about L: 151 LSB against 108).
+// gouraud's bound has two terms, sin(psi/2)/2 and the shortfall 1 - cos(psi/2) of the interpolated normal's
+// length, which dominates above psi ~ 106 deg (here psi 140 deg, unit ends at +-70 deg about L).
 TEST(Contracts, GouraudBoundIncludesTheLengthTerm) {
   ShadingSetup setup;  // ambient 0.1, diffuse 0.9, L = +z
   const double psi = 140.0 * M_PI / 180.0;
@@ -317,11 +321,11 @@ TEST(Contracts, GouraudBoundIncludesTheLengthTerm) {
       worst = std::max(worst, std::fabs(out.intensity[std::size_t(i)] - reference::phong_pixel(lit, span, i)));
     }
     EXPECT_LE(worst, documented + 1e-5) << isa_name(isa);
-    EXPECT_GT(worst, kd * std::sin(psi / 2) / 2) << isa_name(isa) << ": the old formula is exceeded here";
+    EXPECT_GT(worst, kd * std::sin(psi / 2) / 2) << isa_name(isa) << ": the first term alone is exceeded here";
   }
 }
 
-// Item 9: lyon differed across ISAs by up to 37 codes at the last pixel of spans that end near a zero normal.
+// lyon agrees across ISAs within 1 code per channel, also at the last pixel of spans that end near a zero normal.
 TEST(Contracts, LyonAgreesAcrossIsasNearZero) {
   std::mt19937 rng(14009);
   const std::vector<Isa> isas = supported_isas();
@@ -345,9 +349,8 @@ TEST(Contracts, LyonAgreesAcrossIsasNearZero) {
   }
 }
 
-// Found by fuzz_span with this issue's harness: a one-pixel span with an infinite step is ambient only through
-// shade_span(); through shade_spans() it was lit when another span of its batch needed the rescale (the setup's
-// second pass saw the step it had zeroed). shade_spans() must equal shade_span() bit for bit.
+// A one-pixel span ignores its step, even an infinite one, also when another span of its batch needs the
+// rescale (the setup's second pass must see the step it zeroed): shade_spans() equals shade_span() bit for bit.
 TEST(Contracts, OnePixelSpanWithInfiniteStepInARescaledBatch) {
   Span bad;
   bad.count = 1;

@@ -1,7 +1,8 @@
 // The cross-ISA contract (spanshade.h): exact-ieee is bit-identical on every ISA (intensity and rgba); every
 // other method agrees within 1e-5 on the intensity and 1 LSB per rgba channel. Each ISA is compared with scalar
 // over the same seeded random spans (psi 0-179 deg, diffuse and specular up to n = 128, all three variants).
-// Two parts of the contract do not hold and are left out (reported to the lead, measured by this test's output):
+// Two parts of that contract do not hold everywhere, so they are asserted only where they do (this test prints
+// the differences it measures):
 //   * exact-ieee with a non-integer exponent (pow by exp/log): scalar uses libm, the SIMD ISAs xsimd's exp/log,
 //     which differ by an ulp; bit-identity is asserted for the integer-exponent and diffuse kernels only.
 //   * 1e-5 on the intensity: FMA against separate rounding changes x = H.N by ~1e-7, and x^n amplifies it n times

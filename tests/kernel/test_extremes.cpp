@@ -353,9 +353,8 @@ TEST_P(Extremes, LightParallelToSurface) {
 }
 
 // The caller's FTZ/DAZ flags change nothing: results are bit-identical with MXCSR's FTZ and DAZ (AArch64: FPCR's
-// FZ) set or clear, and shade_span() leaves the caller's control register as it was. (Denormal-scaled normals are
-// not in this test: under DAZ they read as zero before the per-span rescale, and the results differ; reported to
-// the lead.)
+// FZ) set or clear, and shade_span() leaves the caller's control register as it was. (Normals scaled down into
+// the denormals, with and without FTZ/DAZ, are test_magnitude_sweep.cpp's.)
 TEST_P(Extremes, FlushToZeroFlagsChangeNothing) {
   std::mt19937 rng(4009);
   const std::uint64_t saved = fp_control();

@@ -1,4 +1,4 @@
-// The magnitude sweep (issue 14): a span or triangle scaled by 2^k, k = -149..127, is the same shading problem
+// The magnitude sweep: a span or triangle scaled by 2^k, k = -149..127, is the same shading problem
 // (every method normalizes, or follows the unit ends), so every shading method must give the same bits at every
 // scale as at scale 1, on every ISA, with and without the caller's FTZ/DAZ. The shapes have small integer
 // (or few-bit fractional) components, so every scaled copy is exactly representable down to the denormals:

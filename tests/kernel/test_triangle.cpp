@@ -616,8 +616,8 @@ TEST_P(Triangles, ManySpansEqualSmallerCalls) {
   }
 }
 
-// The stronger form of 7: bit-identical to a call of the span alone (the planes are anchored at the triangle's
-// centroid pixel, whatever spans come with it; found when they were anchored at spans[0]: ~1 ulp apart).
+// The stronger form of 7: bit-identical to a call of the span alone. The planes are anchored at the triangle's
+// centroid pixel, whatever spans come with it, so no span of a call changes another's bits.
 TEST_P(Triangles, ManySpansBitIdenticalToSingleCalls) {
   std::mt19937 rng(7011);
   const TriangleCase tc = tall_triangle(rng, 40);
@@ -635,8 +635,8 @@ TEST_P(Triangles, ManySpansBitIdenticalToSingleCalls) {
 }
 
 // A first span far from the triangle (count 0, so skipped, or one pixel outside it) must not cost the other
-// spans their accuracy: exact family within its contract on the rasterized spans. Regression: the planes were
-// anchored at spans[0] and evaluated back from there in float (|err| up to 3.7 LSB at 2^20 px).
+// spans their accuracy: exact family within its contract on the rasterized spans (planes anchored at a far first
+// span and evaluated back from there in float would lose it; they are anchored at the centroid).
 TEST_P(Triangles, FarAwayFirstSpanKeepsTheOthersAccurate) {
   std::mt19937 rng(7012);
   Tally tally;

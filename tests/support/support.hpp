@@ -123,7 +123,7 @@ inline SpanCase make_span(std::mt19937& rng, int count, double psi_deg, double l
   return c;
 }
 
-// The brief's random spans: lengths 0-2048 (a third of them short), psi 0-179 deg (half of them below 45 deg,
+// Random spans that cover what a rasterizer hands over: lengths 0-2048 (a third of them short), psi 0-179 deg (half of them below 45 deg,
 // log-uniform, where adaptive bisects), unit ends, edge-interpolated ends (lengths cos(alpha/2), alpha <= 60 deg)
 // or ends of any scale with a length ratio up to 4.
 inline SpanCase random_span(std::mt19937& rng, int max_count = 2048) {

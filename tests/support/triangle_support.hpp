@@ -101,7 +101,7 @@ inline glm::dvec3 within_cap(std::mt19937& rng, const glm::dvec3& a, double angl
   return std::cos(t) * a + std::sin(t) * random_perpendicular(rng, a);
 }
 
-// The brief's random triangles: unit vertex normals within a cap of 2..40 deg around `axis`, screen size
+// Random triangles as a mesh gives them: unit vertex normals within a cap of 2..40 deg around `axis`, screen size
 // 3..300 px (log-uniform), placed near the origin, around x ~ 5000 or at negative coordinates, of any
 // orientation and shape down to slivers (at least one pixel centre inside).
 struct TriangleCase {

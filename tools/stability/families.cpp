@@ -197,7 +197,7 @@ std::vector<Family> build_families(bool quick) {
   }
   {
     Family& f = family("overflowing end (n0 + m dn beyond float)",
-                       "finite inputs: the span is rescaled by a power of two and shaded as Phong (issue 14 item 3)");
+                       "finite inputs: the span is rescaled by a power of two and shaded as Phong");
     add_cases(f, 1, rng, [](std::mt19937&) {
       Span s;  // n0 + 2 dn = 9e38: overflows float
       s.count = 3;

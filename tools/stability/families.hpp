@@ -1,4 +1,4 @@
-// The stiff and extreme input families of `spanshade stability` (the "Robustness and embedding" issue):
+// The stiff and extreme input families of `spanshade stability`:
 // each family is a list of (setup, span) cases plus the behaviour the library documents for it.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The magnitude and conditioning sweeps of `spanshade stability` (issue 14): every shading method's max error
+// The magnitude and conditioning sweeps of `spanshade stability`: every shading method's max error
 // against float64 standard Phong, by the decade of the span's normal magnitude (1e-45 .. 1e38) and by the
 // pixel's condition number kappa_i = (|n0| + i |dn|) / |P_i| (decades 1 .. 1e7 and beyond).
 #pragma once
