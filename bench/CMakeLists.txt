@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 find_package(xsimd 8.1 REQUIRED)
 include(${PROJECT_SOURCE_DIR}/tools/bench/build_info.cmake)
 
-# The reference design of issue 13 (lean_loop.hpp), one translation unit per ISA the library has, with the
+# The lean reference design (lean_loop.hpp), one translation unit per ISA the library has, with the
 # library's flags for it; scalar as one lane (not auto-vectorized), like the library's scalar kernels.
 add_library(spanshade_lean_loop OBJECT lean_loop.cpp lean_loop_scalar.cpp span_pool.cpp)
 target_include_directories(spanshade_lean_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,11 +1,11 @@
-// The library against the reference design of issue 13 (lean_loop.hpp), each claim a ratio from one run:
+// The library against the lean reference design (lean_loop.hpp), each claim a ratio from one run:
 //   lean/<method>/<isa>/<material>/lights:<n>/len:<L>/out:<output>
 //       shade_spans() over a pool of ~4096 pixels against the reference kernel over the same jobs;
 //   lean-call/<method>/<isa>/<material>/lights:<n>/len:<L>/out:<output>
 //       shade_span() called once per span (a rasterizer's per-span hook) against the same reference kernel,
 //       batched over the pool (its per-span cost).
 // method: exact or floor (timed against the reference's exact or floor loop); output: float (intensity only),
-// rgba or both. Spans: issue 13's (make_unit_end_pool: unit ends 20 deg apart, bisector within 40 deg of +z),
+// rgba or both. Spans: make_unit_end_pool ( unit ends 20 deg apart, bisector within 40 deg of +z),
 // len:1-40 uniform lengths. Lights: L = normalize(1, 1, 2) (and three more for lights:4), H = normalize(L + V)
 // given as half vectors; ambient 0.1, diffuse 0.6, specular 0 (diffuse) or 0.3 with n = 32.
 //

@@ -1,4 +1,4 @@
-// The library against the reference design of issue 13 (bench_lean.cpp; lean_loop.hpp): lean/... and
+// The library against the lean reference design (bench_lean.cpp; lean_loop.hpp): lean/... and
 // lean-call/... benchmarks.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The reference design of issue 13, built here so that the library can be timed beside it in one process: a
+// The lean reference design, built here so that the library can be timed beside it in one process: a
 // plain SIMD span kernel as someone would write it from scratch for this job, sharing no code with the library.
 //   W spans at a time (W = lane count): their records copied into lanes; per lane the dot-form coefficients
 //   a = kd L.n0, b = kd L.dn, e = H.n0, f = H.dn (each halved, see below), q0 = n0.n0, q1 = 2 n0.dn, q2 = dn.dn;

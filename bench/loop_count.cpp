@@ -26,7 +26,7 @@ constexpr int kCalls = 4;
 constexpr int kLoopLengths[] = {64, 128};  // multiples of every ISA's width: full vectors only
 constexpr int kCallLengths[] = {1, 4, 8, 16};
 
-// The lights and material of bench_lean.cpp (issue 13's measurement).
+// The lights and material of bench_lean.cpp's lean comparison.
 ShadingSetup setup_for(bool specular, int lights) {
   static const float dirs[kMaxLights][3] = {{1.0f, 1.0f, 2.0f}, {-1.0f, 0.5f, 1.5f}, {0.3f, -1.0f, 1.0f}, {-0.5f, -0.5f, 2.0f}};
   ShadingSetup s;

@@ -214,8 +214,11 @@ class AdaptiveCheck {
       // The stop level from the method's own d_max (which must fit the tolerance).
       const double d_max = detail::state_of(shader).prepared.d_max;
       EXPECT_LE(residual_error(c.terms, d_max), tol / 255.0) << label << ": d_max " << d_max << " exceeds the budget";
+      // The kernel compares in float32 (d_max and 1 - cos each rounded, ~1e-7 relative): a relative slack a
+      // hundred times that keeps this double recomputation from stopping one level past the kernel at a near tie.
+      constexpr double kStopLevelSlack = 1e-5;
       int j = 0;
-      while (j < 13 && 1.0 - std::cos(arc.psi / std::ldexp(1.0, j + 1)) > d_max * (1.0 + 1e-5)) ++j;
+      while (j < 13 && 1.0 - std::cos(arc.psi / std::ldexp(1.0, j + 1)) > d_max * (1.0 + kStopLevelSlack)) ++j;
       const double d = 1.0 - std::cos(arc.psi / std::ldexp(1.0, j + 1));
       const double bound =
           residual_error(c.terms, d) + intensity_error(c.terms, slerp_float_error(Method::adaptive, arc, j));

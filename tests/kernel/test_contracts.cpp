@@ -320,7 +320,10 @@ TEST(Contracts, GouraudBoundIncludesTheLengthTerm) {
     for (int i = 0; i < span.count; ++i) {
       worst = std::max(worst, std::fabs(out.intensity[std::size_t(i)] - reference::phong_pixel(lit, span, i)));
     }
-    EXPECT_LE(worst, documented + 1e-5) << isa_name(isa);
+    // The bound is analytic; the kernel's float32 rounding adds a few 1e-7 per pixel (1e-5 covers it, and is far
+    // below the 0.17 between the two terms here).
+    constexpr double kFloatRounding = 1e-5;
+    EXPECT_LE(worst, documented + kFloatRounding) << isa_name(isa);
     EXPECT_GT(worst, kd * std::sin(psi / 2) / 2) << isa_name(isa) << ": the first term alone is exceeded here";
   }
 }

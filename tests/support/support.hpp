@@ -267,8 +267,9 @@ inline ::testing::AssertionResult outputs_sane(const Shaded& out, const ShadingS
       // I >= 1 and the channel is at least 255 c (a highlight on a coloured material whitens).
       const double want = 255.0 * double(setup.material.colour[c]) * double(v);
       const double got = double((px >> (8 * c)) & 0xFFu);
-      // float rounding of v * (255 c) before it is rounded to an integer (rgba_of): a few ulps of 255.
-      if (v == 1.0f ? got < want - 0.5 - 1e-4 : std::fabs(got - want) > 0.5 + 1e-4) {
+      // float rounding of v * (255 c) before it is rounded to an integer (rgba_of): a few ulps of 255 (one is 3e-5).
+      constexpr double kChannelRounding = 1e-4;
+      if (v == 1.0f ? got < want - 0.5 - kChannelRounding : std::fabs(got - want) > 0.5 + kChannelRounding) {
         return ::testing::AssertionFailure() << "pixel " << i << " channel " << c << ": " << got << " for 255*c*I = "
                                              << want;
       }
