@@ -3,14 +3,14 @@
 // adaptive) shade such spans here, so they agree on every ISA (IEEE operations only, no FMA: exact-ieee stays
 // bit-identical) and are accurate at any conditioning:
 //   - P(i) = n0 + i dn loses its direction to cancellation where |P(i)| << |n0| + i |dn| (condition number
-//     kappa up to 1e7 in issue 14 item 7: 4.8 LSB off). Recentred on the pixel c nearest the vertex of |P|^2
+//     kappa up to 1e7 in hostile inputs: LSBs off). Recentred on the pixel c nearest the vertex of |P|^2
 //     (computed once per span in double), P(i) = P(c) + (i - c) dn has |P(c)| <= |P(i)| and |(i - c) dn| <=
 //     2 |P(i)| (P(t*) is perpendicular to dn at the vertex t*), so each component is within ~4u |P(i)|: kappa
 //     no longer enters.
 //   - The span is scaled by a power of two so that its longest end component is ~2^60: |P|^2 of any pixel at
-//     least 2^-90 of that is a normal float, with or without the caller's FTZ/DAZ (issue 14 item 4: a pixel
-//     2^-25 below its span's largest normal had a denormal |P|^2). Shorter pixels, and zero ones, shade with
-//     ambient only (0^0 = 1 of a zero normal must not light it: issue 14 item 5).
+//     least 2^-90 of that is a normal float, with or without the caller's FTZ/DAZ (unscaled, a pixel 2^-25
+//     below its span's largest normal can have a denormal |P|^2). Shorter pixels, and zero ones, shade with
+//     ambient only (0^0 = 1 of a zero normal must not light it).
 // Out of line: it is rare on meshes (silhouette spans) and must not grow the fast loops.
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 

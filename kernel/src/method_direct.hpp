@@ -194,7 +194,7 @@ SPANSHADE_INLINE void shade_floor(const Shading<Arch, V>& sh, const SpanArgs& ar
 // first scaled by c = (|P(0)| |P(m)|)^(-1/2), which changes no direction and makes the end lengths
 // reciprocal, so the series is expanded where it is most accurate. 15 - 10 s + 3 s^2 > 0 for every s.
 // Spans that come near zero length take the careful exact path: the series diverges there (|P|^2 far from the
-// ends' geometric mean), and FMA against separate roundings split the ISAs by 37 codes (issue 14 item 9).
+// ends' geometric mean), and FMA against separate roundings would split the ISAs by tens of codes there.
 template <class Arch, Variant V, bool Tight = true, class S>
 SPANSHADE_INLINE void shade_lyon(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;

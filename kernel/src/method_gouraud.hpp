@@ -37,7 +37,7 @@ inline void shade_gouraud(const Prepared& p, const SpanArgs& args, const SpanSet
     return vmax(vfma(broadcast<F>(step), idx, broadcast<F>(ia)), broadcast<F>(0.0f));
   });
   // A pixel whose normal is exactly zero inside the span (only near-zero spans have one) is ambient only, as in
-  // every method: Gouraud would interpolate across it (issue 14 item 5).
+  // every method: Gouraud would otherwise interpolate across it.
   if (s.near_zero()) {
     const Recentred r = recentre(s);
     if (r.zero_at_c) emit<Arch>(p, args, static_cast<std::int32_t>(r.c), 1, broadcast<F>(p.ambient));
