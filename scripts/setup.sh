@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   clang-14 libclang-rt-14-dev llvm-14          # libFuzzer, sanitizers
+  clang-format-14                              # scripts/format.sh (the CI format check)
   libxsimd-dev libglm-dev                      # SIMD codegen, float64 reference math
   libgtest-dev libgmock-dev libbenchmark-dev   # tests, micro-benchmarks
   libassimp-dev libpng-dev                     # mesh loading, PNG output
