@@ -27,7 +27,7 @@ inline constexpr bool kIntExponent = static_cast<int>(V) % kOneLightVariants == 
 template <Variant V>
 inline constexpr bool kOneLight = static_cast<int>(V) >= kOneLightVariants;
 
-// Positional scenes (point or spot lights, a local viewer; method_positional.hpp): a row per method that
+// Positional scenes (point or spot lights, a local viewer; method_positional.inl): a row per method that
 // shades them, a column per material (Variant diffuse, specular_int, specular_general: the light count is a
 // loop bound there, each pixel already does far more than the loop costs) and per scene: infinite or local
 // viewer, with or without light factors (attenuation, spot cones), so a scene pays only for what it has.

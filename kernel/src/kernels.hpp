@@ -21,18 +21,18 @@ using detail::kIntExponent;
 using detail::kOneLight;
 using detail::kSpecular;
 
-#include "span_setup.hpp"
+#include "span_setup.inl"
 #if defined(__SSE4_1__)
-#include "span_single.hpp"
+#include "span_single.inl"
 #endif
-#include "shading_terms.hpp"
-#include "output_stage.hpp"
-#include "method_careful.hpp"
-#include "method_direct.hpp"
-#include "method_gouraud.hpp"
-#include "method_slerp.hpp"
-#include "method_adaptive.hpp"
-#include "method_positional.hpp"
+#include "shading_terms.inl"
+#include "output_stage.inl"
+#include "method_careful.inl"
+#include "method_direct.inl"
+#include "method_gouraud.inl"
+#include "method_slerp.inl"
+#include "method_adaptive.inl"
+#include "method_positional.inl"
 
 // Method M, specialized for variant V, on one span whose setup is lane s.k of a batch, in any state but ambient
 // (near_zero tested here). Tight: the pixel loops compiled per kind of output (see for_each_vector), for the
@@ -191,7 +191,7 @@ void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcep
   shade_batches<Arch, M, V>(p, jobs, n);
 }
 
-#include "triangle_kernel.hpp"
+#include "triangle_kernel.inl"
 
 template <class Arch, Method M>
 constexpr void fill_row(detail::KernelTable& t) noexcept {

@@ -9,8 +9,8 @@
 // Spans are accepted as inside when their barycentrics are >= -kInsideSlack (float rounding at the edges), so
 // both ends are widened by that slack. With the largest N.L and N.H the triangle reaches (linear in lambda:
 // at a vertex), divided by rmin, the value-aware error of a relative length error err is that of
-// classify_lanes (method_adaptive.hpp); tier 0 is taken for the whole triangle when it fits the budget,
-// else each span gets its own tier 1 bound (triangle_fit_batch in triangle_kernel.hpp).
+// classify_lanes (method_adaptive.inl); tier 0 is taken for the whole triangle when it fits the budget,
+// else each span gets its own tier 1 bound (triangle_fit_batch in triangle_kernel.inl).
 #include "triangle_state.hpp"
 
 #include <algorithm>
@@ -98,7 +98,7 @@ void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3&
   const double rtop = rmax * (1.0 + slack);
   if (!(rmin > 0.25 * rtop)) return;
   // Tier 0: r = s = 2 / (rmin + rmax), so s |P| - 1 lies within +-e0 = (rmax - rmin) / (rmax + rmin). The error
-  // bound is classify_lanes' (method_adaptive.hpp): diffuse lit e0, specular min(1, top (1 + e0))^n min(1, n e0),
+  // bound is classify_lanes' (method_adaptive.inl): diffuse lit e0, specular min(1, top (1 + e0))^n min(1, n e0),
   // one power so that no underflowing top^n can cancel a huge growth at large n.
   const double e0 = std::min(1.0, (rtop - rmin) / (rtop + rmin) + 1e-6);
   double error = 0.0;

@@ -149,7 +149,7 @@ TEST_P(Accuracy, SlerpMethodsFollowSlerpAndStayWithinTheGap) {
       for (Method m : {Method::angular, Method::bisection}) {
         const Shaded out = shade_with(c, m, isa(), k % 16);
         // Spans that come near zero (or whose end lengths differ more than 4x) have no arc worth following: the
-        // slerp methods shade them on the careful exact path (method_slerp.hpp unit_ends), within exact's bound.
+        // slerp methods shade them on the careful exact path (method_slerp.inl unit_ends), within exact's bound.
         if (may_take_careful_path(c.sc.span)) {
           bool exact_everywhere = true;
           for (int i = 0; i < c.sc.span.count; ++i) {

@@ -104,7 +104,7 @@ TEST_P(Buffers, ValuesDoNotDependOnOutputOffset) {
 
 // For exact, exact-ieee, exact-naive and floor a pixel's value is a function of n0, dn and its index only, so a
 // prefix of a span (same n0 and dn, smaller count) shades its pixels bit-identically. (lyon is not in the list:
-// it scales the span by (|P(0)| |P(m)|)^-1/2, which depends on the last pixel; see method_direct.hpp.)
+// it scales the span by (|P(0)| |P(m)|)^-1/2, which depends on the last pixel; see method_direct.inl.)
 // Exception by design: exact and exact-ieee take the vector form on spans whose |P|^2 dips below 1/16 of its
 // larger end (ends > ~150 deg apart; see shade_exact), so a prefix on the other side of that line may differ
 // in the last bit. Such pairs are left out here.

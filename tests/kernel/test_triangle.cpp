@@ -22,7 +22,7 @@ std::string material_name(double n) { return n < 0.0 ? "diffuse" : "n=" + std::t
 double exact_contract(double n) { return 2e-6 + 1e-7 * std::max(n, 0.0); }
 
 // The kernel evaluates N and the dot products from planes anchored at the pixel of the triangle's centroid
-// (float multiply-adds, triangle_state.cpp / triangle_kernel.hpp): about 4 roundings of the terms
+// (float multiply-adds, triangle_state.cpp / triangle_kernel.inl): about 4 roundings of the terms
 // |N_b| + |dx||gx| + |dy||gy| for the span start, inherited by its pixels, and again in |N|^2: 8u of that sum
 // over |N| on the dot products.
 PixelRun anchor_of(const Triangle& t) {
@@ -586,7 +586,7 @@ void expect_same_bits(const std::string& label, const PixelRun& r, const Shaded&
 
 // 7. Many spans in one call (more than the span kernels' batch of 16, inside and outside spans mixed): each
 //    span equals, bit for bit, a call of the first span and that span only (the planes are anchored at the
-//    first span, triangle_kernel.hpp, so it is kept), and is within float rounding of a call of it alone.
+//    first span, triangle_kernel.inl, so it is kept), and is within float rounding of a call of it alone.
 TEST_P(Triangles, ManySpansEqualSmallerCalls) {
   std::mt19937 rng(7010);
   for (double n : kExponents) {

@@ -82,7 +82,7 @@ inline double direct_float_error(Method m, const Terms& t, double k) {
 
 // The conditioning the exact methods' rounding sees. Their dot form runs only on spans whose |P|^2 stays above
 // 1/16 of the larger end's, where kappa_i <= (2 |n0| + |P(m)|) / min |P| <= 12; every other span takes the
-// careful path (kernel/src/method_careful.hpp), recentred on its shortest pixel, whose components carry ~5u |P|
+// careful path (kernel/src/method_careful.inl), recentred on its shortest pixel, whose components carry ~5u |P|
 // whatever the span's kappa (as the naive form at kappa 1.5). So kappa enters the exact bound capped at 12.
 inline constexpr double kKappaCap = 12.0;
 

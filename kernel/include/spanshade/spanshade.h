@@ -296,7 +296,7 @@ SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const flo
 //   exact-naive, exact, exact-ieee: float32 rounding on every pixel of every span, whatever its conditioning
 //   kappa_i = (|n0| + i |dn|) / |P_i| (the dot form runs only where kappa <= 12; spans that come near zero length
 //   or whose ends are far apart take a careful path recentred on their shortest pixel, docs/MATH.md §5.1):
-//   derived bound (Sum kd + n Sum ks) 4e-5 + 1e-6 for exponent n (tests/bounds.hpp; the measured errors, far
+//   derived bound (Sum kd + n Sum ks) 4e-5 + 1e-6 for exponent n (tests/support/bounds.hpp; the measured errors, far
 //   smaller, are in `spanshade stability`'s tables by magnitude and by conditioning); exact-ieee bit-identical
 //   on all ISAs for diffuse and integer exponents (non-integer exponents use each ISA's exp/log: 1 ulp apart);
 //   adaptive: <= tolerance_lsb, at every exponent up to kMaxExponent; tolerance 0 runs exact's kernels (bit

@@ -3,7 +3,7 @@
 // third derivative of each normalized dot product, with N, L and V all turning along the span. Spans within the
 // budget shade from the quadratics (the floor's cost plus one FMA per dot product); the rest are shaded exact.
 // Scenes with light factors (attenuation, spot cones) are shaded exact.
-// Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp, after method_positional.hpp.
+// Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp, after method_positional.inl.
 
 // Float32 rounding of the node values (three rsqrt + Newton steps and a few products) and of the per-pixel
 // Horner steps of the fitted quadratic, in units of the dot product (measured below 1e-6; docs/MATH.md §11.3).

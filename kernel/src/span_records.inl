@@ -4,7 +4,7 @@
 // store per field (measured 22 instructions per span, a third of a short span's work outside its pixels).
 // Records a caller has just written may still sit in the store queue, where a load that spans several of their
 // stores waits for them: a batch's loads wait once, for the stores of its last records.
-// Included inside namespace spanshade::SPANSHADE_ISA_NS by span_setup.hpp.
+// Included inside namespace spanshade::SPANSHADE_ISA_NS by span_setup.inl.
 
 // A record's first 32 bytes: count, n0[3], dn[3] and four bytes of padding (never used).
 static_assert(offsetof(Span, count) == 0 && offsetof(Span, n0) == 4 && offsetof(Span, dn) == 16 &&

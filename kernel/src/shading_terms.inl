@@ -79,7 +79,7 @@ SPANSHADE_INLINE F madd(F a, F b, F c) noexcept {
   }
 }
 
-// The output stage's constants (output_stage.hpp), as lanes: 255 c per channel and what rgba_of rounds with.
+// The output stage's constants (output_stage.inl), as lanes: 255 c per channel and what rgba_of rounds with.
 template <class Arch>
 struct OutputLanes {
   using F = typename Lanes<Arch>::F;

@@ -11,7 +11,7 @@
 // exact evaluates each dot product as a quadratic in i (P.P, P.Q, P.R, Q.Q, Q.R, R.R) and takes one inverse
 // square root per vector and one for H; exact-naive (and exact's careful path) normalizes N, L, V, H per
 // pixel with sqrt and divisions; floor takes every length as 1.
-// Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp, after output_stage.hpp.
+// Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp, after output_stage.inl.
 
 // The batch of spans' coefficients, structure of arrays: field[lane]. Quadratics c0 + i (c1 + i c2).
 struct PosBatch {
@@ -27,7 +27,7 @@ struct PosBatch {
   alignas(64) float r0[3][kBatch], dr[3][kBatch];                          // R itself (vector form)
   alignas(64) std::int32_t state[kBatch];
   alignas(64) std::int32_t rescale[kBatch];
-  // adaptive (method_positional_adaptive.hpp): tier 1 fits kd N.L and N.H per light as quadratics, else tier 2.
+  // adaptive (method_positional_adaptive.inl): tier 1 fits kd N.L and N.H per light as quadratics, else tier 2.
   alignas(64) std::int32_t tier[kBatch];
   alignas(64) float fd[kMaxLights][3][kBatch], fh[kMaxLights][3][kBatch];
 };
@@ -447,7 +447,7 @@ SPANSHADE_INLINE typename Lanes<Arch>::F state_of_pos(const PosBatch& s, int v) 
 #endif
 }
 
-#include "method_positional_adaptive.hpp"
+#include "method_positional_adaptive.inl"
 
 // A span kernel for positional scenes: spans [0, n), kBatch at a time (span_kernel's structure).
 template <class Arch, Method M, Variant V, bool Local, bool Factors>

@@ -27,7 +27,7 @@ struct SpanBatch {
   alignas(64) float e[kMaxLights][kBatch], f[kMaxLights][kBatch];
   alignas(64) std::int32_t state[kBatch];
   alignas(64) std::int32_t rescale[kBatch];  // lanes whose normals setup_lanes found outside the safe range
-  // adaptive only (classify_lanes in method_adaptive.hpp): which normalization each span needs.
+  // adaptive only (classify_lanes in method_adaptive.inl): which normalization each span needs.
   alignas(64) std::int32_t tier[kBatch];
   alignas(64) float fit_error[kBatch];  // tier 1's error bound for the whole span (it scales with length^3)
   alignas(64) float a2[kMaxLights][kBatch], e2[kMaxLights][kBatch];  // tiers 0-1: kd L.N ~ a + i (b + i a2), likewise H.N
@@ -59,7 +59,7 @@ struct SpanSetup {
   float e2(int l) const noexcept { return batch.e2[l][k]; }
 };
 
-#include "span_records.hpp"
+#include "span_records.inl"
 
 inline float dot3(const float* x, const float* y) noexcept { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
 
