@@ -57,7 +57,8 @@ struct LeanCase {
 };
 
 ShadingSetup lean_setup(bool specular, int lights) {
-  static const float dirs[kMaxLights][3] = {{1.0f, 1.0f, 2.0f}, {-1.0f, 0.5f, 1.5f}, {0.3f, -1.0f, 1.0f}, {-0.5f, -0.5f, 2.0f}};
+  static const float dirs[kMaxLights][3] = {
+      {1.0f, 1.0f, 2.0f}, {-1.0f, 0.5f, 1.5f}, {0.3f, -1.0f, 1.0f}, {-0.5f, -0.5f, 2.0f}};
   ShadingSetup s;
   s.material.ambient = 0.1f;
   s.material.diffuse = 0.6f;
@@ -93,7 +94,8 @@ const Pool& pool_for(int length) {
   auto [it, fresh] = pools.try_emplace(length);
   if (fresh) {
     const int lo = length == kMixed ? 1 : length, hi = length == kMixed ? 40 : length;
-    it->second.spans = make_unit_end_pool(lo, hi, kPsiDeg, kPoolPixels, 0x1ea40000u + static_cast<std::uint32_t>(length));
+    it->second.spans =
+        make_unit_end_pool(lo, hi, kPsiDeg, kPoolPixels, 0x1ea40000u + static_cast<std::uint32_t>(length));
     for (const Span& s : it->second.spans) {
       it->second.offsets.push_back(it->second.pixels);
       it->second.pixels += static_cast<std::size_t>(s.count);
@@ -145,7 +147,8 @@ void check(const Shader& shader, const lean::Scene& scene, lean::Kernel ref_both
   ref_both(scene, b.data(), static_cast<std::int32_t>(b.size()));
   const reference::Lighting lit = reference::lighting_from(lean_setup(c.specular, c.lights));
   std::vector<double> phong(pool.pixels);
-  for (std::size_t k = 0; k < pool.spans.size(); ++k) reference::phong_span(lit, pool.spans[k], phong.data() + pool.offsets[k]);
+  for (std::size_t k = 0; k < pool.spans.size(); ++k)
+    reference::phong_span(lit, pool.spans[k], phong.data() + pool.offsets[k]);
   int worst_code = 0;
   for (std::size_t i = 0; i < pool.pixels; ++i) {
     out->max_err = std::max(out->max_err, error_lsb(ours[i], phong[i]));
@@ -248,8 +251,9 @@ double stat_max(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::m
 
 void add(const LeanCase& c) {
   const std::string name = std::string(c.per_call ? "lean-call/" : "lean/") + method_name(c.method) + "/" +
-                           isa_name(c.isa) + "/" + (c.specular ? "specular" : "diffuse") + "/lights:" +
-                           std::to_string(c.lights) + "/len:" + length_name(c.length) + "/out:" + output_name(c.out);
+                           isa_name(c.isa) + "/" + (c.specular ? "specular" : "diffuse") +
+                           "/lights:" + std::to_string(c.lights) + "/len:" + length_name(c.length) +
+                           "/out:" + output_name(c.out);
   auto checked = std::make_shared<Checked>();
   benchmark::RegisterBenchmark(name.c_str(), [c, checked](benchmark::State& s) { run_lean(s, c, checked.get()); })
       ->ComputeStatistics("min", stat_min)
@@ -263,7 +267,9 @@ void register_lean() {
     for (int ii = 0; ii < kIsaCount; ++ii) {
       const Isa isa = static_cast<Isa>(ii);
       // The ISAs this build has, this CPU runs and the reference design is written for (not neon).
-      if (!isa_supported(isa) || lean::kernel_for(isa, lean::Kind::exact, false, true, lean::Output::intensity) == nullptr) continue;
+      if (!isa_supported(isa) ||
+          lean::kernel_for(isa, lean::Kind::exact, false, true, lean::Output::intensity) == nullptr)
+        continue;
       for (bool specular : {false, true}) {
         for (int lights : {1, 4}) {
           for (int o = 0; o < lean::kOutputs; ++o) {

@@ -42,7 +42,7 @@ namespace {
 constexpr int kLengths[] = {1, 4, 16, 64, 256, 2048};
 constexpr int kAnglesDeg[] = {2, 10, 30, 60};
 constexpr float kAdaptiveTolerance = 0.5f;  // LSB; the library default
-constexpr int kPoolPixels = 65536;  // pixels per pool (at least 64 spans); 256 KB of RGBA output
+constexpr int kPoolPixels = 65536;          // pixels per pool (at least 64 spans); 256 KB of RGBA output
 
 struct Case {
   Method method;
@@ -167,8 +167,8 @@ void verify(const Shader& shader, const Case& c, Verified* v) {
   const double refuse = refuse_lsb(c.method, kAdaptiveTolerance);
   if (refuse >= 0.0 && v->max_err > refuse) {
     char msg[160];
-    std::snprintf(msg, sizeof msg, "max error %.4g LSB against float64 Phong exceeds %.4g LSB: not timed",
-                  v->max_err, refuse);
+    std::snprintf(msg, sizeof msg, "max error %.4g LSB against float64 Phong exceeds %.4g LSB: not timed", v->max_err,
+                  refuse);
     v->error = msg;
     return;
   }
@@ -257,9 +257,10 @@ void register_all() {
                                      material_name(specular) + "/len:" + std::to_string(length) +
                                      "/psi:" + std::to_string(psi);
             auto verified = std::make_shared<Verified>();
-            benchmark::RegisterBenchmark(name.c_str(), [c, verified](benchmark::State& s) {
-              run_case(s, c, verified.get());
-            })->ComputeStatistics("min", stat_min)->ComputeStatistics("max", stat_max);
+            benchmark::RegisterBenchmark(name.c_str(),
+                                         [c, verified](benchmark::State& s) { run_case(s, c, verified.get()); })
+                ->ComputeStatistics("min", stat_min)
+                ->ComputeStatistics("max", stat_max);
           }
         }
       }

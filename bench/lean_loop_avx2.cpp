@@ -8,5 +8,7 @@
 #include "lean_loop_kernel.hpp"
 
 namespace spanshade::bench::lean {
-Kernel kernel_for_avx2(Kind k, bool specular, bool one_light, Output o) { return avx2::kernel_for(k, specular, one_light, o); }
+Kernel kernel_for_avx2(Kind k, bool specular, bool one_light, Output o) {
+  return avx2::kernel_for(k, specular, one_light, o);
+}
 }  // namespace spanshade::bench::lean

@@ -13,5 +13,7 @@
 #include "lean_loop_kernel.hpp"
 
 namespace spanshade::bench::lean {
-Kernel kernel_for_avx512(Kind k, bool specular, bool one_light, Output o) { return avx512::kernel_for(k, specular, one_light, o); }
+Kernel kernel_for_avx512(Kind k, bool specular, bool one_light, Output o) {
+  return avx512::kernel_for(k, specular, one_light, o);
+}
 }  // namespace spanshade::bench::lean

@@ -88,7 +88,9 @@ inline F load(const float* p) { return *p; }
 inline void store(float* p, F v) { *p = v; }
 inline void store(std::uint32_t* p, I v) { *p = static_cast<std::uint32_t>(v); }
 template <class T, class V>
-inline void store_first(T* p, V v, int) { store(p, v); }
+inline void store_first(T* p, V v, int) {
+  store(p, v);
+}
 inline F iota() { return 0.0f; }
 #endif
 
@@ -103,10 +105,19 @@ struct Consts {
   // integer in the low mantissa bits, the clamp then on the sum (top: 2^23 + 255).
   F red, green, blue, round, round_alpha, top, top_alpha;
   explicit Consts(const Scene& s)
-      : lights(OneLight ? 1 : s.lights), exponent(s.exponent), zero(0.0f), one(1.0f), three(3.0f), ambient(s.ambient),
-        red(255.0f * s.colour[0]), green(255.0f * s.colour[1]), blue(255.0f * s.colour[2]), round(8388608.0f),
+      : lights(OneLight ? 1 : s.lights),
+        exponent(s.exponent),
+        zero(0.0f),
+        one(1.0f),
+        three(3.0f),
+        ambient(s.ambient),
+        red(255.0f * s.colour[0]),
+        green(255.0f * s.colour[1]),
+        blue(255.0f * s.colour[2]),
+        round(8388608.0f),
         round_alpha(8388608.0f + 65280.0f),  // blue's bits 8-15 are 0xFF: alpha after the shift by 16
-        top(8388608.0f + 255.0f), top_alpha(8388608.0f + 65280.0f + 255.0f) {
+        top(8388608.0f + 255.0f),
+        top_alpha(8388608.0f + 65280.0f + 255.0f) {
     for (int l = 0; l < kMaxLights; ++l) ks[l] = F(s.ks[l]);
   }
 };
@@ -209,7 +220,9 @@ void kernel(const Scene& scene, const SpanJob* jobs, std::int32_t n) {
     }
     const F n0[3] = {load(rec[0]), load(rec[1]), load(rec[2])}, dn[3] = {load(rec[3]), load(rec[4]), load(rec[5])};
     const auto dot = [](const F* x, const F* y) { return fma(x[0], y[0], fma(x[1], y[1], x[2] * y[2])); };
-    const auto dot_const = [](const float* x, const F* y) { return fma(F(x[0]), y[0], fma(F(x[1]), y[1], F(x[2]) * y[2])); };
+    const auto dot_const = [](const float* x, const F* y) {
+      return fma(F(x[0]), y[0], fma(F(x[1]), y[1], F(x[2]) * y[2]));
+    };
     alignas(64) float lane[3 + 4 * kMaxLights][W];
     store(lane[0], dot(n0, n0));
     store(lane[1], F(2.0f) * dot(n0, dn));

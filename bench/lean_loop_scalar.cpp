@@ -4,5 +4,7 @@
 #include "lean_loop_kernel.hpp"
 
 namespace spanshade::bench::lean {
-Kernel kernel_for_scalar(Kind k, bool specular, bool one_light, Output o) { return scalar::kernel_for(k, specular, one_light, o); }
+Kernel kernel_for_scalar(Kind k, bool specular, bool one_light, Output o) {
+  return scalar::kernel_for(k, specular, one_light, o);
+}
 }  // namespace spanshade::bench::lean

@@ -8,5 +8,7 @@
 #include "lean_loop_kernel.hpp"
 
 namespace spanshade::bench::lean {
-Kernel kernel_for_sse41(Kind k, bool specular, bool one_light, Output o) { return sse41::kernel_for(k, specular, one_light, o); }
+Kernel kernel_for_sse41(Kind k, bool specular, bool one_light, Output o) {
+  return sse41::kernel_for(k, specular, one_light, o);
+}
 }  // namespace spanshade::bench::lean

@@ -28,7 +28,8 @@ constexpr int kCallLengths[] = {1, 4, 8, 16};
 
 // The lights and material of bench_lean.cpp's lean comparison.
 ShadingSetup setup_for(bool specular, int lights) {
-  static const float dirs[kMaxLights][3] = {{1.0f, 1.0f, 2.0f}, {-1.0f, 0.5f, 1.5f}, {0.3f, -1.0f, 1.0f}, {-0.5f, -0.5f, 2.0f}};
+  static const float dirs[kMaxLights][3] = {
+      {1.0f, 1.0f, 2.0f}, {-1.0f, 0.5f, 1.5f}, {0.3f, -1.0f, 1.0f}, {-0.5f, -0.5f, 2.0f}};
   ShadingSetup s;
   s.material.ambient = 0.1f;
   s.material.diffuse = 0.6f;
@@ -62,7 +63,8 @@ struct Buffers {
 };
 Buffers buffers_for(int length, lean::Output out) {
   Buffers b;
-  const std::vector<Span> spans = make_unit_end_pool(length, length, 20.0, kSpans * length, 0x10c0u + static_cast<std::uint32_t>(length));
+  const std::vector<Span> spans =
+      make_unit_end_pool(length, length, 20.0, kSpans * length, 0x10c0u + static_cast<std::uint32_t>(length));
   b.intensity.assign(spans.size() * length, 0.0f);
   b.rgba.assign(spans.size() * length, 0u);
   for (std::size_t k = 0; k < spans.size(); ++k) {
@@ -97,7 +99,8 @@ int main(int argc, char** argv) {
   int configs = 0;
   for (int ii = 0; ii < kIsaCount; ++ii) {
     const Isa isa = static_cast<Isa>(ii);
-    if (!isa_supported(isa) || lean::kernel_for(isa, lean::Kind::exact, false, true, lean::Output::intensity) == nullptr) {
+    if (!isa_supported(isa) ||
+        lean::kernel_for(isa, lean::Kind::exact, false, true, lean::Output::intensity) == nullptr) {
       std::printf("skipped %s (not supported here, or no reference design for it)\n", isa_name(isa));
       continue;
     }
@@ -114,8 +117,8 @@ int main(int argc, char** argv) {
                                    (specular ? "specular" : "diffuse") + "/lights:" + std::to_string(lights);
           for (int o = 0; o < lean::kOutputs; ++o) {
             const auto out = static_cast<lean::Output>(o);
-            const lean::Kernel ref = lean::kernel_for(isa, method == Method::floor ? lean::Kind::floor : lean::Kind::exact,
-                                                      specular, lights == 1, out);
+            const lean::Kernel ref = lean::kernel_for(
+                isa, method == Method::floor ? lean::Kind::floor : lean::Kind::exact, specular, lights == 1, out);
             for (int len : kLoopLengths) {
               Buffers b = buffers_for(len, out);
               const auto n = static_cast<std::int32_t>(b.jobs.size());
@@ -131,7 +134,8 @@ int main(int argc, char** argv) {
               count("call" + suffix, 1, [&] {
                 for (const SpanJob& j : b.jobs) shade_span(shader, j.span, j.intensity, j.rgba);
               });
-              count("callref" + suffix, 1, [&] { ref(scene, b.jobs.data(), static_cast<std::int32_t>(b.jobs.size())); });
+              count("callref" + suffix, 1,
+                    [&] { ref(scene, b.jobs.data(), static_cast<std::int32_t>(b.jobs.size())); });
               configs += 2;
             }
           }

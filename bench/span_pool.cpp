@@ -24,7 +24,7 @@ std::vector<Span> make_span_pool(int length, double psi_deg, int spans, std::uin
     const glm::dvec3 w(unit(rng), unit(rng), unit(rng));
     const glm::dvec3 axis = glm::cross(a, w);
     if (glm::length(axis) < 1e-3) continue;
-    const glm::dvec3 u = glm::normalize(axis);              // unit, perpendicular to a
+    const glm::dvec3 u = glm::normalize(axis);                   // unit, perpendicular to a
     const glm::dvec3 b = std::cos(psi) * a + std::sin(psi) * u;  // a rotated by psi towards u
     const glm::dvec3 na = scale(rng) * a, nb = scale(rng) * b;
     const float fa[3] = {float(na.x), float(na.y), float(na.z)};

@@ -14,8 +14,8 @@ namespace spanshade::bench {
 // perpendicular axis. Both ends are then scaled by independent factors in [0.75, 1.25]. Same seed, same pool.
 std::vector<Span> make_span_pool(int length, double psi_deg, int spans, std::uint32_t seed);
 
-// The spans of the lean comparison (bench_lean.cpp): unit end normals psi_deg apart whose bisector lies within 40 deg of +z,
-// n0 = the first end, dn = (second end - first end) / count; lengths uniform in [min_length, max_length], spans
+// The spans of the lean comparison (bench_lean.cpp): unit end normals psi_deg apart whose bisector lies within 40 deg
+// of +z, n0 = the first end, dn = (second end - first end) / count; lengths uniform in [min_length, max_length], spans
 // added until they hold at least `pixels` pixels. Same seed, same pool.
 std::vector<Span> make_unit_end_pool(int min_length, int max_length, double psi_deg, int pixels, std::uint32_t seed);
 

@@ -48,8 +48,8 @@ void print_case() {
     const spanshade::ShadingSetup& s = *g_setup;
     const spanshade::Material& m = s.material;
     std::fprintf(stderr, "setup: method %s isa %s tolerance %a ambient %a diffuse %a specular %a exponent %a",
-                 spanshade::method_name(s.method), spanshade::isa_name(s.isa), s.tolerance_lsb, m.ambient,
-                 m.diffuse, m.specular, m.exponent);
+                 spanshade::method_name(s.method), spanshade::isa_name(s.isa), s.tolerance_lsb, m.ambient, m.diffuse,
+                 m.specular, m.exponent);
     print_vec("colour", m.colour);
     std::fprintf(stderr, "\n  viewer kind %d", static_cast<int>(s.viewer.kind));
     print_vec("direction", s.viewer.direction);
@@ -78,11 +78,26 @@ void print_case() {
 
 // Mostly ordinary values, often edge cases, sometimes raw bit patterns.
 float fuzz_float(FuzzedDataProvider& fdp) {
-  static const float kSpecial[] = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, 1e-30f, -1e-30f, 1e30f, -1e30f,
-                                   std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::min(),
-                                   std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(),
-                                   std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
-                                   std::numeric_limits<float>::quiet_NaN(), 4096.0f, 4096.5f, 1e-7f, 255.0f};
+  static const float kSpecial[] = {0.0f,
+                                   -0.0f,
+                                   1.0f,
+                                   -1.0f,
+                                   0.5f,
+                                   1e-30f,
+                                   -1e-30f,
+                                   1e30f,
+                                   -1e30f,
+                                   std::numeric_limits<float>::denorm_min(),
+                                   std::numeric_limits<float>::min(),
+                                   std::numeric_limits<float>::max(),
+                                   -std::numeric_limits<float>::max(),
+                                   std::numeric_limits<float>::infinity(),
+                                   -std::numeric_limits<float>::infinity(),
+                                   std::numeric_limits<float>::quiet_NaN(),
+                                   4096.0f,
+                                   4096.5f,
+                                   1e-7f,
+                                   255.0f};
   switch (fdp.ConsumeIntegralInRange<int>(0, 7)) {
     case 0: {
       const auto bits = fdp.ConsumeIntegral<std::uint32_t>();
@@ -139,7 +154,8 @@ bool finite_nonneg(float x) { return std::isfinite(x) && x >= 0.0f; }
 // prepare() said ok: the setup must be one spanshade.h allows.
 void check_accepted(const spanshade::ShadingSetup& s) {
   const spanshade::Material& m = s.material;
-  if (!finite_nonneg(m.ambient) || !finite_nonneg(m.diffuse) || !finite_nonneg(m.specular)) fail("accepted", "coefficient");
+  if (!finite_nonneg(m.ambient) || !finite_nonneg(m.diffuse) || !finite_nonneg(m.specular))
+    fail("accepted", "coefficient");
   if (!finite_nonneg(m.exponent) || m.exponent > spanshade::kMaxExponent) fail("accepted", "exponent");
   if (!finite_nonneg(s.tolerance_lsb)) fail("accepted", "tolerance");
   for (float c : m.colour) {
@@ -195,7 +211,8 @@ void check_pixels(const spanshade::ShadingSetup& s, const float* intensity, cons
 
 void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& shader, const spanshade::Span& span,
                     const float* intensity) {
-  const bool exact_family = s.method == Method::exact || s.method == Method::exact_ieee || s.method == Method::exact_naive;
+  const bool exact_family =
+      s.method == Method::exact || s.method == Method::exact_ieee || s.method == Method::exact_naive;
   if (!(exact_family || s.method == Method::adaptive)) return;
   // spanshade.h's bound, at any conditioning: (Sum kd + n Sum ks) 4e-5 + 1e-6 (prepare()'s own kd, ks).
   double kd = 0.0, ks = 0.0;
@@ -267,15 +284,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const int n = valid ? span.count : 0;
     outs.emplace_back(n);
     Buffers& b = outs.back();
-    const bool want_i = fdp.ConsumeIntegralInRange<int>(0, 7) != 0, want_rgba = fdp.ConsumeIntegralInRange<int>(0, 7) != 0;
-    const spanshade::Status s = spanshade::shade_span(shader, span, want_i ? b.i_out() : nullptr,
-                                                      want_rgba ? b.rgba_out() : nullptr);
-    if (s != (valid ? spanshade::Status::ok : spanshade::Status::bad_count)) fail("shade_span status", spanshade::status_message(s));
+    const bool want_i = fdp.ConsumeIntegralInRange<int>(0, 7) != 0,
+               want_rgba = fdp.ConsumeIntegralInRange<int>(0, 7) != 0;
+    const spanshade::Status s =
+        spanshade::shade_span(shader, span, want_i ? b.i_out() : nullptr, want_rgba ? b.rgba_out() : nullptr);
+    if (s != (valid ? spanshade::Status::ok : spanshade::Status::bad_count))
+      fail("shade_span status", spanshade::status_message(s));
     b.check_canaries(want_i ? n : 0, want_rgba ? n : 0);
     if (!valid || !want_i || !want_rgba) {
       span.count = n;  // shade again with both outputs for the remaining checks
       Buffers full(n);
-      if (spanshade::shade_span(shader, span, full.i_out(), full.rgba_out()) != spanshade::Status::ok) fail("shade_span", "retry");
+      if (spanshade::shade_span(shader, span, full.i_out(), full.rgba_out()) != spanshade::Status::ok)
+        fail("shade_span", "retry");
       b = full;
     }
     check_pixels(setup, b.i_out(), b.rgba_out(), n);
@@ -326,11 +346,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                       spanshade::isa_name(spanshade::shader_isa(shader)));
         const Buffers& a = outs[k];
         const Buffers& b = other_outs[k];
-        if (setup.method == Method::exact_ieee && !ftz && !b.same_bits(a)) fail("exact-ieee bit-identical across ISAs", detail);
+        if (setup.method == Method::exact_ieee && !ftz && !b.same_bits(a))
+          fail("exact-ieee bit-identical across ISAs", detail);
         for (int i = 0; i < spans[k].count; ++i) {
           const std::size_t at = static_cast<std::size_t>(kCanary + i);
           for (int c = 0; c < 3; ++c) {
-            const int ca = static_cast<int>((a.rgba[at] >> (8 * c)) & 0xFFu), cb = static_cast<int>((b.rgba[at] >> (8 * c)) & 0xFFu);
+            const int ca = static_cast<int>((a.rgba[at] >> (8 * c)) & 0xFFu),
+                      cb = static_cast<int>((b.rgba[at] >> (8 * c)) & 0xFFu);
             if (std::abs(ca - cb) > codes) fail(ftz ? "FTZ/DAZ changes rgba" : "rgba across ISAs", detail);
           }
           if (ftz && isa == spanshade::shader_isa(shader) && !(std::abs(a.intensity[at] - b.intensity[at]) <= slack)) {

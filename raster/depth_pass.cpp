@@ -123,8 +123,8 @@ SPANSHADE_AVX2 void depth_id_avx2(float* depth, std::uint32_t* ids, int count, f
   if (i < count) {
     const __m256i live = live8(count - i);
     const __m256 z = depth8(i, z0, dz);
-    const __m256 nearer = _mm256_and_ps(_mm256_cmp_ps(z, _mm256_maskload_ps(depth + i, live), _CMP_LT_OQ),
-                                        _mm256_castsi256_ps(live));
+    const __m256 nearer =
+        _mm256_and_ps(_mm256_cmp_ps(z, _mm256_maskload_ps(depth + i, live), _CMP_LT_OQ), _mm256_castsi256_ps(live));
     _mm256_maskstore_ps(depth + i, _mm256_castps_si256(nearer), z);
     _mm256_maskstore_ps(reinterpret_cast<float*>(ids + i), _mm256_castps_si256(nearer), vid);
   }
@@ -143,8 +143,8 @@ SPANSHADE_AVX2 std::uint64_t depth_test64_avx2(float* depth, int n, int i0, floa
   if (k < n) {
     const __m256i live = live8(n - k);
     const __m256 z = depth8(i0 + k, z0, dz);
-    const __m256 nearer = _mm256_and_ps(_mm256_cmp_ps(z, _mm256_maskload_ps(depth + k, live), _CMP_LT_OQ),
-                                        _mm256_castsi256_ps(live));
+    const __m256 nearer =
+        _mm256_and_ps(_mm256_cmp_ps(z, _mm256_maskload_ps(depth + k, live), _CMP_LT_OQ), _mm256_castsi256_ps(live));
     _mm256_maskstore_ps(depth + k, _mm256_castps_si256(nearer), z);
     m |= std::uint64_t(static_cast<unsigned>(_mm256_movemask_ps(nearer))) << k;
   }

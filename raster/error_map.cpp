@@ -76,7 +76,8 @@ double error_scale(double max_lsb) {
 namespace {
 
 std::uint32_t pack(int r, int g, int b) {
-  return static_cast<std::uint32_t>(r) | static_cast<std::uint32_t>(g) << 8 | static_cast<std::uint32_t>(b) << 16 | 0xff000000u;
+  return static_cast<std::uint32_t>(r) | static_cast<std::uint32_t>(g) << 8 | static_cast<std::uint32_t>(b) << 16 |
+         0xff000000u;
 }
 
 // A viridis-like ramp through five anchor colours; t in [0, 1].
@@ -86,17 +87,17 @@ std::uint32_t ramp(double t) {
   const int i = std::min(3, static_cast<int>(t));
   const double f = t - i;
   int c[3];
-  for (int k = 0; k < 3; ++k) c[k] = static_cast<int>(std::lround(anchor[i][k] + f * (anchor[i + 1][k] - anchor[i][k])));
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<int>(std::lround(anchor[i][k] + f * (anchor[i + 1][k] - anchor[i][k])));
   return pack(c[0], c[1], c[2]);
 }
 
 // 5x7 glyphs for the legend's labels: each row's low five bits, leftmost pixel in bit 4.
 const unsigned char* glyph(char c) {
   static const unsigned char digits[10][7] = {
-      {14, 17, 19, 21, 25, 17, 14}, {4, 12, 4, 4, 4, 4, 14},    {14, 17, 1, 2, 4, 8, 31},
-      {31, 2, 4, 2, 1, 17, 14},     {2, 6, 10, 18, 31, 2, 2},   {31, 16, 30, 1, 1, 17, 14},
-      {6, 8, 16, 30, 17, 17, 14},   {31, 1, 2, 4, 8, 8, 8},     {14, 17, 17, 14, 17, 17, 14},
-      {14, 17, 17, 15, 1, 2, 12}};
+      {14, 17, 19, 21, 25, 17, 14}, {4, 12, 4, 4, 4, 4, 14},    {14, 17, 1, 2, 4, 8, 31},   {31, 2, 4, 2, 1, 17, 14},
+      {2, 6, 10, 18, 31, 2, 2},     {31, 16, 30, 1, 1, 17, 14}, {6, 8, 16, 30, 17, 17, 14}, {31, 1, 2, 4, 8, 8, 8},
+      {14, 17, 17, 14, 17, 17, 14}, {14, 17, 17, 15, 1, 2, 12}};
   static const unsigned char dot[7] = {0, 0, 0, 0, 0, 12, 12};
   static const unsigned char minus[7] = {0, 0, 0, 31, 0, 0, 0};
   static const unsigned char plus[7] = {0, 4, 4, 31, 4, 4, 0};
@@ -122,7 +123,8 @@ class Canvas {
  public:
   explicit Canvas(Image* img) : img_(img) {}
   void put(int x, int y, std::uint32_t c) {
-    if (x >= 0 && y >= 0 && x < img_->width && y < img_->height) img_->rgba[static_cast<std::size_t>(y) * img_->width + x] = c;
+    if (x >= 0 && y >= 0 && x < img_->width && y < img_->height)
+      img_->rgba[static_cast<std::size_t>(y) * img_->width + x] = c;
   }
   // Text with its top-left corner at (x, y), each font pixel `s` x `s` image pixels.
   void text(int x, int y, const std::string& t, int s, std::uint32_t c) {

@@ -49,11 +49,11 @@ constexpr int kMaxThreads = 64;
 
 // What one thread accumulates over the bands it takes (padded: threads write these concurrently).
 struct alignas(64) ThreadState {
-  std::vector<float> depth;         // kBandRows x width
-  std::vector<std::uint32_t> ids;   // kBandRows x width
-  std::vector<RowSpan> rows;        // the band's row spans, triangle after triangle
-  std::vector<std::uint32_t> row_begin;  // triangle k of the band has rows[row_begin[k], row_begin[k+1])
-  std::vector<TriangleSpan> spans;  // one triangle's runs in one band, handed to shade_triangle()
+  std::vector<float> depth;                   // kBandRows x width
+  std::vector<std::uint32_t> ids;             // kBandRows x width
+  std::vector<RowSpan> rows;                  // the band's row spans, triangle after triangle
+  std::vector<std::uint32_t> row_begin;       // triangle k of the band has rows[row_begin[k], row_begin[k+1])
+  std::vector<TriangleSpan> spans;            // one triangle's runs in one band, handed to shade_triangle()
   std::vector<SpanRecord> captured, visible;  // capture only
   FrameStats stats;
   Status status = Status::ok;
@@ -68,8 +68,8 @@ struct FrameContext::Impl {
   std::vector<ThreadState> state;
   detail::TriangleSetup setup;
   std::vector<PreparedTriangle> prepared;
-  std::vector<unsigned char> live;           // per triangle: set up and drawn
-  std::vector<std::uint32_t> band_begin;     // band b's triangles are band_list[band_begin[b], band_begin[b+1])
+  std::vector<unsigned char> live;        // per triangle: set up and drawn
+  std::vector<std::uint32_t> band_begin;  // band b's triangles are band_list[band_begin[b], band_begin[b+1])
   std::vector<std::uint32_t> band_list;
   std::vector<std::uint32_t> rgba;
   std::vector<float> intensity;
@@ -218,8 +218,9 @@ struct FrameContext::Impl {
       for (std::uint32_t i = ts.row_begin[kk]; i < ts.row_begin[kk + 1]; ++i) {
         const RowSpan rs = ts.rows[i];
         const std::uint32_t* row = id_row(ts, rs.y, r0, width);
-        runs(rs.y, rs.x0, rs.x1, [&](int x, int n) { return ops->match64(row + x, n, t.index); },
-             [&](int ry, int rx, int rn) { push_span(ts, ry, rx, rn); });
+        runs(
+            rs.y, rs.x0, rs.x1, [&](int x, int n) { return ops->match64(row + x, n, t.index); },
+            [&](int ry, int rx, int rn) { push_span(ts, ry, rx, rn); });
       }
       ts.stats.covered_pixels += shade(shader, t, ts);  // visible runs: each covered pixel once
     }
@@ -237,8 +238,9 @@ struct FrameContext::Impl {
         detail::row_depth(t, y, x0, &z0, &dz);
         float* row = depth_row(ts, y, r0, width);
         ts.stats.rasterized_pixels += static_cast<std::uint64_t>(x1 - x0);
-        runs(y, x0, x1, [&](int x, int n) { return ops->depth_test64(row + x, n, x - x0, z0, dz); },
-             [&](int ry, int rx, int rn) { push_span(ts, ry, rx, rn); });
+        runs(
+            y, x0, x1, [&](int x, int n) { return ops->depth_test64(row + x, n, x - x0, z0, dz); },
+            [&](int ry, int rx, int rn) { push_span(ts, ry, rx, rn); });
       }
       shade(shader, t, ts);
     }
@@ -285,8 +287,9 @@ struct FrameContext::Impl {
         const RowSpan rs = ts.rows[i];
         spans->push_back(record(t, rs.y, rs.x0, rs.x1 - rs.x0));
         const std::uint32_t* row = id_row(ts, rs.y, r0, width);
-        runs(rs.y, rs.x0, rs.x1, [&](int x, int n) { return ops->match64(row + x, n, t.index); },
-             [&](int ry, int rx, int rn) { visible->push_back(record(t, ry, rx, rn)); });
+        runs(
+            rs.y, rs.x0, rs.x1, [&](int x, int n) { return ops->match64(row + x, n, t.index); },
+            [&](int ry, int rx, int rn) { visible->push_back(record(t, ry, rx, rn)); });
       }
     }
     auto by_row = [](const SpanRecord& a, const SpanRecord& c) { return a.y < c.y; };

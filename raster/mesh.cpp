@@ -52,7 +52,8 @@ std::string read_whole_file(const std::string& path) {
   if (!f) fail(path, std::string("cannot open: ") + std::strerror(errno));
   std::string bytes(static_cast<std::size_t>(st.st_size), '\0');
   if (!bytes.empty() && std::fread(&bytes[0], 1, bytes.size(), f.get()) != bytes.size()) {
-    fail(path, std::string("cannot read: ") + (std::ferror(f.get()) ? std::strerror(errno) : "file shrank while reading"));
+    fail(path,
+         std::string("cannot read: ") + (std::ferror(f.get()) ? std::strerror(errno) : "file shrank while reading"));
   }
   if (bytes.empty()) fail(path, "the file is empty");
   return bytes;
@@ -97,8 +98,8 @@ RawMesh import_with_assimp(const std::string& path, const std::string& ext, cons
   // Validate indices; no normal generation (build_mesh() welds first). Polygons are fanned below rather than
   // by aiProcess_Triangulate: Debian's assimp 5.2.5 asserts (abort()) in that step on some malformed PLY files
   // (a NaN coordinate, a garbage face line: tests/data/fuzz_mesh/), which would kill the process.
-  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), aiProcess_ValidateDataStructure,
-                                                     ext.c_str());
+  const aiScene* scene =
+      importer.ReadFileFromMemory(bytes.data(), bytes.size(), aiProcess_ValidateDataStructure, ext.c_str());
   if (!range_error.empty()) fail(path, "malformed mesh: " + range_error);
   if (scene == nullptr) {
     std::string why = importer.GetErrorString();
@@ -158,7 +159,8 @@ Mesh load_mesh(const std::string& path) {
   const std::string bytes = read_whole_file(path);
   precheck_mesh_header(path, ext, bytes);
   // In a child process: assimp 5.2.5 crashes on some malformed files, which must be an error, not a crash.
-  const RawMesh raw = import_isolated(path, [&] { return import_with_assimp(path, ext, bytes); }, bytes.size());
+  const RawMesh raw = import_isolated(
+      path, [&] { return import_with_assimp(path, ext, bytes); }, bytes.size());
   Mesh mesh = build_mesh(path, raw);
   mesh.name = base_name(path);
   return mesh;

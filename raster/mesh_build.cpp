@@ -39,8 +39,8 @@ glm::dvec3 area_normal(const glm::vec3& a, const glm::vec3& b, const glm::vec3& 
 Mesh build_mesh(const std::string& name, const RawMesh& raw) {
   if (raw.triangles.empty()) fail(name, "the mesh has no faces");
   if (raw.triangles.size() > kMaxTriangles) {
-    fail(name, std::to_string(raw.triangles.size()) + " triangles, more than the limit of " +
-                   std::to_string(kMaxTriangles));
+    fail(name,
+         std::to_string(raw.triangles.size()) + " triangles, more than the limit of " + std::to_string(kMaxTriangles));
   }
   for (std::size_t i = 0; i < raw.positions.size(); ++i) {
     if (!finite(raw.positions[i])) fail(name, "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");

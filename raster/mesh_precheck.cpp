@@ -34,10 +34,14 @@ int ply_type_size(const std::string& type) {
   static const char* const two[] = {"short", "ushort", "int16", "uint16"};
   static const char* const four[] = {"int", "uint", "float", "int32", "uint32", "float32"};
   static const char* const eight[] = {"double", "float64"};
-  for (const char* t : one) if (type == t) return 1;
-  for (const char* t : two) if (type == t) return 2;
-  for (const char* t : four) if (type == t) return 4;
-  for (const char* t : eight) if (type == t) return 8;
+  for (const char* t : one)
+    if (type == t) return 1;
+  for (const char* t : two)
+    if (type == t) return 2;
+  for (const char* t : four)
+    if (type == t) return 4;
+  for (const char* t : eight)
+    if (type == t) return 8;
   return 0;
 }
 
@@ -51,7 +55,8 @@ void walk_binary_ply(const std::string& path, const std::string& bytes, std::siz
       for (const auto& p : e.props) {
         std::uint64_t n = 1;
         if (p.list_count_size > 0) {
-          if (bytes.size() - at < static_cast<std::size_t>(p.list_count_size)) at = bytes.size() + 1;
+          if (bytes.size() - at < static_cast<std::size_t>(p.list_count_size))
+            at = bytes.size() + 1;
           else {
             n = 0;
             for (int k = 0; k < p.list_count_size; ++k) {
@@ -83,8 +88,16 @@ void precheck_ply(const std::string& path, const std::string& bytes) {
 
   std::istringstream header(bytes.substr(0, end));
   std::string line, format;
-  struct Property { int size; int list_count_size; };  // list_count_size > 0 for lists (size = item size)
-  struct Element { std::string name; std::uint64_t count; std::uint64_t min_bytes; std::vector<Property> props; };
+  struct Property {
+    int size;
+    int list_count_size;
+  };  // list_count_size > 0 for lists (size = item size)
+  struct Element {
+    std::string name;
+    std::uint64_t count;
+    std::uint64_t min_bytes;
+    std::vector<Property> props;
+  };
   std::vector<Element> elements;
   while (std::getline(header, line)) {
     std::istringstream words(line);
@@ -96,7 +109,8 @@ void precheck_ply(const std::string& path, const std::string& bytes) {
       Element e{};
       std::string count;
       words >> e.name >> count;
-      if (!parse_count(count, &e.count)) fail(path, "malformed PLY header: element '" + e.name + "' has count '" + count + "'");
+      if (!parse_count(count, &e.count))
+        fail(path, "malformed PLY header: element '" + e.name + "' has count '" + count + "'");
       elements.push_back(e);
     } else if (word == "property") {
       if (elements.empty()) fail(path, "malformed PLY header: a property before any element");
@@ -105,7 +119,8 @@ void precheck_ply(const std::string& path, const std::string& bytes) {
       if (type == "list") words >> type >> item;  // the least a list can take is its count
       const int size = ply_type_size(type);
       if (size == 0) fail(path, "malformed PLY header: unknown property type '" + type + "'");
-      if (!item.empty() && ply_type_size(item) == 0) fail(path, "malformed PLY header: unknown property type '" + item + "'");
+      if (!item.empty() && ply_type_size(item) == 0)
+        fail(path, "malformed PLY header: unknown property type '" + item + "'");
       elements.back().props.push_back(item.empty() ? Property{size, 0} : Property{ply_type_size(item), size});
       // ASCII: at least one digit and one separator per property.
       elements.back().min_bytes += format == "ascii" ? 2 : static_cast<std::uint64_t>(size);
@@ -167,7 +182,8 @@ void precheck_stl(const std::string& path, const std::string& bytes) {
   if (says_solid && expected != bytes.size()) return;
   if (expected != bytes.size()) {
     fail(path, "binary STL header declares " + std::to_string(count) + " triangles (" + std::to_string(expected) +
-                   " bytes) but the file has " + std::to_string(bytes.size()) + " bytes (truncated file or absurd count)");
+                   " bytes) but the file has " + std::to_string(bytes.size()) +
+                   " bytes (truncated file or absurd count)");
   }
 }
 

@@ -47,7 +47,8 @@ std::vector<MeshSource> default_mesh_set(const std::string& repo_root, const std
     if (ec) fail(extra_mesh_dir, "cannot list the extra mesh directory: " + ec.message());
     std::sort(files.begin(), files.end());
     for (const std::string& file : files) {
-      const bool bundled = std::any_of(set.begin(), set.end(), [&](const MeshSource& m) { return m.name == stem(file); });
+      const bool bundled =
+          std::any_of(set.begin(), set.end(), [&](const MeshSource& m) { return m.name == stem(file); });
       if (!bundled) set.push_back({stem(file), extra_mesh_dir + "/" + file, {}});
     }
   }

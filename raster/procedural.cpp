@@ -26,7 +26,8 @@ Mesh finish(const std::string& kind, RawMesh raw) {
 Mesh make_sphere(int target_triangles) {
   // 4 s (s - 1) triangles for s stacks: pick the s nearest the target.
   int stacks = 2;
-  while (std::abs(4 * (stacks + 1) * stacks - target_triangles) < std::abs(4 * stacks * (stacks - 1) - target_triangles)) {
+  while (std::abs(4 * (stacks + 1) * stacks - target_triangles) <
+         std::abs(4 * stacks * (stacks - 1) - target_triangles)) {
     ++stacks;
   }
   const int slices = 2 * stacks;
@@ -88,13 +89,12 @@ Mesh make_icosphere(int target_triangles) {
     ++levels;
   }
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<glm::dvec3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                               {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<glm::dvec3> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                               {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (glm::dvec3& q : p) q = glm::normalize(q);
-  std::vector<glm::uvec3> tris = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                  {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                  {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                  {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  std::vector<glm::uvec3> tris = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                  {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                                  {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;
     auto mid = [&](std::uint32_t a, std::uint32_t b) {

@@ -86,11 +86,12 @@ void check_records(const std::vector<SpanRecord>& records, const Frame& f, const
     const SpanRecord& r = records[i];
     const std::string at = std::string(kind) + " " + std::to_string(i);
     if (r.y < 0 || r.y >= f.height || r.x0 < 0 || r.count < 1 || r.x0 > f.width - r.count) {
-      fail(what, at + " (row " + std::to_string(r.y) + ", x " + std::to_string(r.x0) + ", " +
-                     std::to_string(r.count) + " pixels) lies outside the " + std::to_string(f.width) + "x" +
-                     std::to_string(f.height) + " image");
+      fail(what, at + " (row " + std::to_string(r.y) + ", x " + std::to_string(r.x0) + ", " + std::to_string(r.count) +
+                     " pixels) lies outside the " + std::to_string(f.width) + "x" + std::to_string(f.height) +
+                     " image");
     }
-    if (r.triangle >= f.triangle_count) fail(what, at + " names triangle " + std::to_string(r.triangle) + " of " + std::to_string(f.triangle_count));
+    if (r.triangle >= f.triangle_count)
+      fail(what, at + " names triangle " + std::to_string(r.triangle) + " of " + std::to_string(f.triangle_count));
     for (int c = 0; c < 3; ++c) {
       if (!std::isfinite(r.n0[c]) || !std::isfinite(r.dn[c])) fail(what, at + " has a NaN or infinite normal");
     }
@@ -126,13 +127,16 @@ std::string encode_capture(const std::vector<Frame>& frames) {
 
 std::vector<Frame> decode_capture(const std::string& bytes, const std::string& what) {
   Reader in(bytes, what);
-  if (bytes.size() < 16 || in.raw(8) != std::string(kCaptureMagic, 8)) fail(what, "not a spanshade span capture (bad magic)");
+  if (bytes.size() < 16 || in.raw(8) != std::string(kCaptureMagic, 8))
+    fail(what, "not a spanshade span capture (bad magic)");
   const std::uint32_t version = in.u32();
   if (version != kCaptureVersion) {
-    fail(what, "capture version " + std::to_string(version) + " (this build reads version " + std::to_string(kCaptureVersion) + ")");
+    fail(what, "capture version " + std::to_string(version) + " (this build reads version " +
+                   std::to_string(kCaptureVersion) + ")");
   }
   const std::uint32_t frame_count = in.u32();
-  if (frame_count > in.left() / kFrameHeaderBytes) fail(what, "truncated capture: " + std::to_string(frame_count) + " frames declared");
+  if (frame_count > in.left() / kFrameHeaderBytes)
+    fail(what, "truncated capture: " + std::to_string(frame_count) + " frames declared");
   std::vector<Frame> frames(frame_count);
   for (std::uint32_t fi = 0; fi < frame_count; ++fi) {
     Frame& f = frames[fi];
@@ -187,7 +191,9 @@ std::vector<Frame> decode_capture(const std::string& bytes, const std::string& w
     for (const SpanRecord& r : f.visible) {
       for (int k = 0; k < r.count; ++k) {
         const std::size_t at = static_cast<std::size_t>(r.y) * w + static_cast<std::size_t>(r.x0 + k);
-        if (covered[at]) fail(frame_what, "visible runs overlap at pixel (" + std::to_string(r.x0 + k) + ", " + std::to_string(r.y) + ")");
+        if (covered[at])
+          fail(frame_what,
+               "visible runs overlap at pixel (" + std::to_string(r.x0 + k) + ", " + std::to_string(r.y) + ")");
         covered[at] = true;
       }
     }

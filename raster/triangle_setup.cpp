@@ -15,9 +15,16 @@ namespace {
 constexpr float kGuard = 8.0f;
 
 enum : std::uint32_t {
-  kNear = 1u << 0, kFar = 1u << 1,
-  kGuardLeft = 1u << 2, kGuardRight = 1u << 3, kGuardBottom = 1u << 4, kGuardTop = 1u << 5,
-  kLeft = 1u << 6, kRight = 1u << 7, kBottom = 1u << 8, kTop = 1u << 9,
+  kNear = 1u << 0,
+  kFar = 1u << 1,
+  kGuardLeft = 1u << 2,
+  kGuardRight = 1u << 3,
+  kGuardBottom = 1u << 4,
+  kGuardTop = 1u << 5,
+  kLeft = 1u << 6,
+  kRight = 1u << 7,
+  kBottom = 1u << 8,
+  kTop = 1u << 9,
 };
 constexpr std::uint32_t kClipPlanes = kNear | kFar | kGuardLeft | kGuardRight | kGuardBottom | kGuardTop;
 constexpr std::uint32_t kRejectPlanes = kNear | kFar | kLeft | kRight | kBottom | kTop;
@@ -237,7 +244,9 @@ bool mesh_is_closed(const Mesh& mesh) {
   // the surface is still closed there.
   std::vector<std::uint32_t> order(mesh.positions.size()), same(mesh.positions.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-  auto key = [&](std::uint32_t i) { return std::make_tuple(mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z); };
+  auto key = [&](std::uint32_t i) {
+    return std::make_tuple(mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z);
+  };
   std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
   for (std::size_t i = 0; i < order.size(); ++i) {
     same[order[i]] = i > 0 && key(order[i]) == key(order[i - 1]) ? same[order[i - 1]] : order[i];

@@ -31,7 +31,7 @@ struct ScreenEdge {
 };
 
 struct PreparedTriangle {
-  std::uint32_t index = 0;  // into Mesh::triangles
+  std::uint32_t index = 0;      // into Mesh::triangles
   std::int32_t y0 = 0, y1 = 0;  // rows [y0, y1) it may cover, inside the image
   std::int32_t edge_count = 0;
   ScreenEdge edges[kMaxCorners];
@@ -120,9 +120,9 @@ class TriangleSetup {
  private:
   struct Vertex {
     glm::vec4 clip;
-    glm::vec3 view;    // view-space position
-    glm::vec3 normal;  // view-space unit normal
-    float sx, sy;      // screen position (valid when outcode == 0)
+    glm::vec3 view;         // view-space position
+    glm::vec3 normal;       // view-space unit normal
+    float sx, sy;           // screen position (valid when outcode == 0)
     std::uint32_t outcode;  // bit per plane: near, far, guard band -x +x -y +y, viewport -x +x -y +y
   };
   struct Corner {

@@ -31,7 +31,8 @@ class WorkerPool {
   // caller and 1..threads-1 for the workers. fn must not throw.
   template <class Fn>
   void run(int tasks, Fn& fn) {
-    run_erased(tasks, [](void* f, int task, int thread) { (*static_cast<Fn*>(f))(task, thread); }, &fn);
+    run_erased(
+        tasks, [](void* f, int task, int thread) { (*static_cast<Fn*>(f))(task, thread); }, &fn);
   }
 
  private:

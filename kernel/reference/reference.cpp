@@ -42,14 +42,16 @@ Lighting lighting_from(const ShadingSetup& setup) {
     lit.spot_exponent[l] = light.spot_exponent;
     lit.l[l] = unit_or_zero(to_d(setup.lights[l].direction));
     lit.h[l] = setup.viewer.kind == ViewerKind::half_vector ? unit_or_zero(to_d(setup.half_vectors[l]))
-                                                             : unit_or_zero(lit.l[l] + view);
+                                                            : unit_or_zero(lit.l[l] + view);
     lit.kd[l] = double{setup.material.diffuse} * setup.lights[l].intensity;
     lit.ks[l] = double{setup.material.specular} * setup.lights[l].intensity;
   }
   return lit;
 }
 
-double shade_unit(const Lighting& lit, const glm::dvec3& n) { return std::clamp(shade_unit_unclamped(lit, n), 0.0, 1.0); }
+double shade_unit(const Lighting& lit, const glm::dvec3& n) {
+  return std::clamp(shade_unit_unclamped(lit, n), 0.0, 1.0);
+}
 
 double shade_unit_unclamped(const Lighting& lit, const glm::dvec3& n) {
   // A zero normal has no direction: ambient only (spanshade.h), even with exponent 0 (0^0 = 1 lights nothing).
@@ -166,8 +168,8 @@ double phong_pixel_unclamped(const Lighting& lit, const Span& span, int i) {
   const glm::dvec3 zero(0.0);
   if (!finite(n0) || !finite(dn) || !finite(nm)) return lit.positional ? lit.ambient : shade_unit_unclamped(lit, zero);
   // Scale first so that huge or tiny normals neither overflow nor underflow in double.
-  const double big = std::max({std::abs(n0.x), std::abs(n0.y), std::abs(n0.z), std::abs(nm.x), std::abs(nm.y),
-                               std::abs(nm.z)});
+  const double big =
+      std::max({std::abs(n0.x), std::abs(n0.y), std::abs(n0.z), std::abs(nm.x), std::abs(nm.y), std::abs(nm.z)});
   if (!(big > 0.0)) return lit.positional ? lit.ambient : shade_unit_unclamped(lit, zero);
   const glm::dvec3 p = (n0 + double(i) * dn) / big;
   // The kernels' careful path shades a normal shorter than 2^-90 of the span's largest end component (2^e,

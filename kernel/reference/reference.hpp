@@ -24,9 +24,9 @@ struct Lighting {
   glm::dvec3 view{0.0, 0.0, 1.0}, eye{0.0};
   LightKind kind[kMaxLights] = {};
   glm::dvec3 position[kMaxLights];
-  glm::dvec3 attenuation[kMaxLights];    // k_c, k_l, k_q
-  glm::dvec3 spot_axis[kMaxLights];      // unit
-  double spot_cos[kMaxLights] = {};      // cos(cut-off); -2 for no cone
+  glm::dvec3 attenuation[kMaxLights];  // k_c, k_l, k_q
+  glm::dvec3 spot_axis[kMaxLights];    // unit
+  double spot_cos[kMaxLights] = {};    // cos(cut-off); -2 for no cone
   double spot_exponent[kMaxLights] = {};
 };
 Lighting lighting_from(const ShadingSetup& setup);

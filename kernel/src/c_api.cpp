@@ -15,18 +15,17 @@ namespace {
 
 // ---- the mirrors: same values, same sizes, same offsets ----
 static_assert(SPANSHADE_MAX_LIGHTS == kMaxLights && SPANSHADE_MAX_EXPONENT == kMaxExponent &&
-              SPANSHADE_MAX_COEFFICIENT == kMaxCoefficient &&
-              SPANSHADE_MAX_SPAN_PIXELS == kMaxSpanPixels && SPANSHADE_METHOD_COUNT == kMethodCount &&
-              SPANSHADE_ISA_COUNT == kIsaCount);
-static_assert(SPANSHADE_METHOD_EXACT_NAIVE == int(Method::exact_naive) && SPANSHADE_METHOD_EXACT == int(Method::exact) &&
-              SPANSHADE_METHOD_EXACT_IEEE == int(Method::exact_ieee) && SPANSHADE_METHOD_GOURAUD == int(Method::gouraud) &&
-              SPANSHADE_METHOD_LYON == int(Method::lyon) && SPANSHADE_METHOD_ANGULAR == int(Method::angular) &&
+              SPANSHADE_MAX_COEFFICIENT == kMaxCoefficient && SPANSHADE_MAX_SPAN_PIXELS == kMaxSpanPixels &&
+              SPANSHADE_METHOD_COUNT == kMethodCount && SPANSHADE_ISA_COUNT == kIsaCount);
+static_assert(SPANSHADE_METHOD_EXACT_NAIVE == int(Method::exact_naive) &&
+              SPANSHADE_METHOD_EXACT == int(Method::exact) && SPANSHADE_METHOD_EXACT_IEEE == int(Method::exact_ieee) &&
+              SPANSHADE_METHOD_GOURAUD == int(Method::gouraud) && SPANSHADE_METHOD_LYON == int(Method::lyon) &&
+              SPANSHADE_METHOD_ANGULAR == int(Method::angular) &&
               SPANSHADE_METHOD_BISECTION == int(Method::bisection) &&
               SPANSHADE_METHOD_ADAPTIVE == int(Method::adaptive) && SPANSHADE_METHOD_FLOOR == int(Method::floor));
 static_assert(SPANSHADE_ISA_SCALAR == int(Isa::scalar) && SPANSHADE_ISA_SSE41 == int(Isa::sse41) &&
               SPANSHADE_ISA_AVX2 == int(Isa::avx2) && SPANSHADE_ISA_AVX512 == int(Isa::avx512) &&
-              SPANSHADE_ISA_NEON == int(Isa::neon) &&
-              SPANSHADE_ISA_BEST == int(Isa::best));
+              SPANSHADE_ISA_NEON == int(Isa::neon) && SPANSHADE_ISA_BEST == int(Isa::best));
 static_assert(SPANSHADE_STATUS_OK == int(Status::ok) && SPANSHADE_STATUS_BAD_METHOD == int(Status::bad_method) &&
               SPANSHADE_STATUS_BAD_ISA == int(Status::bad_isa) &&
               SPANSHADE_STATUS_ISA_NOT_COMPILED == int(Status::isa_not_compiled) &&
@@ -50,8 +49,8 @@ static_assert(SPANSHADE_STATUS_OK == int(Status::ok) && SPANSHADE_STATUS_BAD_MET
               SPANSHADE_STATUS_BAD_FORMAT == int(Status::bad_format));
 static_assert(SPANSHADE_FORMAT_RGBA8 == int(PixelFormat::rgba8) && SPANSHADE_FORMAT_BGRA8 == int(PixelFormat::bgra8) &&
               SPANSHADE_FORMAT_COUNT == kPixelFormatCount);
-static_assert(SPANSHADE_LIGHT_DIRECTIONAL == int(LightKind::directional) && SPANSHADE_LIGHT_POINT == int(LightKind::point) &&
-              SPANSHADE_LIGHT_SPOT == int(LightKind::spot));
+static_assert(SPANSHADE_LIGHT_DIRECTIONAL == int(LightKind::directional) &&
+              SPANSHADE_LIGHT_POINT == int(LightKind::point) && SPANSHADE_LIGHT_SPOT == int(LightKind::spot));
 static_assert(SPANSHADE_VIEWER_INFINITE == int(ViewerKind::infinite) &&
               SPANSHADE_VIEWER_HALF_VECTOR == int(ViewerKind::half_vector) &&
               SPANSHADE_VIEWER_LOCAL == int(ViewerKind::local));
@@ -139,7 +138,9 @@ const Shader& shader_of(const spanshade_shader& s) noexcept {
 static_assert(sizeof(SpanQueue) <= SPANSHADE_SPAN_QUEUE_SIZE, "grow SPANSHADE_SPAN_QUEUE_SIZE (an ABI break)");
 static_assert(alignof(SpanQueue) <= alignof(spanshade_span_queue));
 
-SpanQueue& queue_of(spanshade_span_queue& q) noexcept { return *std::launder(reinterpret_cast<SpanQueue*>(q.opaque.bytes)); }
+SpanQueue& queue_of(spanshade_span_queue& q) noexcept {
+  return *std::launder(reinterpret_cast<SpanQueue*>(q.opaque.bytes));
+}
 const SpanQueue& queue_of(const spanshade_span_queue& q) noexcept {
   return *std::launder(reinterpret_cast<const SpanQueue*>(q.opaque.bytes));
 }
@@ -179,8 +180,7 @@ spanshade_span spanshade_span_between(int32_t count, const float na[3], const fl
   return copy_as<spanshade_span>(span_between(count, na, nb));
 }
 
-int spanshade_shade_span(const spanshade_shader* shader, const spanshade_span* span, float* intensity,
-                         uint32_t* rgba) {
+int spanshade_shade_span(const spanshade_shader* shader, const spanshade_span* span, float* intensity, uint32_t* rgba) {
   if (shader == nullptr || span == nullptr) return int(Status::null_argument);
   return int(shade_span(shader_of(*shader), copy_as<Span>(*span), intensity, rgba));
 }

@@ -39,8 +39,8 @@ CpuFeatures detect() noexcept {
   const bool fma = (c & bit_FMA) != 0;
   if (!osxsave) return f;  // the OS does not save the wider registers: nothing beyond SSE
   const std::uint64_t xcr0 = read_xcr0();
-  const bool os_avx = (xcr0 & 0x6) == 0x6;        // XMM and YMM state
-  const bool os_avx512 = (xcr0 & 0xE6) == 0xE6;   // + opmask, ZMM_Hi256, Hi16_ZMM
+  const bool os_avx = (xcr0 & 0x6) == 0x6;       // XMM and YMM state
+  const bool os_avx512 = (xcr0 & 0xE6) == 0xE6;  // + opmask, ZMM_Hi256, Hi16_ZMM
   unsigned a7 = 0, b7 = 0, c7 = 0, d7 = 0;
   if (!__get_cpuid_count(7, 0, &a7, &b7, &c7, &d7)) return f;
   f.avx2 = avx && fma && os_avx && (b7 & bit_AVX2) != 0;

@@ -1,4 +1,5 @@
-// The avx512 span kernels. Built with: -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl -mavx2 -mfma, and -ffp-contract=off like the whole library.
+// The avx512 span kernels. Built with: -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl -mavx2 -mfma, and
+// -ffp-contract=off like the whole library.
 #ifndef __AVX512BW__
 #error "isa_avx512.cpp must be compiled with -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl -mavx2 -mfma"
 #endif

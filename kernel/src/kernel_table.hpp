@@ -31,7 +31,7 @@ inline constexpr bool kOneLight = static_cast<int>(V) >= kOneLightVariants;
 // shades them, a column per material (Variant diffuse, specular_int, specular_general: the light count is a
 // loop bound there, each pixel already does far more than the loop costs) and per scene: infinite or local
 // viewer, with or without light factors (attenuation, spot cones), so a scene pays only for what it has.
-inline constexpr int kPositionalRows = 5;    // floor, exact-naive, exact, exact-ieee, adaptive
+inline constexpr int kPositionalRows = 5;  // floor, exact-naive, exact, exact-ieee, adaptive
 inline constexpr int kPositionalScenes = 4;
 constexpr int positional_row(Method m) noexcept {
   switch (m) {
@@ -63,6 +63,6 @@ extern const KernelTable kAvx512Table;
 extern const KernelTable kNeonTable;
 
 // Bounds the kernels rely on.
-inline constexpr int kMaxLevel = 13;          // bisection depth cap: 8192 segments (docs/MATH.md §4.6)
+inline constexpr int kMaxLevel = 13;  // bisection depth cap: 8192 segments (docs/MATH.md §4.6)
 
 }  // namespace spanshade::detail

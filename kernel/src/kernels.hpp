@@ -16,10 +16,10 @@
 #include "triangle_state.hpp"
 
 namespace spanshade::SPANSHADE_ISA_NS {
-using detail::Variant;
 using detail::kIntExponent;
 using detail::kOneLight;
 using detail::kSpecular;
+using detail::Variant;
 
 #include "span_setup.inl"
 #if defined(__SSE4_1__)
@@ -77,7 +77,9 @@ SPANSHADE_INLINE void shade_ok(const Shading<Arch, V>& sh, const SpanArgs& args,
   }
 }
 
-inline SpanArgs args_of(const SpanJob& j) noexcept { return SpanArgs{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba}; }
+inline SpanArgs args_of(const SpanJob& j) noexcept {
+  return SpanArgs{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba};
+}
 
 // Shades the spans in slots [0, n) of a setup batch whose every span is in state kSpanOk; job(k) gives slot
 // k's count and outputs.
@@ -93,10 +95,11 @@ SPANSHADE_INLINE void shade_batch(const Shading<Arch, V>& sh, const SpanBatch& b
 // tested. Out of line, so that the common loop stays small (and its constants in registers: none escapes).
 // SetupArch: the lanes of the setup (ScalarArch for a single span, as in span_kernel).
 template <class SetupArch, class Arch, Method M, Variant V>
-__attribute__((noinline)) void shade_batch_careful(const Prepared& p, const SpanJob* part, int n, SpanBatch& batch) noexcept {
+__attribute__((noinline)) void shade_batch_careful(const Prepared& p, const SpanJob* part, int n,
+                                                   SpanBatch& batch) noexcept {
   if constexpr (M == Method::adaptive) {
-    careful_setup<SetupArch, SetupNeeds<Arch, M, V>>(p, part, n, batch,
-                                                     [&](SpanBatch& b, int v) { classify_lanes<SetupArch, V, true>(p, b, v); });
+    careful_setup<SetupArch, SetupNeeds<Arch, M, V>>(
+        p, part, n, batch, [&](SpanBatch& b, int v) { classify_lanes<SetupArch, V, true>(p, b, v); });
   } else {
     careful_setup<SetupArch, SetupNeeds<Arch, M, V>>(p, part, n, batch, [](SpanBatch&, int) {});
   }
@@ -116,7 +119,8 @@ __attribute__((noinline)) void shade_batch_careful(const Prepared& p, const Span
 // run the loop with r = 1 for all of them: one predictable branch per batch (smooth regions give whole
 // batches of tier 0) instead of an unpredictable one per span. Bit-identical to the mixed-batch loop.
 template <class Arch, Variant V, class Job>
-SPANSHADE_INLINE bool shade_batch_if_flat(const Shading<Arch, V>& sh, const SpanBatch& batch, int n, Job&& job) noexcept {
+SPANSHADE_INLINE bool shade_batch_if_flat(const Shading<Arch, V>& sh, const SpanBatch& batch, int n,
+                                          Job&& job) noexcept {
   for (int k = 0; k < n; ++k) {
     if (batch.tier[k] != 0) return false;
   }
@@ -146,7 +150,8 @@ __attribute__((noinline)) void shade_single(const Prepared& p, const SpanJob& jo
   }
 #endif
   SpanBatch batch;
-  if (__builtin_expect(!setup_batch<ScalarArch, SetupNeeds<Arch, M, V>>(p, &job, 1, batch, [](SpanBatch&, int) {}), 0)) {
+  if (__builtin_expect(!setup_batch<ScalarArch, SetupNeeds<Arch, M, V>>(p, &job, 1, batch, [](SpanBatch&, int) {}),
+                       0)) {
     shade_batch_careful<ScalarArch, Arch, M, V>(p, &job, 1, batch);
     return;
   }
@@ -218,10 +223,14 @@ constexpr void fill_positional_cell(detail::KernelTable& t, int row) noexcept {
   t.positional_fns[row][v][detail::positional_scene(true, false)] = &positional_span_kernel<Arch, M, V, true, false>;
   t.positional_fns[row][v][detail::positional_scene(false, true)] = &positional_span_kernel<Arch, M, V, false, true>;
   t.positional_fns[row][v][detail::positional_scene(true, true)] = &positional_span_kernel<Arch, M, V, true, true>;
-  t.positional_triangle_fns[row][v][detail::positional_scene(false, false)] = &positional_triangle_kernel<Arch, M, V, false, false>;
-  t.positional_triangle_fns[row][v][detail::positional_scene(true, false)] = &positional_triangle_kernel<Arch, M, V, true, false>;
-  t.positional_triangle_fns[row][v][detail::positional_scene(false, true)] = &positional_triangle_kernel<Arch, M, V, false, true>;
-  t.positional_triangle_fns[row][v][detail::positional_scene(true, true)] = &positional_triangle_kernel<Arch, M, V, true, true>;
+  t.positional_triangle_fns[row][v][detail::positional_scene(false, false)] =
+      &positional_triangle_kernel<Arch, M, V, false, false>;
+  t.positional_triangle_fns[row][v][detail::positional_scene(true, false)] =
+      &positional_triangle_kernel<Arch, M, V, true, false>;
+  t.positional_triangle_fns[row][v][detail::positional_scene(false, true)] =
+      &positional_triangle_kernel<Arch, M, V, false, true>;
+  t.positional_triangle_fns[row][v][detail::positional_scene(true, true)] =
+      &positional_triangle_kernel<Arch, M, V, true, true>;
 }
 template <class Arch, Method M>
 constexpr void fill_positional_row(detail::KernelTable& t) noexcept {

@@ -145,8 +145,8 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
       const F e = vload_lanes<Arch>(&s.e[l][v]) * shrink, f = vload_lanes<Arch>(&s.f[l][v]) * shrink;
       const F top = vmin(one, top_of(e, f) + delta);
       const float n = p.exponent;
-      const F slope = n >= 1.0f ? broadcast<F>(n) * (kIntExponent<V> ? pow_int(top, p.int_exponent - 1)
-                                                                               : pow_general(top, n - 1.0f))
+      const F slope = n >= 1.0f ? broadcast<F>(n) *
+                                      (kIntExponent<V> ? pow_int(top, p.int_exponent - 1) : pow_general(top, n - 1.0f))
                                 : zero;
       fit_error = fit_error + broadcast<F>(p.lights[l].ks) * slope * amplitude(p.lights[l].h) * delta;
     }
@@ -187,7 +187,7 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
 // power-of-two number of vectors), each with its own three normalized nodes (its ends and midpoint, the
 // paper's bisection one level further per halving). The bound of a segment is the span's (the same line, so
 // the same k, and an |N| no smaller) times (L / m)^3, since it grows with the cube of the length.
-inline constexpr float kSegmentMargin = 1e-5f;  // rounding of the segment nodes, in intensity
+inline constexpr float kSegmentMargin = 1e-5f;   // rounding of the segment nodes, in intensity
 inline constexpr std::int32_t kMinSegment = 16;  // pixels: a multiple of every ISA's width
 // Below this, exact shading beats the segments' scalar node chain (measured on AVX-512: 64 px at psi 30 deg
 // 0.45x exact, 256 px 0.80x, 512 px about even, 2048 px 1.29x).
@@ -199,7 +199,8 @@ SPANSHADE_INLINE bool shade_segments(const Shading<Arch, V>& sh, const SpanArgs&
   constexpr int W = Lanes<Arch>::kWidth;
   const Prepared& p = sh.p;
   const float room = p.budget - kSegmentMargin;
-  if (s.count < kSegmentMinPixels || !(room > 0.0f) || !(s.fit_error() > 0.0f) || !(s.fit_error() < 1e30f)) return false;
+  if (s.count < kSegmentMinPixels || !(room > 0.0f) || !(s.fit_error() > 0.0f) || !(s.fit_error() < 1e30f))
+    return false;
   // Largest L = kMinSegment 2^j with (L / m)^3 fit_error <= room (the same segments on every ISA).
   const float longest = static_cast<float>(s.m) * std::cbrt(room / s.fit_error());
   std::int32_t seg = kMinSegment;
@@ -246,8 +247,8 @@ bool shade_adaptive_tier2(const Shading<Arch, V>& sh, const SpanArgs& args, cons
   if (s.count < kBisectMinPixels || s.m == 0 || !(p.gap_max > 0.0f)) return false;
   UnitEnds u;
   if (!unit_ends(p, s, u)) return false;
-  const float tan_half = std::sqrt(u.chord2) / u.z1;   // |Nb - Na| / |Nb + Na| = tan(psi/2)
-  if (!(tan_half <= 0.41421356f)) return false;        // psi > 45 deg
+  const float tan_half = std::sqrt(u.chord2) / u.z1;  // |Nb - Na| / |Nb + Na| = tan(psi/2)
+  if (!(tan_half <= 0.41421356f)) return false;       // psi > 45 deg
   if (!(arc_gap_bound(s, tan_half) <= p.gap_max)) return false;
 
   const float one_minus_cos = 0.5f * u.chord2;

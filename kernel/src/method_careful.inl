@@ -17,10 +17,10 @@
 // The recentred, rescaled span: P(i) = nc + (i - c) dn, for the careful path and gouraud's zero pixels.
 struct Recentred {
   float nc[3], dn[3];
-  float c;            // pixel index of nc
-  bool zero_at_c;     // P(c) == 0 exactly (in real arithmetic)
+  float c;         // pixel index of nc
+  bool zero_at_c;  // P(c) == 0 exactly (in real arithmetic)
 };
-inline constexpr int kCarefulTopExponent = 60;  // the longest end component is scaled into [2^60, 2^61)
+inline constexpr int kCarefulTopExponent = 60;         // the longest end component is scaled into [2^60, 2^61)
 inline constexpr float kCarefulMinLength2 = 0x1p-60f;  // scaled |P|^2 below this shades as a zero normal
 
 // Components below the normal range are flushed here, explicitly, so that FTZ/DAZ cannot change them.
@@ -54,7 +54,8 @@ inline Recentred recentre(const SpanSetup& s) noexcept {
 }
 
 template <class Arch, Variant V>
-__attribute__((noinline)) void shade_exact_careful(const Prepared& p, const SpanArgs& args, const SpanSetup& s) noexcept {
+__attribute__((noinline)) void shade_exact_careful(const Prepared& p, const SpanArgs& args,
+                                                   const SpanSetup& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const Recentred r = recentre(s);
   const F c = broadcast<F>(r.c);

@@ -56,7 +56,8 @@ SPANSHADE_INLINE Coef<Arch, V, Quadratic> coef_of(const Sh& sh, const S& s) noex
 
 // One vector of pixels with no normalization: the dot products of the unnormalized normal as they are.
 template <class Arch, Variant V, class C>
-SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Shading<Arch, V>& sh, const C& c, typename Lanes<Arch>::F idx) noexcept {
+SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Shading<Arch, V>& sh, const C& c,
+                                                     typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
   return shade_unit<Arch, V, true>(sh, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
     d = vfma(c.b[l], idx, c.a[l]);
@@ -69,7 +70,8 @@ SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Shading<Arch, V>& sh,
 // with a2 = e2 = 0 (tier 0) fma(0, i, b) = b exactly, so a span shades to the same bits in a batch of tier-0
 // spans (floor_pixel) and in a mixed one (this loop): shade_spans() == shade_span().
 template <class Arch, Variant V, class C>
-SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Shading<Arch, V>& sh, const C& c, typename Lanes<Arch>::F idx) noexcept {
+SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Shading<Arch, V>& sh, const C& c,
+                                                      typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
   return shade_unit<Arch, V, true>(sh, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
     d = vfma(vfma(c.a2[l], idx, c.b[l]), idx, c.a[l]);
@@ -79,7 +81,8 @@ SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Shading<Arch, V>& sh
 
 // The same for coefficients read through accessors (c.a(l), ...: the positional kernels' PosFitCoef), unfused.
 template <class Arch, Variant V, class Acc>
-SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Prepared& p, const Acc& c, typename Lanes<Arch>::F idx) noexcept {
+SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Prepared& p, const Acc& c,
+                                                      typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
   return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
     d = vfma(vfma(c.a2(l), idx, c.b(l)), idx, c.a(l));
@@ -87,11 +90,11 @@ SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Prepared& p, const A
   });
 }
 
-
 // One vector of pixels of exact Phong in dot form (or, with Mode = unit, adaptive's tier-0 batches: the
 // floor's pixels on dot products that already carry the span's constant).
 template <class Arch, Variant V, RFrom Mode, class C>
-SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Shading<Arch, V>& sh, const C& c, typename Lanes<Arch>::F idx) noexcept {
+SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Shading<Arch, V>& sh, const C& c,
+                                                        typename Lanes<Arch>::F idx) noexcept {
   using F = typename Lanes<Arch>::F;
   if constexpr (Mode == RFrom::unit) {
     return floor_pixel<Arch, V>(sh, c, idx);
@@ -112,7 +115,8 @@ SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Shading<Arch, V>& 
     // r > 0, so max(a + i b, 0) r = max((a + i b) r, 0): one multiply for all lights.
     F sum = madd<kFused>(diffuse, r, sh.ambient);
     if constexpr (kSpecular<V>) {
-      for (int l = 0; l < sh.count(); ++l) sum = add_specular<V, kFused>(sh, sum, madd<kFused>(c.f[l], idx, c.e[l]) * r, l);
+      for (int l = 0; l < sh.count(); ++l)
+        sum = add_specular<V, kFused>(sh, sum, madd<kFused>(c.f[l], idx, c.e[l]) * r, l);
     }
     return sum;
   }
@@ -122,16 +126,16 @@ template <class Arch, Variant V, bool Tight = true, class S>
 SPANSHADE_INLINE void fitted_loop(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const auto c = coef_of<Arch, V, true, false>(sh, s);
-  for_each_vector<Arch, true, Tight>(sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(sh, c, idx); });
+  for_each_vector<Arch, true, Tight>(sh, args,
+                                     [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(sh, c, idx); });
 }
 
 template <class Arch, Variant V, RFrom Mode, bool Tight = true, class S>
 SPANSHADE_INLINE void dot_form_loop(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const auto c = coef_of<Arch, V, false, Mode != RFrom::unit>(sh, s);
-  for_each_vector<Arch, Mode != RFrom::ieee, Tight>(sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
-    return dot_form_pixel<Arch, V, Mode>(sh, c, idx);
-  });
+  for_each_vector<Arch, Mode != RFrom::ieee, Tight>(
+      sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return dot_form_pixel<Arch, V, Mode>(sh, c, idx); });
 }
 
 // Mode: rsqrt_nr or rsqrt_nr_quad (`exact`, as its setup stored |P|^2), or ieee (`exact-ieee`).
@@ -205,8 +209,7 @@ SPANSHADE_INLINE void shade_lyon(const Shading<Arch, V>& sh, const SpanArgs& arg
   const float c2 = 1.0f / (std::sqrt(s.q0()) * std::sqrt(s.qm()));  // c^2 = 1 / (|P(0)| |P(m)|)
   const float c = std::sqrt(c2);
   const F sq0 = broadcast<F>(c2 * s.q0()), sq1 = broadcast<F>(c2 * s.q1()), sq2 = broadcast<F>(c2 * s.q2());
-  const F k2 = broadcast<F>(3.0f * c / 8.0f), k1 = broadcast<F>(-10.0f * c / 8.0f),
-          k0 = broadcast<F>(15.0f * c / 8.0f);
+  const F k2 = broadcast<F>(3.0f * c / 8.0f), k1 = broadcast<F>(-10.0f * c / 8.0f), k0 = broadcast<F>(15.0f * c / 8.0f);
   const auto co = coef_of<Arch, V, false, false>(sh, s);
   for_each_vector<Arch, true, Tight>(sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     const F sl = vfma(vfma(sq2, idx, sq1), idx, sq0);

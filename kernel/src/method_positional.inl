@@ -22,7 +22,7 @@ struct PosBatch {
   alignas(64) float rr[3][kBatch];  // |R|^2 (local viewer)
   alignas(64) float pr[3][kBatch];  // P.R (local viewer) or P.V (infinite: linear)
   alignas(64) float qq[kMaxLights][3][kBatch], pq[kMaxLights][3][kBatch], qr[kMaxLights][3][kBatch];
-  alignas(64) float sq[kMaxLights][2][kBatch];               // S.Q, linear (spot lights)
+  alignas(64) float sq[kMaxLights][2][kBatch];                             // S.Q, linear (spot lights)
   alignas(64) float q0[kMaxLights][3][kBatch], dq[kMaxLights][3][kBatch];  // Q itself (vector form)
   alignas(64) float r0[3][kBatch], dr[3][kBatch];                          // R itself (vector form)
   alignas(64) std::int32_t state[kBatch];
@@ -70,19 +70,19 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
     const F wm = w0[c] + mf * dw[c];
     probe = probe + (w0[c] - w0[c]) + (dw[c] - dw[c]) + (wm - wm);
   }
-  const auto dot = [](const F* x, const F* y) SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-  const auto store3 = [&](float (*row)[kBatch], F c0, F c1, F c2) SPANSHADE_LAMBDA_INLINE {
+  const auto dot = [](const F* x, const F* y)
+                       SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const auto store3 = [&](float(*row)[kBatch], F c0, F c1, F c2) SPANSHADE_LAMBDA_INLINE {
     vstore(&row[0][v], c0);
     vstore(&row[1][v], c1);
     vstore(&row[2][v], c2);
   };
   // |A|^2 and A.B of affine vectors as quadratics.
-  const auto square = [&](float (*row)[kBatch], const F* a, const F* da) SPANSHADE_LAMBDA_INLINE {
+  const auto square = [&](float(*row)[kBatch], const F* a, const F* da) SPANSHADE_LAMBDA_INLINE {
     store3(row, dot(a, a), broadcast<F>(2.0f) * dot(a, da), dot(da, da));
   };
-  const auto product = [&](float (*row)[kBatch], const F* a, const F* da, const F* b, const F* db) SPANSHADE_LAMBDA_INLINE {
-    store3(row, dot(a, b), dot(a, db) + dot(da, b), dot(da, db));
-  };
+  const auto product = [&](float(*row)[kBatch], const F* a, const F* da, const F* b, const F* db)
+                           SPANSHADE_LAMBDA_INLINE { store3(row, dot(a, b), dot(a, db) + dot(da, b), dot(da, db)); };
   const auto end_of = [&](const F* a, const F* da, F* am) SPANSHADE_LAMBDA_INLINE {
     for (int c = 0; c < 3; ++c) am[c] = a[c] + mf * da[c];
   };
@@ -158,8 +158,9 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   const auto overflow = !(coef == zero);
   const auto finite_in = probe == zero;
   const auto ambient = (!finite_in) | (!(big_n > zero));
-  const F state = vselect(ambient, broadcast<F>(float(kSpanAmbient)),
-                          vselect(near | behind | overflow, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk))));
+  const F state =
+      vselect(ambient, broadcast<F>(float(kSpanAmbient)),
+              vselect(near | behind | overflow, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk))));
   store_codes<Arch>(&s.state[v], state);
   const auto out_n = (big_n < broadcast<F>(0x1p-40f)) | (big_n > broadcast<F>(0x1p40f));
   const auto out_p = !((big_p >= broadcast<F>(0x1p-40f)) & (big_p <= broadcast<F>(0x1p40f)));
@@ -170,7 +171,7 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
 // float (the product of two floats is exact in double), so a light close to the surface keeps the digits the
 // float difference would cancel; the same on every ISA. A directional light's Q is its unit direction.
 inline void pos_vectors(const Prepared& p, PosBatch& s, int k) noexcept {
-  const auto towards = [&](const float* pos, float (*a)[kBatch], float (*da)[kBatch]) {
+  const auto towards = [&](const float* pos, float(*a)[kBatch], float(*da)[kBatch]) {
     for (int c = 0; c < 3; ++c) {
       a[c][k] = static_cast<float>(double(pos[c]) * double(s.p0[3][k]) - double(s.p0[c][k]));
       da[c][k] = static_cast<float>(double(pos[c]) * double(s.dp[3][k]) - double(s.dp[c][k]));
@@ -323,7 +324,7 @@ SPANSHADE_INLINE void pos_dot_loop(const Prepared& p, const SpanArgs& args, cons
   struct Quad {
     F c0, c1, c2;
   };
-  const auto quad_of = [&](const float (*row)[kBatch]) SPANSHADE_LAMBDA_INLINE {
+  const auto quad_of = [&](const float(*row)[kBatch]) SPANSHADE_LAMBDA_INLINE {
     return Quad{broadcast<F>(row[0][k]), broadcast<F>(row[1][k]), broadcast<F>(row[2][k])};
   };
   const auto at = [&](const Quad& c, F i) SPANSHADE_LAMBDA_INLINE { return madd(madd(c.c2, i, c.c1), i, c.c0); };
@@ -384,7 +385,7 @@ template <class Arch, Variant V, bool Local, bool Factors>
 SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, const PosBatch& b, int k) noexcept {
   using F = typename Lanes<Arch>::F;
   const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f);
-  const auto affine = [&](const float (*a)[kBatch], const float (*da)[kBatch], F i, F* out) SPANSHADE_LAMBDA_INLINE {
+  const auto affine = [&](const float(*a)[kBatch], const float(*da)[kBatch], F i, F* out) SPANSHADE_LAMBDA_INLINE {
     for (int c = 0; c < 3; ++c) out[c] = broadcast<F>(a[c][k]) + i * broadcast<F>(da[c][k]);
   };
   // Unit vector of a (zero where a has zero length) and |a|.
@@ -395,7 +396,8 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
     for (int c = 0; c < 3; ++c) out[c] = vselect(live, vdiv(a[c], safe), zero);
     return len;
   };
-  const auto dot = [](const F* x, const F* y) SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const auto dot = [](const F* x, const F* y)
+                       SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
   const int lights = p.light_count;
   for_each_vector<Arch>(p, args, [&](F i) SPANSHADE_LAMBDA_INLINE {
     F P[3], N[3], R[3], Vu[3];
@@ -496,7 +498,8 @@ void positional_span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t
 // shade_triangle() for positional scenes: each span's n0, dn, p0, dp from the triangle's planes (in double,
 // shared by every ISA), then the span kernel above.
 template <class Arch, Method M, Variant V, bool Local, bool Factors>
-void positional_triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept {
+void positional_triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan* spans,
+                                std::int32_t n) noexcept {
   detail::TrianglePlanes planes;
   detail::triangle_planes(tri, &planes);
   SpanJob jobs[kBatch];

@@ -46,7 +46,7 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   struct Quad {
     F c0, c1, c2;
   };
-  const auto quad = [&](const float (*row)[kBatch]) SPANSHADE_LAMBDA_INLINE {
+  const auto quad = [&](const float(*row)[kBatch]) SPANSHADE_LAMBDA_INLINE {
     return Quad{vload_lanes<Arch>(&row[0][v]), vload_lanes<Arch>(&row[1][v]), vload_lanes<Arch>(&row[2][v])};
   };
   const auto at = [](const Quad& c, F t) SPANSHADE_LAMBDA_INLINE { return c.c0 + t * (c.c1 + t * c.c2); };
@@ -75,8 +75,9 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   const F margin = broadcast<F>(kPosFitMargin);
   F error = zero;
   auto fits = mf == mf;  // all true
-  // The quadratic v0 + i (c1 + i c2) through the nodes' v0, vh, vm: c2 = 2 (v0 + vm - 2 vh) / m^2, c1 = (vm - v0) / m - c2 m.
-  const auto store_fit = [&](float (*row)[kBatch], const F* val) SPANSHADE_LAMBDA_INLINE {
+  // The quadratic v0 + i (c1 + i c2) through the nodes' v0, vh, vm: c2 = 2 (v0 + vm - 2 vh) / m^2, c1 = (vm - v0) / m -
+  // c2 m.
+  const auto store_fit = [&](float(*row)[kBatch], const F* val) SPANSHADE_LAMBDA_INLINE {
     const F c2 = two * (val[0] + val[2] - two * val[1]) * inv_m * inv_m;
     vstore(&row[0][v], val[0]);
     vstore(&row[1][v], (val[2] - val[0]) * inv_m - c2 * mf);
@@ -113,7 +114,8 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
       const F b1 = two * lvr.p1, b2 = two * lvr.p2, b3 = two * lvr.p3;
       const F beta1 = half * b1 * b0 * ib;
       const F beta2 = (broadcast<F>(0.75f) * b1 * b1 * ib + half * b2) * b0 * ib;
-      const F beta3 = (broadcast<F>(1.875f) * b1 * b1 * b1 * ib * ib + broadcast<F>(2.25f) * b1 * b2 * ib + half * b3) * b0 * ib;
+      const F beta3 =
+          (broadcast<F>(1.875f) * b1 * b1 * b1 * ib * ib + broadcast<F>(2.25f) * b1 * b2 * ib + half * b3) * b0 * ib;
       const F f3 = a3 * b0 + broadcast<F>(3.0f) * (a2 * beta1 + a1 * beta2) + two * beta3;
       const F e_h = m3 * f3 + margin;
       const F f1 = a1 * b0 + two * beta1;

@@ -14,8 +14,8 @@ inline constexpr int kValues = 2 * kMaxLights;
 struct UnitEnds {
   float na[3], nb[3];
   float va[kValues], vb[kValues];
-  float z1;       // |Na + Nb| = 2 cos(psi/2)
-  float chord2;   // |Nb - Na|^2 = 2 (1 - cos psi)
+  float z1;      // |Na + Nb| = 2 cos(psi/2)
+  float chord2;  // |Nb - Na|^2 = 2 (1 - cos psi)
 };
 inline bool unit_ends(const Prepared& p, const SpanSetup& s, UnitEnds& u) noexcept {
   // A span that comes near zero length (or whose end lengths differ by more than 4x) has no arc worth following:
@@ -115,8 +115,8 @@ inline bool shade_angular(const Prepared& p, const SpanArgs& args, const SpanSet
 // midpoints are (N_p + N_g) / z_j with one shared 1/z_j per level, z_(j+1) = sqrt(2 + z_j) (formula (1)).
 // Visits the 2^J leaf segments left to right with their end values.
 struct Bisection {
-  int levels;              // J
-  int nv;                  // values per node in use
+  int levels;  // J
+  int nv;      // values per node in use
   float inv_z[detail::kMaxLevel + 2];
 
   Bisection(int light_count, float z1, int depth) noexcept : levels(depth), nv(light_count) {

@@ -5,8 +5,8 @@
 
 namespace spanshade {
 namespace {
-constexpr const char* kMethodNames[kMethodCount] = {"exact-naive", "exact",  "exact-ieee", "gouraud", "lyon",
-                                                    "angular",     "bisection", "adaptive", "floor"};
+constexpr const char* kMethodNames[kMethodCount] = {"exact-naive", "exact",     "exact-ieee", "gouraud", "lyon",
+                                                    "angular",     "bisection", "adaptive",   "floor"};
 constexpr const char* kIsaNames[kIsaCount] = {"scalar", "sse41", "avx2", "avx512", "neon"};
 }  // namespace
 
@@ -65,7 +65,8 @@ const char* status_message(Status s) noexcept {
     case Status::isa_not_compiled: return "the requested ISA is not compiled into this build of spanshade";
     case Status::isa_not_supported: return "the requested ISA is not supported by this CPU or operating system";
     case Status::bad_env_isa: return "SPANSHADE_ISA names no ISA (expected scalar, sse41, avx2, avx512 or neon)";
-    case Status::env_isa_not_supported: return "SPANSHADE_ISA names an ISA this CPU or operating system does not support";
+    case Status::env_isa_not_supported:
+      return "SPANSHADE_ISA names an ISA this CPU or operating system does not support";
     case Status::bad_tolerance: return "tolerance_lsb must be finite and >= 0";
     case Status::bad_exponent: return "exponent must be 0 or a finite number in [1, 4096]";
     case Status::bad_coefficient:
@@ -78,11 +79,14 @@ const char* status_message(Status s) noexcept {
     case Status::null_argument: return "a required pointer argument is null";
     case Status::bad_count: return "span count must be in [0, kMaxSpanPixels]";
     case Status::bad_shader: return "the Shader was not filled by prepare()";
-    case Status::bad_light_position: return "point and spot light positions and the local viewer position must be finite";
+    case Status::bad_light_position:
+      return "point and spot light positions and the local viewer position must be finite";
     case Status::bad_attenuation: return "attenuation k_c, k_l, k_q must be finite and >= 0, not all zero";
-    case Status::bad_spot: return "spot axis must be finite and non-zero, cut-off in [0, 90] degrees or 180, exponent in [0, 4096]";
+    case Status::bad_spot:
+      return "spot axis must be finite and non-zero, cut-off in [0, 90] degrees or 180, exponent in [0, 4096]";
     case Status::unsupported_method:
-      return "this method does not shade point or spot lights or a local viewer (use exact, exact-ieee, exact-naive, adaptive or floor)";
+      return "this method does not shade point or spot lights or a local viewer (use exact, exact-ieee, exact-naive, "
+             "adaptive or floor)";
     case Status::bad_format: return "pixel format out of range (rgba8 or bgra8)";
   }
   return "unknown status";

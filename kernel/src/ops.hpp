@@ -93,13 +93,21 @@ template <class A>
 using IB = xsimd::batch<std::int32_t, A>;
 
 template <class A>
-inline FB<A> vmax(FB<A> a, FB<A> b) noexcept { return xsimd::max(a, b); }
+inline FB<A> vmax(FB<A> a, FB<A> b) noexcept {
+  return xsimd::max(a, b);
+}
 template <class A>
-inline FB<A> vmin(FB<A> a, FB<A> b) noexcept { return xsimd::min(a, b); }
+inline FB<A> vmin(FB<A> a, FB<A> b) noexcept {
+  return xsimd::min(a, b);
+}
 template <class A>
-inline FB<A> vsqrt(FB<A> a) noexcept { return xsimd::sqrt(a); }
+inline FB<A> vsqrt(FB<A> a) noexcept {
+  return xsimd::sqrt(a);
+}
 template <class A>
-inline FB<A> vdiv(FB<A> a, FB<A> b) noexcept { return a / b; }
+inline FB<A> vdiv(FB<A> a, FB<A> b) noexcept {
+  return a / b;
+}
 // a*b + c and c - a*b with one rounding where the ISA has FMA. Explicit for AVX-512: xsimd 8.1 has no AVX-512
 // fma and falls back to a*b + c, which -ffp-contract=off (kept for exact-ieee) leaves as two operations.
 template <class A>
@@ -117,23 +125,41 @@ inline FB<A> vfnma(FB<A> a, FB<A> b, FB<A> c) noexcept {
   return xsimd::fnma(a, b, c);
 }
 template <class A>
-inline FB<A> vselect(xsimd::batch_bool<float, A> m, FB<A> a, FB<A> b) noexcept { return xsimd::select(m, a, b); }
+inline FB<A> vselect(xsimd::batch_bool<float, A> m, FB<A> a, FB<A> b) noexcept {
+  return xsimd::select(m, a, b);
+}
 template <class A>
-inline void vstore(float* p, FB<A> v) noexcept { v.store_unaligned(p); }
+inline void vstore(float* p, FB<A> v) noexcept {
+  v.store_unaligned(p);
+}
 template <class A>
-inline IB<A> vbits(FB<A> v) noexcept { return xsimd::bitwise_cast<IB<A>>(v); }  // no instruction
+inline IB<A> vbits(FB<A> v) noexcept {
+  return xsimd::bitwise_cast<IB<A>>(v);
+}  // no instruction
 template <class A>
-inline void vstore_u32(std::uint32_t* p, IB<A> v) noexcept { v.store_unaligned(reinterpret_cast<std::int32_t*>(p)); }
+inline void vstore_u32(std::uint32_t* p, IB<A> v) noexcept {
+  v.store_unaligned(reinterpret_cast<std::int32_t*>(p));
+}
 template <class A>
-inline void vstore_i32(std::int32_t* p, IB<A> v) noexcept { v.store_unaligned(p); }
+inline void vstore_i32(std::int32_t* p, IB<A> v) noexcept {
+  v.store_unaligned(p);
+}
 template <class A>
-inline IB<A> vimax(IB<A> a, IB<A> b) noexcept { return xsimd::max(a, b); }
+inline IB<A> vimax(IB<A> a, IB<A> b) noexcept {
+  return xsimd::max(a, b);
+}
 template <class A>
-inline IB<A> viselect(xsimd::batch_bool<std::int32_t, A> m, IB<A> a, IB<A> b) noexcept { return xsimd::select(m, a, b); }
+inline IB<A> viselect(xsimd::batch_bool<std::int32_t, A> m, IB<A> a, IB<A> b) noexcept {
+  return xsimd::select(m, a, b);
+}
 template <class A>
-inline xsimd::batch_bool<std::int32_t, A> int_mask(xsimd::batch_bool<float, A> m) noexcept { return xsimd::bool_cast(m); }
+inline xsimd::batch_bool<std::int32_t, A> int_mask(xsimd::batch_bool<float, A> m) noexcept {
+  return xsimd::bool_cast(m);
+}
 template <class A, class T>
-inline bool any_lane(xsimd::batch_bool<T, A> m) noexcept { return xsimd::any(m); }
+inline bool any_lane(xsimd::batch_bool<T, A> m) noexcept {
+  return xsimd::any(m);
+}
 template <class A>
 inline IB<A> vpack_rgba(IB<A> r, IB<A> g, IB<A> b) noexcept {
   return r | (g << 8) | (b << 16);
@@ -217,7 +243,9 @@ inline FB<A> vrsqrt_nr(FB<A> q) noexcept {
 #endif
 
 template <class F>
-inline F broadcast(float v) noexcept { return F(v); }
+inline F broadcast(float v) noexcept {
+  return F(v);
+}
 
 // |x|'s bits: for finite x ordered as |x| is (integer max and compares on them are float ones, with no flush
 // of denormals); NaN and Inf above 0x7F7FFFFF.
@@ -290,8 +318,8 @@ namespace spanshade::SPANSHADE_ISA_NS {
 // Lane masks for a partial store, by one load: lanes [0, valid) of kFirstLanes8 + 8 - valid are all ones, the
 // rest zero; kFirstLanes16[valid] has bits [0, valid) set.
 alignas(64) inline constexpr std::int32_t kFirstLanes8[16] = {-1, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0, 0, 0, 0, 0, 0};
-inline constexpr std::uint16_t kFirstLanes16[17] = {0x0, 0x1, 0x3, 0x7, 0xF, 0x1F, 0x3F, 0x7F, 0xFF, 0x1FF, 0x3FF,
-                                                    0x7FF, 0xFFF, 0x1FFF, 0x3FFF, 0x7FFF, 0xFFFF};
+inline constexpr std::uint16_t kFirstLanes16[17] = {0x0,   0x1,   0x3,   0x7,   0xF,    0x1F,   0x3F,   0x7F,  0xFF,
+                                                    0x1FF, 0x3FF, 0x7FF, 0xFFF, 0x1FFF, 0x3FFF, 0x7FFF, 0xFFFF};
 // Stores lanes [0, valid) of v to p[0, valid), touching nothing past them. AVX-512 and AVX2 have masked
 // stores that never fault on masked-off lanes; NEON stores lanes 0-1 as one pair and lanes 0 or 2 alone
 // (valid < 4 here); SSE4.1 and scalar go through a stack buffer.

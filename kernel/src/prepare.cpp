@@ -247,8 +247,8 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   const detail::Variant material = !p.specular ? detail::Variant::diffuse
                                    : integral  ? detail::Variant::specular_int
                                                : detail::Variant::specular_general;
-  const detail::Variant variant = static_cast<detail::Variant>(
-      static_cast<int>(material) + (p.light_count == 1 ? detail::kOneLightVariants : 0));
+  const detail::Variant variant =
+      static_cast<detail::Variant>(static_cast<int>(material) + (p.light_count == 1 ? detail::kOneLightVariants : 0));
   const detail::KernelTable* table = detail::table_for(isa);
   // adaptive with no budget (tolerance 0, or one that rounds to 0 in float) is exact: it takes exact's kernels,
   // so "tolerance 0 shades like exact" holds bit for bit (a tier-0 bound of 0 could otherwise still pass).

@@ -20,9 +20,9 @@ struct PreparedLight {
   // Positional scenes (Prepared::positional): Q = pos * (1/w) - (X/w, Y/w, Z/w) for point and spot lights,
   // Q = pos (the unit direction) for directional ones.
   float pos[3];
-  float att[3];             // k_c, k_l, k_q (attenuated only)
-  float spot_axis[3];       // unit S (spot only)
-  float spot_cos;           // cos(cut-off)
+  float att[3];        // k_c, k_l, k_q (attenuated only)
+  float spot_axis[3];  // unit S (spot only)
+  float spot_cos;      // cos(cut-off)
   float spot_exponent;
   std::uint8_t positional;  // point or spot
   std::uint8_t attenuated;  // att != {1, 0, 0}
@@ -32,7 +32,7 @@ struct Prepared {
   PreparedLight lights[kMaxLights];
   std::int32_t light_count;
   float ambient;
-  float colour[3];             // in the output's byte order (PixelFormat): colour[c] goes to bits 8c
+  float colour[3];  // in the output's byte order (PixelFormat): colour[c] goes to bits 8c
   float exponent;
   std::int32_t int_exponent;  // exponent when it is an integer, else -1
   float tolerance_lsb;        // adaptive's tolerance (denormals flushed to 0 by prepare())
@@ -44,8 +44,8 @@ struct Prepared {
   bool specular;              // any ks > 0
   bool positional;            // a point or spot light or a local viewer: the positional kernels
   bool local_viewer;
-  float eye[3];               // local viewer position
-  float view[3];              // infinite viewer: unit direction to the viewer
+  float eye[3];   // local viewer position
+  float view[3];  // infinite viewer: unit direction to the viewer
   Method method;
   Isa isa;
 };

@@ -85,13 +85,19 @@ struct OutputLanes {
   using F = typename Lanes<Arch>::F;
   F zero, one;
   F red, green, blue;
-  F round, round_alpha;          // 2^23, and 2^23 + 0xFF00 for blue (its bits 8-15 become alpha)
+  F round, round_alpha;            // 2^23, and 2^23 + 0xFF00 for blue (its bits 8-15 become alpha)
   F full, round_full, full_alpha;  // 255, the top of a channel, and 2^23 + 255, 2^23 + 0xFF00 + 255 (fused)
   explicit OutputLanes(const Prepared& p) noexcept
-      : zero(broadcast<F>(0.0f)), one(broadcast<F>(1.0f)), red(broadcast<F>(p.colour[0] * 255.0f)),
-        green(broadcast<F>(p.colour[1] * 255.0f)), blue(broadcast<F>(p.colour[2] * 255.0f)),
-        round(broadcast<F>(8388608.0f)), round_alpha(broadcast<F>(8388608.0f + 65280.0f)), full(broadcast<F>(255.0f)),
-        round_full(broadcast<F>(8388608.0f + 255.0f)), full_alpha(broadcast<F>(8388608.0f + 65280.0f + 255.0f)) {}
+      : zero(broadcast<F>(0.0f)),
+        one(broadcast<F>(1.0f)),
+        red(broadcast<F>(p.colour[0] * 255.0f)),
+        green(broadcast<F>(p.colour[1] * 255.0f)),
+        blue(broadcast<F>(p.colour[2] * 255.0f)),
+        round(broadcast<F>(8388608.0f)),
+        round_alpha(broadcast<F>(8388608.0f + 65280.0f)),
+        full(broadcast<F>(255.0f)),
+        round_full(broadcast<F>(8388608.0f + 255.0f)),
+        full_alpha(broadcast<F>(8388608.0f + 65280.0f + 255.0f)) {}
 };
 
 // What the pixel loops read of Prepared, as lanes, set once per kernel call: read from Prepared inside a loop,
@@ -106,8 +112,12 @@ struct Shading : OutputLanes<Arch> {
   PowerPlan plan;
   float exponent;
   explicit Shading(const Prepared& prepared) noexcept
-      : OutputLanes<Arch>(prepared), p(prepared), lights(light_count<V>(prepared)), ambient(broadcast<F>(prepared.ambient)),
-        plan(prepared.int_exponent), exponent(prepared.exponent) {
+      : OutputLanes<Arch>(prepared),
+        p(prepared),
+        lights(light_count<V>(prepared)),
+        ambient(broadcast<F>(prepared.ambient)),
+        plan(prepared.int_exponent),
+        exponent(prepared.exponent) {
     for (int l = 0; l < kMaxLights; ++l) ks[l] = broadcast<F>(l < prepared.light_count ? prepared.lights[l].ks : 0.0f);
   }
   SPANSHADE_INLINE int count() const noexcept {

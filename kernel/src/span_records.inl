@@ -8,7 +8,8 @@
 
 // A record's first 32 bytes: count, n0[3], dn[3] and four bytes of padding (never used).
 static_assert(offsetof(Span, count) == 0 && offsetof(Span, n0) == 4 && offsetof(Span, dn) == 16 &&
-              offsetof(SpanJob, span) == 0 && sizeof(SpanJob) >= 32, "the transposes read SpanJob's layout");
+                  offsetof(SpanJob, span) == 0 && sizeof(SpanJob) >= 32,
+              "the transposes read SpanJob's layout");
 
 inline const float* record_of(const SpanJob* jobs, int k, int n) noexcept {
   return reinterpret_cast<const float*>(&jobs[k < n ? k : n - 1].span);  // lanes past n repeat span n - 1

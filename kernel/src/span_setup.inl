@@ -30,15 +30,16 @@ struct SpanBatch {
   // adaptive only (classify_lanes in method_adaptive.inl): which normalization each span needs.
   alignas(64) std::int32_t tier[kBatch];
   alignas(64) float fit_error[kBatch];  // tier 1's error bound for the whole span (it scales with length^3)
-  alignas(64) float a2[kMaxLights][kBatch], e2[kMaxLights][kBatch];  // tiers 0-1: kd L.N ~ a + i (b + i a2), likewise H.N
+  alignas(64) float a2[kMaxLights][kBatch],
+      e2[kMaxLights][kBatch];  // tiers 0-1: kd L.N ~ a + i (b + i a2), likewise H.N
 };
 
 // One span of a batch, as the methods see it.
 struct SpanSetup {
   const SpanBatch& batch;
-  int k;          // lane
+  int k;  // lane
   std::int32_t count;
-  std::int32_t m;  // intervals between the first and last pixel (count - 1)
+  std::int32_t m;        // intervals between the first and last pixel (count - 1)
   bool careful = false;  // set up by careful_setup: its state may be other than kSpanOk (else never read)
   float q0() const noexcept { return batch.q0[k]; }
   float q1() const noexcept { return batch.q1[k]; }
@@ -50,8 +51,12 @@ struct SpanSetup {
   float f(int l) const noexcept { return batch.f[l][k]; }
   float n0(int c) const noexcept { return batch.n0[c][k]; }
   float dn(int c) const noexcept { return batch.dn[c][k]; }
-  void first_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.n0[c][k]; }
-  void last_normal(float* out) const noexcept { for (int c = 0; c < 3; ++c) out[c] = batch.nm[c][k]; }
+  void first_normal(float* out) const noexcept {
+    for (int c = 0; c < 3; ++c) out[c] = batch.n0[c][k];
+  }
+  void last_normal(float* out) const noexcept {
+    for (int c = 0; c < 3; ++c) out[c] = batch.nm[c][k];
+  }
   bool near_zero() const noexcept { return careful && batch.state[k] == kSpanNearZero; }
   int tier() const noexcept { return batch.tier[k]; }
   float fit_error() const noexcept { return batch.fit_error[k]; }
@@ -64,7 +69,9 @@ struct SpanSetup {
 inline float dot3(const float* x, const float* y) noexcept { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
 
 template <class F>
-inline F vabs(F x) noexcept { return vmax(x, broadcast<F>(0.0f) - x); }
+inline F vabs(F x) noexcept {
+  return vmax(x, broadcast<F>(0.0f) - x);
+}
 
 // How `exact` gets 1/|P|: IEEE sqrt and one division where that is faster than the estimate + Newton step,
 // else the estimate + Newton step, on x86 from |P|^2 stored times 4 (vrsqrt_nr_quad: kQuadQ).
@@ -74,15 +81,15 @@ inline constexpr bool kSqrtBeatsRsqrt = false;
 // What a method's per-span setup computes and keeps. Arch is the kernel's (the lanes of a setup may be
 // narrower: a single span is set up in one scalar lane).
 template <class Arch, Method M>
-inline constexpr bool kQuadQ = M == Method::exact && kHasQuadRsqrt && !kSqrtBeatsRsqrt<Arch>;
+inline constexpr bool kQuadQ = M == Method::exact&& kHasQuadRsqrt && !kSqrtBeatsRsqrt<Arch>;
 template <class Arch, Method M, Variant V>
 struct SetupNeeds {
   static constexpr bool q = M != Method::floor;  // |P|^2 and the near-zero test: the floor normalizes nothing
   static constexpr bool quad_q = kQuadQ<Arch, M>;
   static constexpr bool specular = kSpecular<V>;
   // The last normal and its |P|^2, kept for the methods that read them (unit ends, lyon's scale, adaptive).
-  static constexpr bool nm = M != Method::floor && M != Method::exact && M != Method::exact_ieee &&
-                             M != Method::exact_naive;
+  static constexpr bool nm =
+      M != Method::floor && M != Method::exact && M != Method::exact_ieee && M != Method::exact_naive;
   // n0, dn and m kept in the batch for the methods that read them (the common paths of the dot-form methods
   // read only the coefficients; the careful path loads the records again).
   static constexpr bool records = M != Method::floor && M != Method::exact && M != Method::exact_ieee;
@@ -134,7 +141,8 @@ SPANSHADE_INLINE auto setup_lanes(const Prepared& p, SpanBatch& s, int v, const 
   for (int c = 1; c < 3; ++c) ends = vimax(ends, vimax(abs_bits(n0[c]), abs_bits(nm[c])));
   const I steps = vimax(abs_bits(dn_in[0]), vimax(abs_bits(dn_in[1]), abs_bits(dn_in[2])));
   auto odd = (ends < I(kSafeLowBits)) | (ends > I(kSafeHighBits)) | (steps > I(0x7F7FFFFF));
-  const auto dot = [](const F* x, const F* y) SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const auto dot = [](const F* x, const F* y)
+                       SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
   for (int l = 0; l < Needs::lights(p); ++l) {
     const detail::PreparedLight& L = p.lights[l];
     const F ld[3] = {broadcast<F>(L.l[0]), broadcast<F>(L.l[1]), broadcast<F>(L.l[2])};
@@ -192,11 +200,13 @@ SPANSHADE_INLINE auto lane_states(const SpanBatch& s, int v, std::int32_t* state
   }
   F big = zero;
   for (int c = 0; c < 3; ++c) big = vmax(big, vmax(vabs(n0[c]), vabs(nm[c])));
-  const auto dot = [](const F* x, const F* y) SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const auto dot = [](const F* x, const F* y)
+                       SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
   const auto near_zero = near_zero_of(dot(n0, n0), broadcast<F>(2.0f) * dot(n0, dn), dot(dn, dn), dot(nm, nm), mf);
   const auto ambient = (!(probe == zero)) | (!(big > zero)) | (!(big <= broadcast<F>(0x1.fffffep127f)));
-  store_codes<Arch>(state, vselect(ambient, broadcast<F>(float(kSpanAmbient)),
-                                   vselect(near_zero, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk)))));
+  store_codes<Arch>(state,
+                    vselect(ambient, broadcast<F>(float(kSpanAmbient)),
+                            vselect(near_zero, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk)))));
   // Finite lanes outside the safe range, including those that read as all-zero: under the caller's DAZ a
   // denormal input reads as zero, so only a look at its bits (rescale_batch) can tell. An end n0 + m dn that
   // overflows (big = Inf) is huge too: every pixel's normal may still be representable (issue 14 item 3), and
@@ -301,7 +311,8 @@ void careful_setup(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, 
 // needs the careful path (bad input, a rescale, a near-zero |P|): the one test of the batch, so that a common
 // batch shades every span with no test of its state; the caller then runs careful_setup.
 template <class Arch, class Needs, class Classify>
-SPANSHADE_INLINE bool setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, Classify&& classify) noexcept {
+SPANSHADE_INLINE bool setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s,
+                                  Classify&& classify) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;

@@ -9,8 +9,8 @@
 // One span's coefficients, read as SpanSetup's are (the accessors coef_of uses).
 struct SingleSetup {
   std::int32_t count, m;
-  float q[4];                   // q0, q1, q2, qm (q0-q2 times 4 where SetupNeeds::quad_q)
-  float dots[kMaxLights][4];    // a, b, e, f per light
+  float q[4];                 // q0, q1, q2, qm (q0-q2 times 4 where SetupNeeds::quad_q)
+  float dots[kMaxLights][4];  // a, b, e, f per light
   float q0() const noexcept { return q[0]; }
   float q1() const noexcept { return q[1]; }
   float q2() const noexcept { return q[2]; }
@@ -61,11 +61,12 @@ SPANSHADE_INLINE bool setup_single(const Prepared& p, const SpanJob& job, Single
   const __m128 X = _mm_movelh_ps(lo2, lo2), Y = _mm_movehl_ps(lo2, lo2), Z = _mm_movelh_ps(hi2, hi2);
   for (int l = 0; l < Needs::lights(p); ++l) {
     const detail::PreparedLight& L = p.lights[l];
-    const __m128 lv = _mm_loadu_ps(L.l);   // l, h[0]
-    const __m128 hv = _mm_loadu_ps(L.h);   // h, kd
-    const __m128 lx = _mm_shuffle_ps(lv, hv, _MM_SHUFFLE(0, 0, 0, 0)), ly = _mm_shuffle_ps(lv, hv, _MM_SHUFFLE(1, 1, 1, 1));
+    const __m128 lv = _mm_loadu_ps(L.l);  // l, h[0]
+    const __m128 hv = _mm_loadu_ps(L.h);  // h, kd
+    const __m128 lx = _mm_shuffle_ps(lv, hv, _MM_SHUFFLE(0, 0, 0, 0)),
+                 ly = _mm_shuffle_ps(lv, hv, _MM_SHUFFLE(1, 1, 1, 1));
     const __m128 lz = _mm_shuffle_ps(lv, _mm_movehl_ps(hv, hv), _MM_SHUFFLE(0, 0, 2, 2));  // l z, l z, h z, h z
-    const __m128 kd = _mm_shuffle_ps(hv, _mm_set1_ps(1.0f), _MM_SHUFFLE(0, 0, 3, 3));     // kd, kd, 1, 1
+    const __m128 kd = _mm_shuffle_ps(hv, _mm_set1_ps(1.0f), _MM_SHUFFLE(0, 0, 3, 3));      // kd, kd, 1, 1
     const __m128 d = _mm_mul_ps(kd, _mm_add_ps(_mm_add_ps(_mm_mul_ps(lx, X), _mm_mul_ps(ly, Y)), _mm_mul_ps(lz, Z)));
     _mm_storeu_ps(out.dots[l], d);
   }

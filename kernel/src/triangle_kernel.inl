@@ -13,8 +13,8 @@ inline float offset(std::int32_t v, std::int32_t base) noexcept {
 
 // Lanes [0, lanes) of a batch: each span's first pixel relative to the planes' base, and m = count - 1
 // (unused lanes: the base pixel, m = 0).
-inline void span_positions(const TriangleState& t, const TriangleSpan* spans, int n, int lanes, float* dxs,
-                           float* dys, SpanBatch& s) noexcept {
+inline void span_positions(const TriangleState& t, const TriangleSpan* spans, int n, int lanes, float* dxs, float* dys,
+                           SpanBatch& s) noexcept {
   for (int k = 0; k < lanes; ++k) {
     const bool live = k < n;
     dxs[k] = live ? offset(spans[k].x, t.bx) : 0.0f;
@@ -31,8 +31,8 @@ SPANSHADE_INLINE F plane_at(const float* pl, F dx, F dy) noexcept {
 
 // What a method needs of a span beyond its dot products.
 struct SpanNeeds {
-  bool q;   // |N|^2 along the span (exact, lyon, adaptive)
-  bool n;   // N itself and at the last pixel (exact-naive's vector form; lyon's and adaptive's qm)
+  bool q;  // |N|^2 along the span (exact, lyon, adaptive)
+  bool n;  // N itself and at the last pixel (exact-naive's vector form; lyon's and adaptive's qm)
 };
 template <Method M>
 inline constexpr SpanNeeds kNeeds{M != Method::floor, M == Method::exact_naive || M == Method::lyon};
@@ -51,8 +51,8 @@ inline void triangle_batch(const Prepared& p, const TriangleState& t, const Tria
   const int lanes = (n + W - 1) / W * W;
   alignas(64) float dxs[kBatch], dys[kBatch];
   span_positions(t, spans, n, lanes, dxs, dys, s);
-  const float (*ap)[3] = scaled ? t.scaled_a : t.a;
-  const float (*ep)[3] = scaled ? t.scaled_e : t.e;
+  const float(*ap)[3] = scaled ? t.scaled_a : t.a;
+  const float(*ep)[3] = scaled ? t.scaled_e : t.e;
   const auto plane = [](const float* pl, F dx, F dy) SPANSHADE_LAMBDA_INLINE { return plane_at(pl, dx, dy); };
   for (int v = 0; v < lanes; v += W) {
     const F dx = vload_lanes<Arch>(dxs + v), dy = vload_lanes<Arch>(dys + v), mf = vload_lanes<Arch>(&s.mf[v]);
@@ -81,7 +81,8 @@ inline void triangle_batch(const Prepared& p, const TriangleState& t, const Tria
         n0[c] = broadcast<F>(t.n[c]) + dx * broadcast<F>(t.gx[c]) + dy * broadcast<F>(t.gy[c]);
         gx[c] = broadcast<F>(t.gx[c]);
       }
-      const auto dot = [](const F* x, const F* y) SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+      const auto dot = [](const F* x, const F* y)
+                           SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
       if constexpr (needs.q) {
         // exact: times 4, as setup_lanes stores it (vrsqrt_nr_quad; a power of two: exact)
         const F quad = broadcast<F>(kQuadQ<Arch, M> ? 4.0f : 1.0f);
@@ -118,7 +119,6 @@ inline SpanJob span_job_of(const TriangleState& t, const TriangleSpan& ts) noexc
   j.rgba = ts.rgba;
   return j;
 }
-
 
 template <Method M>
 inline constexpr bool kRunsOnPlanes = detail::runs_on_triangle_planes(M);  // method_traits.hpp
@@ -171,8 +171,8 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
     }
     const F q2 = broadcast<F>(t.q2);
     const F q0 = n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2];
-    const F q1 = broadcast<F>(2.0f) * (n0[0] * broadcast<F>(t.gx[0]) + n0[1] * broadcast<F>(t.gx[1]) +
-                                       n0[2] * broadcast<F>(t.gx[2]));
+    const F q1 = broadcast<F>(2.0f) *
+                 (n0[0] * broadcast<F>(t.gx[0]) + n0[1] * broadcast<F>(t.gx[1]) + n0[2] * broadcast<F>(t.gx[2]));
     const F hm = half * mf;
     const F qh = q0 + hm * (q1 + hm * q2), qm = q0 + mf * (q1 + mf * q2);
     const F cross2 = vmax(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2], broadcast<F>(1e-30f));
@@ -195,7 +195,7 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
         const F top = vmin(one, vmax(zero, arc_top) + delta);
         const float nexp = p.exponent;
         const F slope = nexp >= 1.0f ? broadcast<F>(nexp) * (kIntExponent<V> ? pow_int(top, p.int_exponent - 1)
-                                                                                        : pow_general(top, nexp - 1.0f))
+                                                                             : pow_general(top, nexp - 1.0f))
                                      : zero;
         fit_error = fit_error + broadcast<F>(p.lights[l].ks) * slope * amplitude(t.h_cross[l]) * delta;
       }
@@ -211,7 +211,8 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
     const F four_q2 = broadcast<F>(4.0f) * q2;
     const F floor_q = broadcast<F>(0.0625f) * vmax(q0, qm);
     const auto dips = vertex_inside & !(four_q2 * q0 - q1 * q1 > four_q2 * floor_q);
-    const auto exact = (!fits) & in_range & (mf < broadcast<F>(kFitExactMaxPixels)) & (vmin(q0, qm) > floor_q) & (!dips);
+    const auto exact =
+        (!fits) & in_range & (mf < broadcast<F>(kFitExactMaxPixels)) & (vmin(q0, qm) > floor_q) & (!dips);
     const auto fit = [&](const float* pl, float* row0, float* row1, float* row2) SPANSHADE_LAMBDA_INLINE {
       const F a = plane(pl, dx, dy), b = broadcast<F>(pl[1]);
       const F v0 = a * r0, vh = (a + hm * b) * rh, vm = (a + mf * b) * rm;
@@ -227,8 +228,9 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
     vstore(&s.q0[v], q0);
     vstore(&s.q1[v], q1);
     vstore(&s.q2[v], q2);
-    store_codes<Arch>(&s.state[v], vselect(fits, broadcast<F>(float(kSpanOk)),
-                                           vselect(exact, broadcast<F>(float(kSpanExact)), broadcast<F>(float(kSpanOutside)))));
+    store_codes<Arch>(&s.state[v],
+                      vselect(fits, broadcast<F>(float(kSpanOk)),
+                              vselect(exact, broadcast<F>(float(kSpanExact)), broadcast<F>(float(kSpanOutside)))));
   }
 }
 
@@ -269,9 +271,9 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
       if (flat) {
         // The whole triangle in tier 0: the constant is in the scaled planes; the pixels are the floor's.
         triangle_batch<Arch, Method::floor, V, true>(p, t, part, in_batch, true, batch);
-        shade_triangle_batch(batch, t, part, in_batch, fallback, [&](const SpanArgs& args, const SpanSetup& s) SPANSHADE_LAMBDA_INLINE {
-          dot_form_loop<Arch, V, RFrom::unit>(sh, args, s);
-        });
+        shade_triangle_batch(batch, t, part, in_batch, fallback,
+                             [&](const SpanArgs& args, const SpanSetup& s)
+                                 SPANSHADE_LAMBDA_INLINE { dot_form_loop<Arch, V, RFrom::unit>(sh, args, s); });
         continue;
       }
       // Per span: tier 1 from the planes; the spans it does not fit take the span kernels (in span order:
@@ -292,9 +294,9 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
       }
     } else {
       triangle_batch<Arch, M, V>(p, t, part, in_batch, false, batch);
-      shade_triangle_batch(batch, t, part, in_batch, fallback, [&](const SpanArgs& args, const SpanSetup& s) SPANSHADE_LAMBDA_INLINE {
-        shade_ok<Arch, M, V>(sh, args, s);
-      });
+      shade_triangle_batch(batch, t, part, in_batch, fallback,
+                           [&](const SpanArgs& args, const SpanSetup& s)
+                               SPANSHADE_LAMBDA_INLINE { shade_ok<Arch, M, V>(sh, args, s); });
     }
   }
   fallback.flush();

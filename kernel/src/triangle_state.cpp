@@ -236,13 +236,15 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
   // span, in double) keep. Up to 4 |N| the rounding stays below ~5e-7 of the intensity.
   double terms = 0.0;
   for (int v = 0; v < 3; ++v) {
-    const double vx = std::fabs(double(t.x[v]) - (double(bx) + 0.5)), vy = std::fabs(double(t.y[v]) - (double(by) + 0.5));
+    const double vx = std::fabs(double(t.x[v]) - (double(bx) + 0.5)),
+                 vy = std::fabs(double(t.y[v]) - (double(by) + 0.5));
     terms = std::max(terms, (vx + 1.0) * length(gx) + (vy + 1.0) * length(gy));
   }
   if (!(terms <= 4.0 * rmax)) return;
   out->path = TrianglePath::planes;
   classify(p, n, gx, gy, nb, hull_min, rmax, out);
-  if (p.method == Method::adaptive && p.budget > 0.0f && out->tier != 0) set_arc_planes(p, nb, gx, gy, out);  // tier 1's bound
+  if (p.method == Method::adaptive && p.budget > 0.0f && out->tier != 0)
+    set_arc_planes(p, nb, gx, gy, out);  // tier 1's bound
 }
 
 void triangle_planes(const Triangle& t, TrianglePlanes* out) noexcept {

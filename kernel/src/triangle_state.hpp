@@ -21,14 +21,14 @@ inline constexpr float kInsideSlack = 1e-4f;  // barycentrics >= -kInsideSlack c
 
 struct TriangleState {
   TrianglePath path;
-  std::int32_t bx, by;               // planes are relative to the pixel centre (bx + 0.5, by + 0.5), the
-                                     //   pixel of the triangle's centroid: the same for any set of spans
-  float n[3], gx[3], gy[3];          // N(dx, dy) = n + dx gx + dy gy, dx = x - bx, dy = y - by (pixels)
-  double nd[3], gxd[3], gyd[3];      // the same in double, for spans that leave the fast path (any distance)
-  float bary[3][3];                  // barycentric v = bary[v][0] + dx bary[v][1] + dy bary[v][2]
-  float a[kMaxLights][3];            // kd L.N as a plane: a[l][0] + dx a[l][1] + dy a[l][2]
-  float e[kMaxLights][3];            // H.N as a plane
-  float q2;                          // gx.gx: |N|^2 along a span is q0 + i (q1 + i q2)
+  std::int32_t bx, by;           // planes are relative to the pixel centre (bx + 0.5, by + 0.5), the
+                                 //   pixel of the triangle's centroid: the same for any set of spans
+  float n[3], gx[3], gy[3];      // N(dx, dy) = n + dx gx + dy gy, dx = x - bx, dy = y - by (pixels)
+  double nd[3], gxd[3], gyd[3];  // the same in double, for spans that leave the fast path (any distance)
+  float bary[3][3];              // barycentric v = bary[v][0] + dx bary[v][1] + dy bary[v][2]
+  float a[kMaxLights][3];        // kd L.N as a plane: a[l][0] + dx a[l][1] + dy a[l][2]
+  float e[kMaxLights][3];        // H.N as a plane
+  float q2;                      // gx.gx: |N|^2 along a span is q0 + i (q1 + i q2)
   // N(dx, dy) x gx = cross0 + dy crossy (the normal of a span's great circle), and its dot products with each
   // light's L and H (for the amplitude of N.L and N.H along the arc): planes in dy. Filled for adaptive's
   // triangles decided per span (tier 2) only.

@@ -17,8 +17,8 @@ extern "C" {
 
 /* Shades through spanshade::prepare + shade_span with ShadingSetup{} defaults plus the CASE_* material,
  * two lights (+z and (1, 1, 2)) and the given method and ISA. Returns the spanshade::Status as int. */
-int cxx_shade(int method, int isa, int specular, int32_t count, const float n0[3], const float dn[3],
-              float* intensity, uint32_t* rgba);
+int cxx_shade(int method, int isa, int specular, int32_t count, const float n0[3], const float dn[3], float* intensity,
+              uint32_t* rgba);
 
 /* A positional scene through the C++ API: the CASE_* specular material, a point light at (1, 2, 3) attenuated by
  * {1, 0.1, 0.02}, a spot light at (-1, 1, 2) aimed at -z with a 30 deg cone and exponent 2, and a local viewer

@@ -10,14 +10,14 @@
 
 static int g_failures = 0;
 
-#define CHECK(cond, ...)                                        \
-  do {                                                          \
-    if (!(cond)) {                                              \
-      ++g_failures;                                             \
+#define CHECK(cond, ...)                                                       \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
+      ++g_failures;                                                            \
       fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, #cond); \
-      fprintf(stderr, __VA_ARGS__);                             \
-      fputc('\n', stderr);                                      \
-    }                                                           \
+      fprintf(stderr, __VA_ARGS__);                                            \
+      fputc('\n', stderr);                                                     \
+    }                                                                          \
   } while (0)
 
 enum { kMaxCount = 100, kCanary = 8 };
@@ -103,7 +103,8 @@ static void test_isa_queries(void) {
   }
   CHECK(!spanshade_isa_compiled(SPANSHADE_ISA_BEST) && !spanshade_isa_compiled(-3), "out of range");
   if (spanshade_default_isa_status() == SPANSHADE_STATUS_OK) {
-    CHECK(spanshade_isa_supported(spanshade_default_isa()), "default isa %s", spanshade_isa_name(spanshade_default_isa()));
+    CHECK(spanshade_isa_supported(spanshade_default_isa()), "default isa %s",
+          spanshade_isa_name(spanshade_default_isa()));
   }
 }
 
@@ -251,7 +252,10 @@ static void test_span_queue(void) {
     span = spanshade_span_between(1 + j % kMaxPixels, j % 2 ? na : nb, j % 2 ? nb : na);
     CHECK(spanshade_shade_span(&shader, &span, single[j], rgba_single[j]) == SPANSHADE_STATUS_OK, "span %d", j);
     CHECK(spanshade_span_queue_push(&queue, &span, queued[j], rgba_queued[j]) == SPANSHADE_STATUS_OK, "push %d", j);
-    if (spanshade_span_queue_size(&queue) == 0) pushed_after = 0; else ++pushed_after;
+    if (spanshade_span_queue_size(&queue) == 0)
+      pushed_after = 0;
+    else
+      ++pushed_after;
   }
   CHECK(pushed_after > 0 && spanshade_span_queue_size(&queue) == pushed_after, "%d spans still queued",
         (int)spanshade_span_queue_size(&queue));
@@ -437,7 +441,8 @@ static void test_positional(void) {
       }
       CHECK(spanshade_shade_span(&shader, &span, got, got_rgba) == SPANSHADE_STATUS_OK, "positional span");
       CHECK(cxx_shade_positional(methods[mi], isa, span.count, span.n0, span.dn, span.p0, span.dp, want, want_rgba) ==
-                SPANSHADE_STATUS_OK, "positional C++ side");
+                SPANSHADE_STATUS_OK,
+            "positional C++ side");
       CHECK(memcmp(got, want, sizeof got) == 0 && memcmp(got_rgba, want_rgba, sizeof got_rgba) == 0,
             "positional: C and C++ differ (method %d, isa %d)", methods[mi], isa);
       CHECK(got[0] > CASE_AMBIENT, "positional: the lights reach the span");

@@ -18,7 +18,6 @@ constexpr float kTolerances[] = {0.0f, 0.25f, 0.5f, 1.0f, 2.0f};
 
 std::string material_name(double n) { return n < 0.0 ? "diffuse" : "n=" + std::to_string(int(n)); }
 
-
 // Compares every pixel with the reference; on failure prints ISA, method, pixel and both values (first 3).
 template <class BoundFn>
 void check_pixels(const std::string& label, const Shaded& got, const std::vector<double>& ref, BoundFn&& bound,
@@ -89,9 +88,9 @@ TEST_P(Accuracy, ExactMethodsWithinFloatRounding) {
       const Case c = make_case(rng, n, isa());
       for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee}) {
         const Shaded out = shade_with(c, m, isa(), k % 16);
-        check_pixels(label_of(isa(), m, c.label), out, c.phong,
-                     [&](int i) { return exact_bound(m, c.terms, c.sc.span, i); }, tally,
-                     std::string(method_name(m)) + " " + material_name(n));
+        check_pixels(
+            label_of(isa(), m, c.label), out, c.phong, [&](int i) { return exact_bound(m, c.terms, c.sc.span, i); },
+            tally, std::string(method_name(m)) + " " + material_name(n));
       }
     }
   }
@@ -106,15 +105,16 @@ TEST_P(Accuracy, LyonWithinSeriesLengthError) {
     for (int k = 0; k < scaled(48); ++k) {
       const Case c = make_case(rng, n, isa());
       const Shaded out = shade_with(c, Method::lyon, isa(), k % 16);
-      check_pixels(label_of(isa(), Method::lyon, c.label), out, c.phong,
-                   [&](int i) { return lyon_bound(c.terms, c.sc.span, i); }, tally, "lyon " + material_name(n));
+      check_pixels(
+          label_of(isa(), Method::lyon, c.label), out, c.phong,
+          [&](int i) { return lyon_bound(c.terms, c.sc.span, i); }, tally, "lyon " + material_name(n));
     }
   }
   tally.print(isa());
 }
 
-// gouraud, diffuse only, unit ends: the terminator bound of docs/MATH.md §5.5 (bounds.hpp gouraud_model_bound), plus the
-// rounding of the two exactly shaded ends (as exact-naive at kappa 1: 12u) and of the interpolation (3u).
+// gouraud, diffuse only, unit ends: the terminator bound of docs/MATH.md §5.5 (bounds.hpp gouraud_model_bound), plus
+// the rounding of the two exactly shaded ends (as exact-naive at kappa 1: 12u) and of the interpolation (3u).
 TEST_P(Accuracy, GouraudWithinTerminatorBound) {
   std::mt19937 rng(1003);
   Tally tally;
@@ -124,12 +124,13 @@ TEST_P(Accuracy, GouraudWithinTerminatorBound) {
     if (!c.sc.unit_ends) continue;
     const Shaded out = shade_with(c, Method::gouraud, isa(), k % 16);
     const Arc arc = arc_of(c.sc.span);
-    check_pixels(label_of(isa(), Method::gouraud, c.label), out, c.phong,
-                 [&](int i) {
-                   const double t = arc.m > 0 ? double(i) / arc.m : 0.0;
-                   return gouraud_model_bound(c.terms, arc, t) + intensity_error(c.terms, 15.0 * kU);
-                 },
-                 tally, "gouraud diffuse");
+    check_pixels(
+        label_of(isa(), Method::gouraud, c.label), out, c.phong,
+        [&](int i) {
+          const double t = arc.m > 0 ? double(i) / arc.m : 0.0;
+          return gouraud_model_bound(c.terms, arc, t) + intensity_error(c.terms, 15.0 * kU);
+        },
+        tally, "gouraud diffuse");
     ++checked;
   }
   EXPECT_GT(checked, 0);
@@ -162,16 +163,19 @@ TEST_P(Accuracy, SlerpMethodsFollowSlerpAndStayWithinTheGap) {
         const double e = slerp_float_error(m, arc, levels);
         // bisection interpolates linearly between its level-J nodes (J = ceil(log2 m), docs/MATH.md §5.8): residual
         // d = 1 - cos(psi / 2^(J+1)) <= psi^2 / (8 m^2) against slerp (docs/MATH.md §4.2); angular has no residual.
-        const double own = m == Method::bisection ? residual_error(c.terms, 1.0 - std::cos(arc.psi / std::ldexp(1.0, levels + 1))) : 0.0;
+        const double own = m == Method::bisection
+                               ? residual_error(c.terms, 1.0 - std::cos(arc.psi / std::ldexp(1.0, levels + 1)))
+                               : 0.0;
         const std::string label = label_of(isa(), m, c.label);
-        check_pixels(label + " vs slerp", out, c.slerp, [&](int) { return own + intensity_error(c.terms, e); }, tally,
-                     std::string(method_name(m)) + " vs slerp " + material_name(n));
-        check_pixels(label + " vs phong", out, c.phong,
-                     [&](int i) {
-                       return own + turn_error(c.terms, slerp_phong_gap(arc, double(i) / arc.m)) +
-                              intensity_error(c.terms, e);
-                     },
-                     tally, std::string(method_name(m)) + " vs phong " + material_name(n));
+        check_pixels(
+            label + " vs slerp", out, c.slerp, [&](int) { return own + intensity_error(c.terms, e); }, tally,
+            std::string(method_name(m)) + " vs slerp " + material_name(n));
+        check_pixels(
+            label + " vs phong", out, c.phong,
+            [&](int i) {
+              return own + turn_error(c.terms, slerp_phong_gap(arc, double(i) / arc.m)) + intensity_error(c.terms, e);
+            },
+            tally, std::string(method_name(m)) + " vs phong " + material_name(n));
       }
     }
   }
@@ -201,9 +205,10 @@ class AdaptiveCheck {
       const Shaded out = shade_checked(shader, c.sc.span, offset, label);
       EXPECT_TRUE(outputs_sane(out, s)) << label;
       const std::string key = "adaptive tol " + std::to_string(tol).substr(0, 4) + " " + material_name(n);
-      check_pixels(label + " vs phong", out, c.phong,
-                   [&](int i) { return tol / 255.0 + exact_bound(Method::exact, c.terms, c.sc.span, i); }, tally_,
-                   key + " vs phong");
+      check_pixels(
+          label + " vs phong", out, c.phong,
+          [&](int i) { return tol / 255.0 + exact_bound(Method::exact, c.terms, c.sc.span, i); }, tally_,
+          key + " vs phong");
       if (tol == 0.0f || c.sc.span.count < 2) continue;
       double to_slerp = 0.0, to_phong = 0.0;
       for (std::size_t i = 0; i < out.intensity.size(); ++i) {
@@ -222,14 +227,16 @@ class AdaptiveCheck {
       const double d = 1.0 - std::cos(arc.psi / std::ldexp(1.0, j + 1));
       const double bound =
           residual_error(c.terms, d) + intensity_error(c.terms, slerp_float_error(Method::adaptive, arc, j));
-      check_pixels(label + " vs slerp (stop level " + std::to_string(j) + ", d " + std::to_string(d) + ")", out,
-                   c.slerp, [&](int) { return bound; }, tally_, key + " vs slerp");
+      check_pixels(
+          label + " vs slerp (stop level " + std::to_string(j) + ", d " + std::to_string(d) + ")", out, c.slerp,
+          [&](int) { return bound; }, tally_, key + " vs slerp");
       ++bisected_[key];
     }
   }
   void print() const {
     tally_.print(isa_);
-    for (const auto& [key, spans] : bisected_) std::printf("[ measured ] %s: %d spans along the arc\n", key.c_str(), spans);
+    for (const auto& [key, spans] : bisected_)
+      std::printf("[ measured ] %s: %d spans along the arc\n", key.c_str(), spans);
   }
 
  private:

@@ -63,7 +63,8 @@ TEST_P(Buffers, ZeroAndNegativeCountWriteNothing) {
           << label_of(isa(), m, "count " + std::to_string(count));
       EXPECT_TRUE(g.untouched()) << label_of(isa(), m, "count " + std::to_string(count)) << " wrote something";
       SpanJob job{span, g.intensity(), g.rgba()};
-      EXPECT_EQ(shade_spans(shader, &job, 1), want) << label_of(isa(), m, "shade_spans, count " + std::to_string(count));
+      EXPECT_EQ(shade_spans(shader, &job, 1), want)
+          << label_of(isa(), m, "shade_spans, count " + std::to_string(count));
       EXPECT_TRUE(g.untouched()) << label_of(isa(), m, "shade_spans, count " + std::to_string(count));
     }
   }
@@ -139,8 +140,9 @@ TEST_P(Buffers, PrefixOfASpanShadesIdentically) {
           const Shaded part = shade_checked(shader, prefix, trial, label_of(isa(), m));
           for (int i = 0; i < prefix.count; ++i) {
             ASSERT_EQ(std::memcmp(&part.intensity[std::size_t(i)], &full.intensity[std::size_t(i)], sizeof(float)), 0)
-                << label_of(isa(), m, "prefix " + std::to_string(prefix.count) + " of " + std::to_string(c.span.count) +
-                                          ", pixel " + std::to_string(i))
+                << label_of(isa(), m,
+                            "prefix " + std::to_string(prefix.count) + " of " + std::to_string(c.span.count) +
+                                ", pixel " + std::to_string(i))
                 << ": " << part.intensity[std::size_t(i)] << " vs " << full.intensity[std::size_t(i)];
             ASSERT_EQ(part.rgba[std::size_t(i)], full.rgba[std::size_t(i)]);
           }

@@ -12,8 +12,8 @@ namespace spanshade::test {
 namespace {
 
 constexpr Method kExactFamily[] = {Method::exact_naive, Method::exact, Method::exact_ieee};
-constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,     Method::exact_ieee, Method::gouraud,
-                                      Method::lyon,        Method::angular,   Method::bisection,  Method::adaptive};
+constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,   Method::exact_ieee, Method::gouraud,
+                                      Method::lyon,        Method::angular, Method::bisection,  Method::adaptive};
 
 // float64 Phong with prepare()'s unit vectors.
 reference::Lighting lighting_of(const ShadingSetup& setup, const Shader& shader) {
@@ -71,8 +71,8 @@ class ContractSweeps : public IsaTest {
         const double bound = exact_bound(exact ? m : Method::exact, t, span, i) +
                              (m == Method::adaptive ? setup.tolerance_lsb / 255.0 : 0.0);
         ASSERT_LE(std::fabs(out.intensity[std::size_t(i)] - ref), bound)
-            << label << ", pixel " << i << " of " << span.count << ": " << out.intensity[std::size_t(i)]
-            << " against " << ref << ", kappa " << kappa(span, i);
+            << label << ", pixel " << i << " of " << span.count << ": " << out.intensity[std::size_t(i)] << " against "
+            << ref << ", kappa " << kappa(span, i);
       }
     }
   }
@@ -81,7 +81,8 @@ class ContractSweeps : public IsaTest {
 // Exponents 0 .. kMaxExponent, integer and not, on spans whose highlight lies on or near the span.
 TEST_P(ContractSweeps, ExponentsUpToTheMaximum) {
   std::mt19937 rng(14201);
-  for (double n : {0.0, 1.0, 1.5, 2.0, 7.25, 32.0, 128.0, 1000.0, 2047.5, 2048.0, 3000.0, 4095.5, double(kMaxExponent)}) {
+  for (double n :
+       {0.0, 1.0, 1.5, 2.0, 7.25, 32.0, 128.0, 1000.0, 2047.5, 2048.0, 3000.0, 4095.5, double(kMaxExponent)}) {
     for (int k = 0; k < scaled(12); ++k) {
       const SpanCase c = random_span(rng, 300);
       ShadingSetup setup = random_setup(rng, c.span, n, Method::exact, isa());
@@ -94,21 +95,26 @@ TEST_P(ContractSweeps, ExponentsUpToTheMaximum) {
 // Every coefficient from 0 and the denormals to kMaxCoefficient (accepted) and beyond (refused).
 TEST_P(ContractSweeps, CoefficientsFromZeroToTheMaximum) {
   std::mt19937 rng(14202);
-  const float values[] = {0.0f, 0x1p-149f, 0x1p-127f, 0x1p-126f, 1e-30f, 1e-7f, 0.3f, 1.0f, 7.0f, 1e6f, 0x1p63f, kMaxCoefficient};
+  const float values[] = {0.0f, 0x1p-149f, 0x1p-127f, 0x1p-126f, 1e-30f,  1e-7f,
+                          0.3f, 1.0f,      7.0f,      1e6f,      0x1p63f, kMaxCoefficient};
   const SpanCase c = random_span(rng, 100);
   for (int field = 0; field < 4; ++field) {
     for (float v : values) {
       ShadingSetup setup = random_setup(rng, c.span, 8.0, Method::exact, isa());
-      float* target = field == 0 ? &setup.material.ambient : field == 1 ? &setup.material.diffuse
-                      : field == 2 ? &setup.material.specular : &setup.lights[0].intensity;
+      float* target = field == 0   ? &setup.material.ambient
+                      : field == 1 ? &setup.material.diffuse
+                      : field == 2 ? &setup.material.specular
+                                   : &setup.lights[0].intensity;
       *target = v;
       if (field == 3) setup.material.diffuse = setup.material.specular = 1.0f;  // intensity v: kd = ks = v
       check(setup, c.span, "coefficient " + std::to_string(field) + " = " + std::to_string(v));
     }
     for (float v : {2.0f * kMaxCoefficient, 3.4028235e38f}) {
       ShadingSetup setup = random_setup(rng, c.span, 8.0, Method::exact, isa());
-      float* target = field == 0 ? &setup.material.ambient : field == 1 ? &setup.material.diffuse
-                      : field == 2 ? &setup.material.specular : &setup.lights[0].intensity;
+      float* target = field == 0   ? &setup.material.ambient
+                      : field == 1 ? &setup.material.diffuse
+                      : field == 2 ? &setup.material.specular
+                                   : &setup.lights[0].intensity;
       *target = v;
       if (field == 3) setup.material.diffuse = setup.material.specular = 1.0f;
       Shader shader;
@@ -138,9 +144,18 @@ TEST_P(ContractSweeps, PixelsAtEveryConditioning) {
     const double eps = std::pow(10.0, -double(k % 9)) * (0.5 + u01(rng));  // every decade, in quick mode too
     glm::dvec3 na, nb;
     switch (k % 3) {
-      case 0: na = a; nb = eps * w; break;
-      case 1: na = eps * w; nb = a; break;
-      default: na = a + eps * w; nb = -a + eps * random_unit(rng); break;
+      case 0:
+        na = a;
+        nb = eps * w;
+        break;
+      case 1:
+        na = eps * w;
+        nb = a;
+        break;
+      default:
+        na = a + eps * w;
+        nb = -a + eps * random_unit(rng);
+        break;
     }
     const float fa[3] = {float(na.x), float(na.y), float(na.z)}, fb[3] = {float(nb.x), float(nb.y), float(nb.z)};
     const Span span = span_between(2 + int(u01(rng) * 200), fa, fb);

@@ -21,8 +21,8 @@ std::vector<Isa> supported_isas() {
   return out;
 }
 
-constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,     Method::exact_ieee, Method::gouraud,
-                                      Method::lyon,        Method::angular,   Method::bisection,  Method::adaptive};
+constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,   Method::exact_ieee, Method::gouraud,
+                                      Method::lyon,        Method::angular, Method::bisection,  Method::adaptive};
 
 Span span_of(int count, const float (&n0)[3], const float (&dn)[3]) {
   Span s;
@@ -212,8 +212,7 @@ TEST(Contracts, FtzDazChangeNothingOnTinyNormals) {
     for (Method m : kShadingMethods) {
       const Shaded plain = shade_with(tiny, m, isa, span, false);
       const Shaded flushed = shade_with(tiny, m, isa, span, true);
-      EXPECT_TRUE(same_bits(plain.intensity, flushed.intensity))
-          << label_of(isa, m, "denormal coefficients");
+      EXPECT_TRUE(same_bits(plain.intensity, flushed.intensity)) << label_of(isa, m, "denormal coefficients");
       EXPECT_EQ(plain.rgba, flushed.rgba) << label_of(isa, m, "denormal coefficients");
     }
   }
@@ -260,8 +259,8 @@ TEST(Contracts, HugeCoefficientsRefusedOrShadedRight) {
   ambient.lights[0].intensity = 1.0f;
   ambient.material.ambient = kMaxCoefficient * 2.0f;
   EXPECT_EQ(prepare(ambient, &shader), Status::bad_coefficient);
-  const Span span = span_of(6, {0x1.54ce5ap+0f, -0x1.2457fcp+0f, 0x1.00e6eep+0f},
-                            {-0x1.0cc85ep-2f, 0x1.8b7edap-2f, -0x1.902adp-3f});
+  const Span span =
+      span_of(6, {0x1.54ce5ap+0f, -0x1.2457fcp+0f, 0x1.00e6eep+0f}, {-0x1.0cc85ep-2f, 0x1.8b7edap-2f, -0x1.902adp-3f});
   const float want[6] = {1, 1, 1, 1, 0, 0};
   for (Isa isa : supported_isas()) {
     for (Method m : kShadingMethods) {
@@ -275,7 +274,8 @@ TEST(Contracts, HugeCoefficientsRefusedOrShadedRight) {
         continue;
       }
       const Shaded out = shade_with(big, m, isa, span);
-      for (int i = 0; i < 6; ++i) EXPECT_EQ(out.intensity[std::size_t(i)], want[i]) << label_of(isa, m, "pixel " + std::to_string(i));
+      for (int i = 0; i < 6; ++i)
+        EXPECT_EQ(out.intensity[std::size_t(i)], want[i]) << label_of(isa, m, "pixel " + std::to_string(i));
     }
   }
 }
@@ -344,8 +344,10 @@ TEST(Contracts, LyonAgreesAcrossIsasNearZero) {
       const Shaded got = shade_with(setup, Method::lyon, isa, span);
       for (int i = 0; i < span.count; ++i) {
         for (int ch = 0; ch < 3; ++ch) {
-          const int ca = int((base.rgba[std::size_t(i)] >> (8 * ch)) & 0xFFu), cb = int((got.rgba[std::size_t(i)] >> (8 * ch)) & 0xFFu);
-          ASSERT_LE(std::abs(ca - cb), 1) << label_of(isa, Method::lyon, "span " + std::to_string(k) + ", pixel " + std::to_string(i));
+          const int ca = int((base.rgba[std::size_t(i)] >> (8 * ch)) & 0xFFu),
+                    cb = int((got.rgba[std::size_t(i)] >> (8 * ch)) & 0xFFu);
+          ASSERT_LE(std::abs(ca - cb), 1)
+              << label_of(isa, Method::lyon, "span " + std::to_string(k) + ", pixel " + std::to_string(i));
         }
       }
     }

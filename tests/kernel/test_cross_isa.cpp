@@ -37,9 +37,10 @@ TEST_P(CrossIsa, AgreesWithScalar) {
         int failures = 0;
         for (std::size_t i = 0; i < base.intensity.size(); ++i) {
           const float a = base.intensity[i], b = got.intensity[i];
-          const std::string where = label_of(isa(), m, "exponent " + std::to_string(n) + ", count " +
-                                                           std::to_string(c.span.count) + ", psi " +
-                                                           std::to_string(c.psi_deg) + ", pixel " + std::to_string(i));
+          const std::string where =
+              label_of(isa(), m,
+                       "exponent " + std::to_string(n) + ", count " + std::to_string(c.span.count) + ", psi " +
+                           std::to_string(c.psi_deg) + ", pixel " + std::to_string(i));
           if (tight) worst = std::max(worst, double(std::fabs(a - b)));
           if (bitwise) {
             if (std::memcmp(&a, &b, sizeof a) != 0 || base.rgba[i] != got.rgba[i]) {
@@ -53,13 +54,14 @@ TEST_P(CrossIsa, AgreesWithScalar) {
             ok = ok && std::abs(ca - cb) <= 1;
           }
           if (!ok && failures++ < 3) {
-            ADD_FAILURE() << where << ": " << b << " vs scalar " << a << " (|diff| " << std::fabs(a - b)
-                          << "), rgba " << std::hex << got.rgba[i] << " vs " << base.rgba[i] << std::dec;
+            ADD_FAILURE() << where << ": " << b << " vs scalar " << a << " (|diff| " << std::fabs(a - b) << "), rgba "
+                          << std::hex << got.rgba[i] << " vs " << base.rgba[i] << std::dec;
           }
         }
       }
     }
-    std::printf("[ measured ] %-7s %-12s max |diff| to scalar %.3g (n <= 32, kappa <= 4)\n", isa_name(isa()), method_name(m), worst);
+    std::printf("[ measured ] %-7s %-12s max |diff| to scalar %.3g (n <= 32, kappa <= 4)\n", isa_name(isa()),
+                method_name(m), worst);
   }
 }
 

@@ -190,8 +190,8 @@ TEST(DispatchChild, Check) {
   if (len <= 0) return ::testing::AssertionFailure() << "cannot read /proc/self/exe";
   const char* launcher = env("SPANSHADE_TEST_LAUNCHER");
   const std::string cmd = "env SPANSHADE_ISA='" + value + "' SPANSHADE_CHILD_EXPECT='" + expect + "' " +
-                          (launcher ? std::string(launcher) + " '" : "'") +
-                          std::string(exe.data(), std::size_t(len)) + "' --gtest_filter=DispatchChild.Check 2>&1";
+                          (launcher ? std::string(launcher) + " '" : "'") + std::string(exe.data(), std::size_t(len)) +
+                          "' --gtest_filter=DispatchChild.Check 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return ::testing::AssertionFailure() << "popen failed: " << cmd;
   std::string out;

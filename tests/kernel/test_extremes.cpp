@@ -313,7 +313,8 @@ TEST_P(Extremes, Tolerances) {
       setup.isa = isa();
       setup.tolerance_lsb = tol;
       Shader shader;
-      EXPECT_EQ(prepare(setup, &shader), Status::bad_tolerance) << label_of(isa(), m, "tolerance " + std::to_string(tol));
+      EXPECT_EQ(prepare(setup, &shader), Status::bad_tolerance)
+          << label_of(isa(), m, "tolerance " + std::to_string(tol));
     }
   }
 }

@@ -45,8 +45,8 @@ spanshade::reference::Lighting lighting_of(const spanshade::ShadingSetup& setup,
 
 // Found as: n0 = (0, 0, 0x1.f3f3f2p-96), dn = -0.05 per component, 474 pixels: pixel 0 has a perfectly good
 // direction (+z) but is 2^-100 below the span's largest normal, and the kernels shaded it as a zero normal
-// (ambient only; the rescale of docs/MATH.md §5.1 is one power of two per span). Pixels 2^-30 below the largest normal must
-// still be shaded exactly; the fuzz oracle checks accuracy only above 1e-6 (about 2^-20) of it.
+// (ambient only; the rescale of docs/MATH.md §5.1 is one power of two per span). Pixels 2^-30 below the largest normal
+// must still be shaded exactly; the fuzz oracle checks accuracy only above 1e-6 (about 2^-20) of it.
 TEST(FuzzRegressions, SmallNormalInsideALargeSpanIsLit) {
   spanshade::ShadingSetup setup;
   setup.lights[0].direction[0] = setup.lights[0].direction[1] = setup.lights[0].direction[2] = 1.0f;

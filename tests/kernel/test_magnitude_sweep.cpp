@@ -13,8 +13,8 @@
 namespace spanshade::test {
 namespace {
 
-constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,     Method::exact_ieee, Method::gouraud,
-                                      Method::lyon,        Method::angular,   Method::bisection,  Method::adaptive};
+constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,   Method::exact_ieee, Method::gouraud,
+                                      Method::lyon,        Method::angular, Method::bisection,  Method::adaptive};
 
 // A shape and the exponent range over which its scaled copies are exact.
 struct Shape {
@@ -86,8 +86,10 @@ TEST_P(MagnitudeSweep, SpansGiveTheSameBitsAtEveryScale) {
         setup.method = m;
         setup.isa = isa();
         const Shader shader = must_prepare(setup);
-        const std::string what = label_of(isa(), m, std::string(shape.name) + ", exponent " +
-                                                        std::to_string(setup.material.specular > 0 ? setup.material.exponent : 0.0f));
+        const std::string what =
+            label_of(isa(), m,
+                     std::string(shape.name) + ", exponent " +
+                         std::to_string(setup.material.specular > 0 ? setup.material.exponent : 0.0f));
         const Shaded base = shade(shader, shape.span, false, what);
         if (m == Method::exact || m == Method::exact_ieee || m == Method::exact_naive || m == Method::adaptive) {
           const reference::Lighting lit = reference::lighting_from(setup);
@@ -101,8 +103,7 @@ TEST_P(MagnitudeSweep, SpansGiveTheSameBitsAtEveryScale) {
           const Span s = scaled_span(shape.span, k);
           for (bool ftz : {false, true}) {
             const Shaded got = shade(shader, s, ftz, what);
-            const bool same = same_bits(got.intensity, base.intensity) &&
-                              got.rgba == base.rgba;
+            const bool same = same_bits(got.intensity, base.intensity) && got.rgba == base.rgba;
             ++checked;
             if (!same) {
               int i = 0;

@@ -76,7 +76,8 @@ TEST_P(PixelFormatTest, Bgra8ThroughTriangles) {
       ASSERT_EQ(shade_triangle(rgba, tri, &s, 1), Status::ok);
       s.rgba = b.data();
       ASSERT_EQ(shade_triangle(bgra, tri, &s, 1), Status::ok);
-      for (int i = 0; i < 30; ++i) ASSERT_EQ(b[i], swap_r_b(a[i])) << label_of(isa(), method, "row " + std::to_string(y));
+      for (int i = 0; i < 30; ++i)
+        ASSERT_EQ(b[i], swap_r_b(a[i])) << label_of(isa(), method, "row " + std::to_string(y));
     }
   }
 }

@@ -165,7 +165,8 @@ TEST_P(PositionalTest, MatchesFloat64Reference) {
           std::mt19937 light_rng(trial * 31 + int(scene));
           const ShadingSetup setup = scene_setup(light_rng, scene, c, exponent, m, isa());
           const Shader shader = must_prepare(setup);
-          const std::string label = label_of(isa(), m, std::string(scene_name(scene)) + ", n " + std::to_string(exponent));
+          const std::string label =
+              label_of(isa(), m, std::string(scene_name(scene)) + ", n " + std::to_string(exponent));
           const Shaded out = shade_checked(shader, c.span, trial % 16, label);
           ASSERT_TRUE(outputs_sane(out, setup)) << label;
           if (m == Method::floor) continue;  // no bound: the contracts only
@@ -180,7 +181,8 @@ TEST_P(PositionalTest, MatchesFloat64Reference) {
             const double err = std::abs(double(out.intensity[std::size_t(i)]) - want);
             worst = std::max(worst, err);
             ASSERT_LE(err, bound) << label << ", pixel " << i << " of " << c.span.count << ": got "
-                                  << out.intensity[std::size_t(i)] << ", float64 " << want << " (trial " << trial << ")";
+                                  << out.intensity[std::size_t(i)] << ", float64 " << want << " (trial " << trial
+                                  << ")";
           }
           tally.add(std::string(method_name(m)) + ", " + scene_name(scene), worst, bound);
         }
@@ -211,7 +213,8 @@ TEST_P(PositionalTest, BatchEqualsSingleSpans) {
       ASSERT_EQ(shade_spans(shader, jobs.data(), std::int32_t(jobs.size())), Status::ok);
       for (std::size_t k = 0; k < cases.size(); ++k) {
         for (std::size_t i = 0; i < batch[k].size(); ++i) {
-          ASSERT_EQ(batch[k][i], single[k][i]) << label_of(isa(), m, scene_name(scene)) << ", span " << k << " pixel " << i;
+          ASSERT_EQ(batch[k][i], single[k][i])
+              << label_of(isa(), m, scene_name(scene)) << ", span " << k << " pixel " << i;
         }
       }
     }
@@ -264,13 +267,14 @@ TEST_P(PositionalTest, HostileGeometry) {
       what = "light on the surface";
       const int j = c.span.count / 2;
       const double w = double(c.span.p0[3]) + j * double(c.span.dp[3]);
-      for (int k = 0; k < 3; ++k) base.lights[0].position[k] = float((double(c.span.p0[k]) + j * double(c.span.dp[k])) / w);
+      for (int k = 0; k < 3; ++k)
+        base.lights[0].position[k] = float((double(c.span.p0[k]) + j * double(c.span.dp[k])) / w);
       accurate = false;
     } else if (kind == 1) {
       what = "light behind the surface";
       const glm::dvec3 mid = 0.5 * (c.xa + c.xb);
       put3(base.lights[0].position, mid + 1.5 * glm::normalize(mid));  // beyond the surface, seen from the eye
-      accurate = false;  // L near -V: H undefined where they meet
+      accurate = false;                                                // L near -V: H undefined where they meet
     } else if (kind == 2) {
       what = "1/w crosses zero";
       c.span.dp[3] = c.span.count > 1 ? -2.0f * c.span.p0[3] / float(c.span.count - 1) : 0.0f;
@@ -313,8 +317,8 @@ TEST_P(PositionalTest, HostileGeometry) {
       for (int i = 0; i < c.span.count; ++i) {
         if (ill_conditioned(lit, c.span, i)) continue;
         const double want = reference::phong_pixel(lit, c.span, i);
-        ASSERT_NEAR(out.intensity[std::size_t(i)], want, bound)
-            << label << ", pixel " << i << " of " << c.span.count << ", 1/w " << c.span.p0[3] << " + i " << c.span.dp[3];
+        ASSERT_NEAR(out.intensity[std::size_t(i)], want, bound) << label << ", pixel " << i << " of " << c.span.count
+                                                                << ", 1/w " << c.span.p0[3] << " + i " << c.span.dp[3];
       }
     }
   }
@@ -378,8 +382,8 @@ TEST_P(PositionalTest, TrianglesMatchReference) {
         for (int i = 0; i < ts.count; ++i) {
           if (ill_conditioned(lit, ref, i)) continue;
           const double want = reference::phong_pixel(lit, ref, i);
-          ASSERT_NEAR(ts.intensity[i], want, m == Method::adaptive ? setup.tolerance_lsb / 255.0 : 2e-5) << label_of(isa(), m, "triangle " + std::to_string(trial)) << ", row "
-                                                    << ts.y << " pixel " << i;
+          ASSERT_NEAR(ts.intensity[i], want, m == Method::adaptive ? setup.tolerance_lsb / 255.0 : 2e-5)
+              << label_of(isa(), m, "triangle " + std::to_string(trial)) << ", row " << ts.y << " pixel " << i;
         }
       }
     }

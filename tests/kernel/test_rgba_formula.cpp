@@ -7,8 +7,8 @@
 namespace spanshade::test {
 namespace {
 
-constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,     Method::exact_ieee, Method::gouraud,
-                                      Method::lyon,        Method::angular,   Method::bisection,  Method::adaptive};
+constexpr Method kShadingMethods[] = {Method::exact_naive, Method::exact,   Method::exact_ieee, Method::gouraud,
+                                      Method::lyon,        Method::angular, Method::bisection,  Method::adaptive};
 
 std::uint32_t channel(std::uint32_t px, int c) { return (px >> (8 * c)) & 0xFFu; }
 
@@ -75,8 +75,9 @@ TEST_P(RgbaFormula, ChannelsFollowTheFormulaAgainstFloat64) {
         for (int ch = 0; ch < 3; ++ch) {
           const int want = reference::to_lsb(I, setup.material.colour[ch]);
           const int got = int(channel(out.rgba[std::size_t(i)], ch));
-          ASSERT_LE(std::abs(got - want), 1) << label_of(isa(), m, "span " + std::to_string(k) + ", pixel " +
-                                                                      std::to_string(i) + ", channel " + std::to_string(ch))
+          ASSERT_LE(std::abs(got - want), 1) << label_of(isa(), m,
+                                                         "span " + std::to_string(k) + ", pixel " + std::to_string(i) +
+                                                             ", channel " + std::to_string(ch))
                                              << ": I = " << I;
         }
       }

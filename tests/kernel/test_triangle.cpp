@@ -41,7 +41,6 @@ double plane_error(const Field& f, const Triangle& t, const PixelRun& r, int i) 
   return len > 0.0 ? 8.0 * kU * sum / len : INFINITY;
 }
 
-
 // A triangle with its spans, its lighting and the float64 reference of every pixel.
 struct Scene {
   Triangle tri;
@@ -125,7 +124,8 @@ double span_method_bound(Method m, const Scene& s, const Field& f, std::size_t k
 // Per-channel rgba distance.
 int rgba_distance(std::uint32_t a, std::uint32_t b) {
   int worst = 0;
-  for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(int((a >> (8 * c)) & 0xFFu) - int((b >> (8 * c)) & 0xFFu)));
+  for (int c = 0; c < 4; ++c)
+    worst = std::max(worst, std::abs(int((a >> (8 * c)) & 0xFFu) - int((b >> (8 * c)) & 0xFFu)));
   return worst;
 }
 
@@ -145,20 +145,23 @@ TEST_P(Triangles, RandomTrianglesWithinEachMethodsBound) {
       const Field f(s.tri);
       for (Method m : kExactFamily) {
         const std::string label = label_of(isa(), m, s.label);
-        check_scene(label, s, shade_scene(s, prepared(s, m, isa()), label), [&](std::size_t, int) { return exact_contract(n); },
-                    tally, std::string(method_name(m)) + " " + material_name(n));
+        check_scene(
+            label, s, shade_scene(s, prepared(s, m, isa()), label), [&](std::size_t, int) { return exact_contract(n); },
+            tally, std::string(method_name(m)) + " " + material_name(n));
       }
       for (float tol : kTolerances) {
         const std::string label = label_of(isa(), Method::adaptive, s.label + ", tolerance " + std::to_string(tol));
-        check_scene(label, s, shade_scene(s, prepared(s, Method::adaptive, isa(), tol), label),
-                    [&](std::size_t, int) { return tol / 255.0 + exact_contract(n); }, tally,
-                    "adaptive tol " + std::to_string(tol).substr(0, 4) + " " + material_name(n));
+        check_scene(
+            label, s, shade_scene(s, prepared(s, Method::adaptive, isa(), tol), label),
+            [&](std::size_t, int) { return tol / 255.0 + exact_contract(n); }, tally,
+            "adaptive tol " + std::to_string(tol).substr(0, 4) + " " + material_name(n));
       }
       for (Method m : {Method::lyon, Method::angular, Method::bisection}) {
         const std::string label = label_of(isa(), m, s.label);
-        check_scene(label, s, shade_scene(s, prepared(s, m, isa()), label),
-                    [&](std::size_t k, int i) { return span_method_bound(m, s, f, k, i); }, tally,
-                    std::string(method_name(m)) + " " + material_name(n));
+        check_scene(
+            label, s, shade_scene(s, prepared(s, m, isa()), label),
+            [&](std::size_t k, int i) { return span_method_bound(m, s, f, k, i); }, tally,
+            std::string(method_name(m)) + " " + material_name(n));
       }
     }
   }
@@ -261,34 +264,38 @@ TEST_P(Triangles, SpansOutsideTheTriangleMeetTheirContract) {
     for (int t = 0; t < scaled(16); ++t) {
       TriangleCase tc = random_triangle(rng);
       if (t % 4 == 3) scale_normals(rng, tc.tri);
-      const Scene s = make_scene(tc.tri, with_outside_spans(rng, tc),
-                                 triangle_setup(rng, tc.axis, n, Method::exact, isa()), tc.label + ", " + material_name(n));
+      const Scene s =
+          make_scene(tc.tri, with_outside_spans(rng, tc), triangle_setup(rng, tc.axis, n, Method::exact, isa()),
+                     tc.label + ", " + material_name(n));
       const Field f(s.tri);
       const std::vector<bool> only = contract_spans(s, f);
       for (bool b : only) (b ? spans : skipped) += 1;
       const auto exact_at = [&](Method m, std::size_t k, int i) {
         const Span span = equivalent_span(f, s.runs[k]);
-        return intensity_error(s.terms, direct_float_error(m, s.terms, kappa(span, i)) +
-                                            plane_error(f, s.tri, s.runs[k], i));
+        return intensity_error(s.terms,
+                               direct_float_error(m, s.terms, kappa(span, i)) + plane_error(f, s.tri, s.runs[k], i));
       };
       for (Method m : kExactFamily) {
         const std::string label = label_of(isa(), m, s.label + " (outside spans)");
-        check_scene(label, s, shade_scene(s, prepared(s, m, isa()), label),
-                    [&](std::size_t k, int i) { return exact_at(m, k, i); }, tally,
-                    std::string(method_name(m)) + " outside " + material_name(n), &only);
+        check_scene(
+            label, s, shade_scene(s, prepared(s, m, isa()), label),
+            [&](std::size_t k, int i) { return exact_at(m, k, i); }, tally,
+            std::string(method_name(m)) + " outside " + material_name(n), &only);
       }
       for (float tol : kTolerances) {
         const std::string label =
             label_of(isa(), Method::adaptive, s.label + " (outside spans), tolerance " + std::to_string(tol));
-        check_scene(label, s, shade_scene(s, prepared(s, Method::adaptive, isa(), tol), label),
-                    [&](std::size_t k, int i) { return tol / 255.0 + exact_at(Method::exact, k, i); }, tally,
-                    "adaptive tol " + std::to_string(tol).substr(0, 4) + " outside " + material_name(n), &only);
+        check_scene(
+            label, s, shade_scene(s, prepared(s, Method::adaptive, isa(), tol), label),
+            [&](std::size_t k, int i) { return tol / 255.0 + exact_at(Method::exact, k, i); }, tally,
+            "adaptive tol " + std::to_string(tol).substr(0, 4) + " outside " + material_name(n), &only);
       }
       for (Method m : {Method::lyon, Method::angular, Method::bisection}) {
         const std::string label = label_of(isa(), m, s.label + " (outside spans)");
-        check_scene(label, s, shade_scene(s, prepared(s, m, isa()), label),
-                    [&](std::size_t k, int i) { return span_method_bound(m, s, f, k, i); }, tally,
-                    std::string(method_name(m)) + " outside " + material_name(n), &only);
+        check_scene(
+            label, s, shade_scene(s, prepared(s, m, isa()), label),
+            [&](std::size_t k, int i) { return span_method_bound(m, s, f, k, i); }, tally,
+            std::string(method_name(m)) + " outside " + material_name(n), &only);
       }
       double unused = 0.0;
       for (Method m : kAllMethods) compare_with_shade_span(s, prepared(s, m, isa()), m, isa(), &unused);
@@ -310,8 +317,9 @@ TEST_P(Triangles, ExactIeeeBitIdenticalAcrossIsas) {
     for (int t = 0; t < scaled(12); ++t) {
       TriangleCase tc = random_triangle(rng);
       if (t % 4 == 3) scale_normals(rng, tc.tri);
-      const Scene s = make_scene(tc.tri, with_outside_spans(rng, tc),
-                                 triangle_setup(rng, tc.axis, n, Method::exact, isa()), tc.label + ", " + material_name(n));
+      const Scene s =
+          make_scene(tc.tri, with_outside_spans(rng, tc), triangle_setup(rng, tc.axis, n, Method::exact, isa()),
+                     tc.label + ", " + material_name(n));
       for (Method m : kAllMethods) {
         const std::string label = label_of(isa(), m, s.label);
         const std::vector<Shaded> base = shade_scene(s, prepared(s, m, Isa::scalar), label + " (scalar)");
@@ -419,13 +427,14 @@ TEST_P(Triangles, CancellingVertexNormals) {
         const std::string label = label_of(isa(), m, s.label);
         const std::vector<Shaded> out = shade_scene(s, prepared(s, m, isa()), label);
         if (m != Method::exact_naive && m != Method::exact && m != Method::exact_ieee) continue;
-        check_scene(label, s, out,
-                    [&](std::size_t k, int i) {
-                      const Span span = equivalent_span(f, s.runs[k]);
-                      return intensity_error(s.terms, direct_float_error(m, s.terms, kappa(span, i)) +
-                                                          plane_error(f, s.tri, s.runs[k], i));
-                    },
-                    tally, std::string(method_name(m)) + " cancelling " + material_name(n), &only);
+        check_scene(
+            label, s, out,
+            [&](std::size_t k, int i) {
+              const Span span = equivalent_span(f, s.runs[k]);
+              return intensity_error(
+                  s.terms, direct_float_error(m, s.terms, kappa(span, i)) + plane_error(f, s.tri, s.runs[k], i));
+            },
+            tally, std::string(method_name(m)) + " cancelling " + material_name(n), &only);
       }
     }
   }
@@ -465,7 +474,8 @@ TEST_P(Triangles, ExtremeNormalMagnitudes) {
               for (std::size_t i = 0; i < got[k].rgba.size(); ++i) {
                 const bool exact = m == Method::exact_naive || m == Method::exact || m == Method::exact_ieee;
                 const double err = std::fabs(got[k].intensity[i] - s.ref[k][i]);
-                const bool ok = rgba_distance(got[k].rgba[i], base[k].rgba[i]) <= 1 && (!exact || err <= exact_contract(n));
+                const bool ok =
+                    rgba_distance(got[k].rgba[i], base[k].rgba[i]) <= 1 && (!exact || err <= exact_contract(n));
                 if (!ok && failures++ < 3) {
                   ADD_FAILURE() << label << ", " << run_label(runs[k]) << ", pixel " << i << ": " << got[k].intensity[i]
                                 << " (reference " << s.ref[k][i] << "), unit normals " << base[k].intensity[i];
@@ -494,8 +504,11 @@ TEST_P(Triangles, NonFiniteInputShadesAmbientOnly) {
       (where == 0 ? tri.x[v] : where == 1 ? tri.y[v] : tri.normal[v][c]) = value;
       const ShadingSetup setup = triangle_setup(rng, tc.axis, 32.0, Method::exact, isa());
       const double ambient = std::clamp(double(setup.material.ambient), 0.0, 1.0);
-      const std::string what = std::string(where == 0 ? "x" : where == 1 ? "y" : "normal") + "[" + std::to_string(v) +
-                               "]" + (where == 2 ? "[" + std::to_string(c) + "]" : "") + " = " + std::to_string(value);
+      const std::string what = std::string(where == 0   ? "x"
+                                           : where == 1 ? "y"
+                                                        : "normal") +
+                               "[" + std::to_string(v) + "]" + (where == 2 ? "[" + std::to_string(c) + "]" : "") +
+                               " = " + std::to_string(value);
       for (Method m : kAllMethods) {
         ShadingSetup s = setup;
         s.method = m;
@@ -536,8 +549,11 @@ TEST_P(Triangles, StatusCodes) {
       EXPECT_EQ(shade_triangle(Shader{}, tc.tri, run.spans(), std::int32_t(runs.size())), Status::bad_shader) << label;
       EXPECT_TRUE(run.untouched()) << label << ": an unprepared Shader wrote something";
     }
-    const std::pair<std::int32_t, std::size_t> bad[] = {
-        {-1, 0}, {-1, runs.size() / 2}, {-1, runs.size() - 1}, {-(1 << 30), runs.size() / 2}, {kMaxSpanPixels + 1, runs.size() - 1}};
+    const std::pair<std::int32_t, std::size_t> bad[] = {{-1, 0},
+                                                        {-1, runs.size() / 2},
+                                                        {-1, runs.size() - 1},
+                                                        {-(1 << 30), runs.size() / 2},
+                                                        {kMaxSpanPixels + 1, runs.size() - 1}};
     for (const auto& [bad_count, at] : bad) {
       std::vector<PixelRun> with_bad = runs;
       with_bad[at].count = bad_count;
@@ -556,7 +572,8 @@ TEST_P(Triangles, StatusCodes) {
     std::size_t j = 0;
     for (std::size_t k = 0; k < with_empty.size(); ++k) {
       if (with_empty[k].count == 0) continue;
-      EXPECT_EQ(std::memcmp(got[k].intensity.data(), want[j].intensity.data(), got[k].intensity.size() * sizeof(float)), 0)
+      EXPECT_EQ(std::memcmp(got[k].intensity.data(), want[j].intensity.data(), got[k].intensity.size() * sizeof(float)),
+                0)
           << label << ", " << run_label(with_empty[k]);
       EXPECT_EQ(got[k].rgba, want[j].rgba) << label << ", " << run_label(with_empty[k]);
       ++j;
@@ -573,7 +590,8 @@ TriangleCase tall_triangle(std::mt19937& rng, std::size_t rows) {
 }
 
 // Bit-compares span k of `all` with span 0 of `one`; reports the first differing pixel (at most 3 per label).
-void expect_same_bits(const std::string& label, const PixelRun& r, const Shaded& all, const Shaded& one, int* failures) {
+void expect_same_bits(const std::string& label, const PixelRun& r, const Shaded& all, const Shaded& one,
+                      int* failures) {
   const bool same =
       std::memcmp(one.intensity.data(), all.intensity.data(), all.intensity.size() * sizeof(float)) == 0 &&
       one.rgba == all.rgba;
@@ -595,8 +613,8 @@ TEST_P(Triangles, ManySpansEqualSmallerCalls) {
     const Scene s = make_scene(tc.tri, runs, triangle_setup(rng, tc.axis, n, Method::exact, isa()), tc.label);
     for (Method m : kAllMethods) {
       const Shader shader = prepared(s, m, isa());
-      const std::string label = label_of(isa(), m, s.label + ", " + material_name(n) + ", " +
-                                                       std::to_string(runs.size()) + " spans");
+      const std::string label =
+          label_of(isa(), m, s.label + ", " + material_name(n) + ", " + std::to_string(runs.size()) + " spans");
       const std::vector<Shaded> all = shade_runs(shader, s.tri, runs, label);
       const bool exact = m == Method::exact_naive || m == Method::exact || m == Method::exact_ieee;
       int failures = 0;
@@ -652,9 +670,10 @@ TEST_P(Triangles, FarAwayFirstSpanKeepsTheOthersAccurate) {
     only[0] = false;
     for (Method m : kExactFamily) {
       const std::string label = label_of(isa(), m, s.label);
-      check_scene(label, s, shade_scene(s, prepared(s, m, isa()), label),
-                  [&](std::size_t, int) { return exact_contract(32.0); }, tally,
-                  std::string(method_name(m)) + " far first span", &only);
+      check_scene(
+          label, s, shade_scene(s, prepared(s, m, isa()), label),
+          [&](std::size_t, int) { return exact_contract(32.0); }, tally,
+          std::string(method_name(m)) + " far first span", &only);
     }
   }
   tally.print(isa());

@@ -24,7 +24,9 @@ TEST(MeshFuzzRegressions, PlyWithGarbageFaceLine) { expect_clean_error("ply_tria
 TEST(MeshFuzzRegressions, BinaryPlyWithNanCoordinate) { expect_clean_error("ply_binary_nan_triangulate_assert.ply"); }
 // assimp reads out of bounds (SEGV under ASan) on this binary PLY header: the import runs in a child process
 // (raster/import_isolated.hpp), so the crash is reported as an error.
-TEST(MeshFuzzRegressions, BinaryPlyThatCrashesTheImporter) { expect_clean_error("ply_binary_header_out_of_bounds.ply"); }
+TEST(MeshFuzzRegressions, BinaryPlyThatCrashesTheImporter) {
+  expect_clean_error("ply_binary_header_out_of_bounds.ply");
+}
 // assimp never returns on this ASCII PLY (a NUL run in the header): the child gets 5 s, then it is an error.
 TEST(MeshFuzzRegressions, PlyThatHangsTheImporter) { expect_clean_error("ply_importer_hangs.ply"); }
 

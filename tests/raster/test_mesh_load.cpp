@@ -44,7 +44,8 @@ TEST(MeshLoad, ObjQuadsGroupsMissingMtllib) {
 TEST(MeshLoad, ObjPentagonIsFanTriangulated) {
   TempDir dir;
   std::string s;
-  for (int k = 0; k < 5; ++k) s += "v " + std::to_string(std::cos(k * 1.2566)) + " " + std::to_string(std::sin(k * 1.2566)) + " 0\n";
+  for (int k = 0; k < 5; ++k)
+    s += "v " + std::to_string(std::cos(k * 1.2566)) + " " + std::to_string(std::sin(k * 1.2566)) + " 0\n";
   const Mesh m = raster::load_mesh(dir.write("pentagon.obj", s + "f 1 2 3 4 5\n"));
   EXPECT_EQ(m.triangles.size(), 3u);
   EXPECT_EQ(m.positions.size(), 5u);

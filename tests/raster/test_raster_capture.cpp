@@ -26,11 +26,15 @@ void expect_equal(const Frame& a, const Frame& b) {
   ASSERT_EQ(a.width, b.width);
   ASSERT_EQ(a.height, b.height);
   ASSERT_EQ(a.triangle_count, b.triangle_count);
-  ASSERT_EQ(std::memcmp(a.triangle_normals.data(), b.triangle_normals.data(), a.triangle_normals.size() * sizeof(raster::TriangleNormals)), 0);
+  ASSERT_EQ(std::memcmp(a.triangle_normals.data(), b.triangle_normals.data(),
+                        a.triangle_normals.size() * sizeof(raster::TriangleNormals)),
+            0);
   ASSERT_EQ(a.spans.size(), b.spans.size());
   ASSERT_EQ(a.visible.size(), b.visible.size());
-  for (std::size_t i = 0; i < a.spans.size(); ++i) ASSERT_EQ(std::memcmp(&a.spans[i], &b.spans[i], sizeof(raster::SpanRecord)), 0) << i;
-  for (std::size_t i = 0; i < a.visible.size(); ++i) ASSERT_EQ(std::memcmp(&a.visible[i], &b.visible[i], sizeof(raster::SpanRecord)), 0) << i;
+  for (std::size_t i = 0; i < a.spans.size(); ++i)
+    ASSERT_EQ(std::memcmp(&a.spans[i], &b.spans[i], sizeof(raster::SpanRecord)), 0) << i;
+  for (std::size_t i = 0; i < a.visible.size(); ++i)
+    ASSERT_EQ(std::memcmp(&a.visible[i], &b.visible[i], sizeof(raster::SpanRecord)), 0) << i;
 }
 
 TEST(RasterCapture, RoundTrip) {
@@ -51,7 +55,8 @@ void expect_refused(const std::string& bytes, const std::string& problem) {
     ADD_FAILURE() << "accepted; expected '" << problem << "'";
   } catch (const raster::Error& e) {
     EXPECT_NE(std::string(e.what()).find("capture.bin"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << "expected '" << problem << "' in: " << e.what();
+    EXPECT_NE(std::string(e.what()).find(problem), std::string::npos)
+        << "expected '" << problem << "' in: " << e.what();
   }
 }
 
@@ -79,9 +84,9 @@ TEST(RasterCapture, DamageIsRefused) {
   s = good, put_u32(&s, 12, 0xffffffffu), expect_refused(s, "frames declared");
   s = good, put_u32(&s, frame_at, 100000), expect_refused(s, "too large");
   s = good, put_u32(&s, frame_at + 16, 0xffffffffu), expect_refused(s, "more than the file holds");
-  s = good, put_u32(&s, spans_at, 40), expect_refused(s, "lies outside");               // y = height
-  s = good, put_u32(&s, spans_at + 8, 0), expect_refused(s, "lies outside");            // count 0
-  s = good, put_u32(&s, spans_at + 8, 0x7fffffff), expect_refused(s, "lies outside");   // x0 + count overflows
+  s = good, put_u32(&s, spans_at, 40), expect_refused(s, "lies outside");              // y = height
+  s = good, put_u32(&s, spans_at + 8, 0), expect_refused(s, "lies outside");           // count 0
+  s = good, put_u32(&s, spans_at + 8, 0x7fffffff), expect_refused(s, "lies outside");  // x0 + count overflows
   s = good, put_u32(&s, spans_at + 68, f.triangle_count), expect_refused(s, "names triangle");
   s = good, put_u32(&s, spans_at + 12, 0x7fc00000u), expect_refused(s, "NaN or infinite normal");
   s = good, put_u32(&s, spans_at + 36, 0x7f800000u), expect_refused(s, "NaN or infinite position");  // p0.x

@@ -57,8 +57,8 @@ TEST(RasterFill, FanAndQuadCoverTheSamePixelsOnce) {
     const double x0 = half_pixels(rng) / 2.0, x1 = x0 + 1 + half_pixels(rng) / 4.0;
     const double y0 = half_pixels(rng) / 2.0, y1 = y0 + 1 + half_pixels(rng) / 4.0;
     const double cx = (x0 + x1) / 2.0, cy = (y0 + y1) / 2.0;
-    const std::vector<glm::vec2> pts = {{ndc(x0), ndc(y0)}, {ndc(x1), ndc(y0)}, {ndc(x1), ndc(y1)},
-                                        {ndc(x0), ndc(y1)}, {ndc(cx), ndc(cy)}};
+    const std::vector<glm::vec2> pts = {
+        {ndc(x0), ndc(y0)}, {ndc(x1), ndc(y0)}, {ndc(x1), ndc(y1)}, {ndc(x0), ndc(y1)}, {ndc(cx), ndc(cy)}};
     const Mesh quad = flat_mesh(pts, {{0, 1, 2}, {0, 2, 3}});
     const Mesh fan = flat_mesh(pts, {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});
     const Frame a = raster::rasterize(quad, identity, 16, 16);
@@ -91,7 +91,8 @@ TEST(RasterFill, DepthKeepsTheNearerTriangle) {
   for (int c : vis) ASSERT_LE(c, 1);
   std::vector<int> owner(32 * 32, -1);
   for (const auto& r : f.visible)
-    for (int k = 0; k < r.count; ++k) owner[static_cast<std::size_t>(r.y) * 32 + r.x0 + k] = static_cast<int>(r.triangle);
+    for (int k = 0; k < r.count; ++k)
+      owner[static_cast<std::size_t>(r.y) * 32 + r.x0 + k] = static_cast<int>(r.triangle);
   // Pixel (16, 28) is in both (the bottom quarter of the screen); pixel (2, 16) only in the first.
   EXPECT_EQ(owner[static_cast<std::size_t>(28) * 32 + 16], 1);
   EXPECT_EQ(owner[static_cast<std::size_t>(16) * 32 + 2], 0);
@@ -165,8 +166,12 @@ TEST(RasterSphere, ExactImageMatchesFloat64PhongWithinOneLsb) {
     int holes = 0;
     for (int y = 1; y + 1 < h; ++y)
       for (int x = 1; x + 1 < w; ++x) {
-        auto shaded_at = [&](int xx, int yy) { return shaded.intensity[static_cast<std::size_t>(yy) * w + xx] >= 0.0f; };
-        if (!shaded_at(x, y) && shaded_at(x - 1, y) && shaded_at(x + 1, y) && shaded_at(x, y - 1) && shaded_at(x, y + 1)) ++holes;
+        auto shaded_at = [&](int xx, int yy) {
+          return shaded.intensity[static_cast<std::size_t>(yy) * w + xx] >= 0.0f;
+        };
+        if (!shaded_at(x, y) && shaded_at(x - 1, y) && shaded_at(x + 1, y) && shaded_at(x, y - 1) &&
+            shaded_at(x, y + 1))
+          ++holes;
       }
     EXPECT_EQ(holes, 0);
     const raster::ErrorStats st = raster::error_stats(raster::error_lsb(frame, shaded, setup));
@@ -204,7 +209,7 @@ TEST(RasterErrorStats, PercentileAndLegend) {
   EXPECT_EQ(raster::error_scale(3e-5), 1e-4);
   const raster::Image map = raster::error_map_image(std::vector<float>(40 * 30, 0.25f), 40, 30, 0.5);
   EXPECT_EQ(map.width, 40);
-  EXPECT_GT(map.height, 30);  // legend strip below
+  EXPECT_GT(map.height, 30);                      // legend strip below
   EXPECT_EQ(map.rgba[0], map.rgba[40 * 30 - 1]);  // uniform error, uniform colour
 }
 

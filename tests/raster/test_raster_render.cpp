@@ -137,7 +137,8 @@ TEST(RasterRender, SameImageForAnyThreadCountPassAndRasterIsa) {
     ref.render(scene, 203, 157, shader_for(Method::exact_ieee, true, Isa::scalar), with_intensity());
     ctx.render(scene, 203, 157, shader_for(Method::exact_ieee, true, isa));
     EXPECT_EQ(std::memcmp(ref.rgba(), ctx.rgba(), 203 * 157 * 4), 0) << isa_name(isa);
-    ctx.render(scene, 203, 157, shader_for(Method::exact_ieee, true, isa), with_intensity(raster::ShadingPass::forward));
+    ctx.render(scene, 203, 157, shader_for(Method::exact_ieee, true, isa),
+               with_intensity(raster::ShadingPass::forward));
     EXPECT_EQ(covered(ctx), covered(ref)) << isa_name(isa) << ", forward pass";
   }
 }

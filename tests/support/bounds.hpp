@@ -106,9 +106,10 @@ inline double exact_bound(Method m, const Terms& t, const Span& s, int i) {
   return intensity_error(t, direct_float_error(m, t, std::min(kappa(s, i), kKappaCap)));
 }
 
-// lyon at pixel i (docs/MATH.md §5.6): the direction is standard Phong's, the length is g(s) = sqrt(s)(15 - 10s + 3s^2)/8
-// with s = |P(i)|^2 / (|P(0)| |P(m)|) (the kernel scales the span so its end lengths are reciprocal). For unit ends
-// |g - 1| ~= 5 e^3/16, e = 1 - s <= sin^2(psi/2). Diffuse error kd |g - 1|; specular |min(xg, 1)^n - x^n| <= |g^n - 1|.
+// lyon at pixel i (docs/MATH.md §5.6): the direction is standard Phong's, the length is g(s) = sqrt(s)(15 - 10s +
+// 3s^2)/8 with s = |P(i)|^2 / (|P(0)| |P(m)|) (the kernel scales the span so its end lengths are reciprocal). For unit
+// ends |g - 1| ~= 5 e^3/16, e = 1 - s <= sin^2(psi/2). Diffuse error kd |g - 1|; specular |min(xg, 1)^n - x^n| <= |g^n
+// - 1|.
 inline double lyon_bound(const Terms& t, const Span& s, int i) {
   const glm::dvec3 n0{s.n0[0], s.n0[1], s.n0[2]}, dn{s.dn[0], s.dn[1], s.dn[2]};
   const double l0 = glm::length(n0), lm = glm::length(n0 + double(s.count - 1) * dn);
@@ -123,9 +124,9 @@ inline double lyon_bound(const Terms& t, const Span& s, int i) {
 // The span's unit ends (double, from the float inputs), psi and the end condition kappa_m.
 struct Arc {
   glm::dvec3 a, b;
-  double psi = 0.0;       // 2 atan2(|b - a|, |b + a|)
-  double rho = 1.0;       // |P(m)| / |P(0)|
-  double kappa_end = 1.0; // (|n0| + m |dn|) / |P(m)|: rounding of the kernel's n0 + m dn
+  double psi = 0.0;        // 2 atan2(|b - a|, |b + a|)
+  double rho = 1.0;        // |P(m)| / |P(0)|
+  double kappa_end = 1.0;  // (|n0| + m |dn|) / |P(m)|: rounding of the kernel's n0 + m dn
   int m = 0;
 };
 inline Arc arc_of(const Span& s) {

@@ -65,7 +65,8 @@ inline const int kCubeQuads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
 
 inline std::string cube_obj_quads() {
   std::string s = "# cube with quads, groups and a missing material library\nmtllib nowhere.mtl\n";
-  for (const auto& v : kCube) s += "v " + std::to_string(v[0]) + " " + std::to_string(v[1]) + " " + std::to_string(v[2]) + "\n";
+  for (const auto& v : kCube)
+    s += "v " + std::to_string(v[0]) + " " + std::to_string(v[1]) + " " + std::to_string(v[2]) + "\n";
   for (int f = 0; f < 6; ++f) {
     s += "g side" + std::to_string(f) + "\nusemtl none\nf";
     for (int k : kCubeQuads[f]) s += " " + std::to_string(k + 1);
@@ -91,14 +92,19 @@ inline std::string cube_obj_relative(bool with_texcoords) {
 }
 
 inline std::string cube_ply_header(const std::string& format, int faces) {
-  return "ply\nformat " + format + " 1.0\ncomment unit cube\nelement vertex 8\nproperty float x\nproperty float y\n"
-         "property float z\nelement face " + std::to_string(faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  return "ply\nformat " + format +
+         " 1.0\ncomment unit cube\nelement vertex 8\nproperty float x\nproperty float y\n"
+         "property float z\nelement face " +
+         std::to_string(faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
 }
 
 inline std::string cube_ply_ascii() {
   std::string s = cube_ply_header("ascii", 6);
-  for (const auto& v : kCube) s += std::to_string(v[0]) + " " + std::to_string(v[1]) + " " + std::to_string(v[2]) + "\n";
-  for (const auto& q : kCubeQuads) s += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) + " " + std::to_string(q[3]) + "\n";
+  for (const auto& v : kCube)
+    s += std::to_string(v[0]) + " " + std::to_string(v[1]) + " " + std::to_string(v[2]) + "\n";
+  for (const auto& q : kCubeQuads)
+    s += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) + " " +
+         std::to_string(q[3]) + "\n";
   return s;
 }
 
@@ -116,8 +122,11 @@ inline std::string cube_ply_binary(bool big) {
 
 inline std::string cube_off() {
   std::string s = "OFF\n# unit cube\n8 6 12\n";
-  for (const auto& v : kCube) s += std::to_string(v[0]) + " " + std::to_string(v[1]) + " " + std::to_string(v[2]) + "\n";
-  for (const auto& q : kCubeQuads) s += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) + " " + std::to_string(q[3]) + "\n";
+  for (const auto& v : kCube)
+    s += std::to_string(v[0]) + " " + std::to_string(v[1]) + " " + std::to_string(v[2]) + "\n";
+  for (const auto& q : kCubeQuads)
+    s += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) + " " +
+         std::to_string(q[3]) + "\n";
   return s;
 }
 
@@ -128,7 +137,9 @@ inline std::string cube_stl_ascii() {
     const int tris[2][3] = {{q[0], q[1], q[2]}, {q[0], q[2], q[3]}};
     for (const auto& t : tris) {
       s += " facet normal 0 0 0\n  outer loop\n";
-      for (int k : t) s += "   vertex " + std::to_string(kCube[k][0]) + " " + std::to_string(kCube[k][1]) + " " + std::to_string(kCube[k][2]) + "\n";
+      for (int k : t)
+        s += "   vertex " + std::to_string(kCube[k][0]) + " " + std::to_string(kCube[k][1]) + " " +
+             std::to_string(kCube[k][2]) + "\n";
       s += "  endloop\n endfacet\n";
     }
   }

@@ -22,9 +22,9 @@
 namespace spanshade::test {
 
 inline constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse41, Isa::avx2, Isa::avx512, Isa::neon};
-inline constexpr Method kAllMethods[] = {Method::exact_naive, Method::exact,     Method::exact_ieee,
-                                         Method::gouraud,     Method::lyon,      Method::angular,
-                                         Method::bisection,   Method::adaptive,  Method::floor};
+inline constexpr Method kAllMethods[] = {Method::exact_naive, Method::exact,    Method::exact_ieee,
+                                         Method::gouraud,     Method::lyon,     Method::angular,
+                                         Method::bisection,   Method::adaptive, Method::floor};
 
 // Bit-for-bit equality of two float buffers (-0 != +0, NaN == the same NaN). Empty buffers are equal: memcmp
 // on an empty vector's data() would pass it a null pointer.
@@ -37,8 +37,8 @@ class IsaTest : public ::testing::TestWithParam<Isa> {
  protected:
   void SetUp() override {
     if (!isa_supported(GetParam())) {
-      GTEST_SKIP() << isa_name(GetParam()) << (isa_compiled(GetParam()) ? " not supported by this CPU/OS"
-                                                                       : " not compiled into this build");
+      GTEST_SKIP() << isa_name(GetParam())
+                   << (isa_compiled(GetParam()) ? " not supported by this CPU/OS" : " not compiled into this build");
     }
   }
   Isa isa() const { return GetParam(); }
@@ -123,9 +123,9 @@ inline SpanCase make_span(std::mt19937& rng, int count, double psi_deg, double l
   return c;
 }
 
-// Random spans that cover what a rasterizer hands over: lengths 0-2048 (a third of them short), psi 0-179 deg (half of them below 45 deg,
-// log-uniform, where adaptive bisects), unit ends, edge-interpolated ends (lengths cos(alpha/2), alpha <= 60 deg)
-// or ends of any scale with a length ratio up to 4.
+// Random spans that cover what a rasterizer hands over: lengths 0-2048 (a third of them short), psi 0-179 deg (half of
+// them below 45 deg, log-uniform, where adaptive bisects), unit ends, edge-interpolated ends (lengths cos(alpha/2),
+// alpha <= 60 deg) or ends of any scale with a length ratio up to 4.
 inline SpanCase random_span(std::mt19937& rng, int max_count = 2048) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const int count = u01(rng) < 0.33 ? int(u01(rng) * 65) : int(u01(rng) * (max_count + 1));
@@ -270,8 +270,8 @@ inline ::testing::AssertionResult outputs_sane(const Shaded& out, const ShadingS
       // float rounding of v * (255 c) before it is rounded to an integer (rgba_of): a few ulps of 255 (one is 3e-5).
       constexpr double kChannelRounding = 1e-4;
       if (v == 1.0f ? got < want - 0.5 - kChannelRounding : std::fabs(got - want) > 0.5 + kChannelRounding) {
-        return ::testing::AssertionFailure() << "pixel " << i << " channel " << c << ": " << got << " for 255*c*I = "
-                                             << want;
+        return ::testing::AssertionFailure()
+               << "pixel " << i << " channel " << c << ": " << got << " for 255*c*I = " << want;
       }
     }
   }

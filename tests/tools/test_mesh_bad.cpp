@@ -57,7 +57,8 @@ std::vector<BadCase> bad_cases() {
       // Malformed.
       {"junk.obj", "this is not\na mesh at all\n", "no mesh data found"},
       {"junk.ply", "garbage\x01\x02", "not a PLY file"},
-      {"badtype.ply", ply("ascii", "element vertex 3\nproperty quaternion x\n", "0\n0\n0\n"), "unknown property type 'quaternion'"},
+      {"badtype.ply", ply("ascii", "element vertex 3\nproperty quaternion x\n", "0\n0\n0\n"),
+       "unknown property type 'quaternion'"},
       {"badcount.ply", ply("ascii", "element vertex -3\nproperty float x\n", "0\n"), "element 'vertex' has count '-3'"},
       {"junk.off", "NOT A MESH\n1 2 3\n", "not an OFF file"},
       {"nocounts.off", "OFF\nthree one zero\n", "malformed OFF header"},
@@ -72,7 +73,8 @@ std::vector<BadCase> bad_cases() {
       {"nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n", "NaN or infinite coordinate"},
       {"inf.off", "OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n", "NaN or infinite coordinate"},
       {"inf_be.ply", binary_triangle_ply(true, inf, 2, 1000), "NaN or infinite coordinate"},
-      {"nan.stl", stl_binary({{0, 0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 0, 0, 1, 0}}), "NaN or infinite coordinate"},
+      {"nan.stl", stl_binary({{0, 0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 0, 0, 1, 0}}),
+       "NaN or infinite coordinate"},
       // Out-of-range indices.
       {"range.obj", tri_obj + "f 1 2 9\n", "out of range"},
       {"range_negative.obj", tri_obj + "f 1 2 -9\n", "out of range"},
@@ -81,13 +83,23 @@ std::vector<BadCase> bad_cases() {
       {"range_le.ply", binary_triangle_ply(false, 0.0f, -5, 1000), "out of range"},
       // Absurd counts in a header (each would otherwise make assimp allocate gigabytes).
       {"absurd.off", "OFF\n3 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "absurd count"},
-      {"absurd.ply", ply("ascii", "element vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\n", "0 0 0\n"), "absurd count"},
-      {"absurd_le.ply", ply("binary_little_endian", "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 2000000000\nproperty list uchar int vertex_indices\n", std::string(49, '\0')), "absurd count"},
+      {"absurd.ply",
+       ply("ascii", "element vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\n", "0 0 0\n"),
+       "absurd count"},
+      {"absurd_le.ply",
+       ply("binary_little_endian",
+           "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 2000000000\nproperty "
+           "list uchar int vertex_indices\n",
+           std::string(49, '\0')),
+       "absurd count"},
       {"absurd.stl", std::string(80, ' ') + std::string("\xff\xff\xff\x7f", 4) + std::string(50, '\0'), "absurd count"},
       // No faces, or only degenerate ones.
       {"nofaces.obj", tri_obj, "has no faces"},
       {"nofaces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", "no faces"},
-      {"nofaces.ply", ply("ascii", "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n", "0 0 0\n1 0 0\n0 1 0\n"), "no"},
+      {"nofaces.ply",
+       ply("ascii", "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n",
+           "0 0 0\n1 0 0\n0 1 0\n"),
+       "no"},
       {"degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n", "all 2 faces are degenerate"},
       {"degenerate.stl", stl_binary({{0, 0, 0, 1, 1, 1, 2, 2, 2}}), "all 1 faces are degenerate"},
   };
@@ -125,8 +137,7 @@ int run_cli(const std::string& args, const std::string& err_file, std::string* e
   // SPANSHADE_TEST_LAUNCHER: the emulator a cross build runs its executables under (tests/CMakeLists.txt).
   const char* launcher = std::getenv("SPANSHADE_TEST_LAUNCHER");
   const std::string prefix = launcher != nullptr && *launcher != '\0' ? std::string(launcher) + " " : "";
-  const int rc =
-      std::system((prefix + SPANSHADE_CLI + " render " + args + " >/dev/null 2>'" + err_file + "'").c_str());
+  const int rc = std::system((prefix + SPANSHADE_CLI + " render " + args + " >/dev/null 2>'" + err_file + "'").c_str());
   std::ifstream in(err_file);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -200,9 +211,11 @@ TEST(MeshBad, CliBadLightsAndViewer) {
   expect_cli_fails("--light dir:0,0,0", "--light 'dir:0,0,0'", "the direction is zero");
   expect_cli_fails("--light spot:0,1,0:0,-1,0:30", "--light 'spot:0,1,0:0,-1,0:30'", usage);
   expect_cli_fails("--light spot:0,1,0:0,0,0:30:2", "--light 'spot:0,1,0:0,0,0:30:2'", "the spot axis is zero");
-  expect_cli_fails("--light spot:0,1,0:0,-1,0:95:2", "--light 'spot:0,1,0:0,-1,0:95:2'", "CUTOFF_DEG must be in [0, 90] or 180");
+  expect_cli_fails("--light spot:0,1,0:0,-1,0:95:2", "--light 'spot:0,1,0:0,-1,0:95:2'",
+                   "CUTOFF_DEG must be in [0, 90] or 180");
   expect_cli_fails("--light spot:0,1,0:0,-1,0:-1:2", "--light 'spot:0,1,0:0,-1,0:-1:2'", "CUTOFF_DEG");
-  expect_cli_fails("--light spot:0,1,0:0,-1,0:30:5000", "--light 'spot:0,1,0:0,-1,0:30:5000'", "EXPONENT must be in [0, 4096]");
+  expect_cli_fails("--light spot:0,1,0:0,-1,0:30:5000", "--light 'spot:0,1,0:0,-1,0:30:5000'",
+                   "EXPONENT must be in [0, 4096]");
   expect_cli_fails("--light spot:0,1,0:0,-1,0:30:-1", "--light 'spot:0,1,0:0,-1,0:30:-1'", "EXPONENT");
   expect_cli_fails("--light dir:0,0,1 --light dir:0,0,1 --light dir:0,0,1 --light dir:0,0,1 --light point:0,2,0",
                    "--light given 5 times", "at most 4");
@@ -215,8 +228,9 @@ TEST(MeshBad, CliBadLightsAndViewer) {
 TEST(MeshBad, CliUnwritableOutputLeavesNothing) {
   TempDir out;
   std::string err;
-  const int status = run_cli("--size 32x32 -o '" + out.file("image.png") + "' --error-map '" + out.file("no/such/dir/err.png") + "'",
-                             out.file("../spanshade-stderr.txt"), &err);
+  const int status =
+      run_cli("--size 32x32 -o '" + out.file("image.png") + "' --error-map '" + out.file("no/such/dir/err.png") + "'",
+              out.file("../spanshade-stderr.txt"), &err);
   EXPECT_GT(status, 0);
   EXPECT_NE(err.find("no/such/dir/err.png"), std::string::npos) << err;
   EXPECT_TRUE(files_in(out.path()).empty()) << "left " << files_in(out.path()).size() << " file(s)";

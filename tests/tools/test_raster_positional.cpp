@@ -82,7 +82,8 @@ TEST(RasterPositions, PerspectiveCorrectAgainstFloat64RayCast) {
       const glm::dvec3 hit = glm::dot(normal, a) / glm::dot(normal, d) * d;
       const double scale = glm::length(hit);
       worst_run = std::max(worst_run, glm::length(position_of(r, i) - hit) / scale);
-      worst_plane = std::max(worst_plane, glm::length(plane_position_of(f.plane_triangles[r.triangle], x, y) - hit) / scale);
+      worst_plane =
+          std::max(worst_plane, glm::length(plane_position_of(f.plane_triangles[r.triangle], x, y) - hit) / scale);
       // Affine in screen space: the plane triangle's vertex positions by screen barycentrics.
       const spanshade::Triangle& t = f.plane_triangles[r.triangle];
       const double ex1 = double(t.x[1]) - t.x[0], ey1 = double(t.y[1]) - t.y[0];
@@ -232,7 +233,8 @@ TEST(RasterPositional, WholeFramesWithinEachMethodsBound) {
                     ieee_spans = spans.intensity;
                   } else {
                     EXPECT_TRUE(same_bits(frame_px, ieee_frame)) << label << ": not the first ISA's bits (frame)";
-                    EXPECT_TRUE(same_bits(spans.intensity, ieee_spans)) << label << ": not the first ISA's bits (spans)";
+                    EXPECT_TRUE(same_bits(spans.intensity, ieee_spans))
+                        << label << ": not the first ISA's bits (spans)";
                   }
                 }
               }

@@ -75,7 +75,7 @@ double contract_lsb(Method m, float tolerance_lsb, double exponent) {
     case Method::exact_naive:
     case Method::exact:
     case Method::exact_ieee: return (2e-6 + 1e-7 * exponent) * 255.0;  // "<= 2e-6 + 1e-7 n absolute"
-    case Method::adaptive: return tolerance_lsb;   // "<= tolerance_lsb"
+    case Method::adaptive: return tolerance_lsb;                       // "<= tolerance_lsb"
     default: return -1.0;
   }
 }

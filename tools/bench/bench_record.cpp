@@ -103,9 +103,11 @@ void write_bench_json(std::FILE* out, const RunInfo& info, const std::vector<Rec
 }
 
 void fill_speedups(std::vector<Record>& records) {
-  using Key = std::tuple<std::string, std::string, int, std::string, std::string, int, int, std::string, int, std::string>;
+  using Key =
+      std::tuple<std::string, std::string, int, std::string, std::string, int, int, std::string, int, std::string>;
   auto key = [](const Record& r, const std::string& method) {
-    return Key{r.kind, r.mesh, r.view, r.material, r.lights + "/" + r.viewer, r.width, r.height, r.isa, r.threads, method};
+    return Key{r.kind,  r.mesh,   r.view, r.material, r.lights + "/" + r.viewer,
+               r.width, r.height, r.isa,  r.threads,  method};
   };
   // The baselines are the faster of their entry points: the strongest exact kernel the project has.
   std::map<Key, double> baseline;

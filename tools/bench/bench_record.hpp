@@ -15,23 +15,23 @@ struct Record {
   std::string mesh;
   long long triangles = 0;
   int view = 0;
-  std::string material;  // "diffuse" or "specular"
-  std::string lights = "dir";         // the scene's lights in order, '+'-joined: "dir", "point", "point+point+spot"
-  std::string viewer = "infinite";    // "infinite" or "local"
+  std::string material;             // "diffuse" or "specular"
+  std::string lights = "dir";       // the scene's lights in order, '+'-joined: "dir", "point", "point+point+spot"
+  std::string viewer = "infinite";  // "infinite" or "local"
   int width = 0, height = 0;
   std::string method, isa;
-  std::string entry = "spans";        // "spans" (shade_spans, a batch per row) or "triangles" (shade_triangle)
-  double tolerance_lsb = NAN;         // NaN for methods that take none
-  long long spans = 0;                // visible runs shaded (what shade_spans() received)
-  long long pixels = 0;               // pixels shaded (each covered pixel once)
-  double mean_span_px = 0.0;          // pixels / spans
-  long long captured_spans = 0;       // spans the rasterizer produced before the depth test split them
+  std::string entry = "spans";   // "spans" (shade_spans, a batch per row) or "triangles" (shade_triangle)
+  double tolerance_lsb = NAN;    // NaN for methods that take none
+  long long spans = 0;           // visible runs shaded (what shade_spans() received)
+  long long pixels = 0;          // pixels shaded (each covered pixel once)
+  double mean_span_px = 0.0;     // pixels / spans
+  long long captured_spans = 0;  // spans the rasterizer produced before the depth test split them
   double mean_captured_span_px = 0.0;
   int rounds = 0;
   double ns_per_pixel_median = NAN, ns_per_pixel_min = NAN, ns_per_pixel_max = NAN;
   double ms_per_frame_median = NAN;
-  double speedup_vs_exact = NAN;        // median(exact) / median(this), same case, kind and ISA
-  double speedup_vs_exact_naive = NAN;  // median(exact-naive) / median(this)
+  double speedup_vs_exact = NAN;                             // median(exact) / median(this), same case, kind and ISA
+  double speedup_vs_exact_naive = NAN;                       // median(exact-naive) / median(this)
   double max_err_lsb = NAN, p999_err_lsb = NAN;              // against float64 standard Phong
   double max_err_lsb_slerp = NAN, p999_err_lsb_slerp = NAN;  // against float64 slerp (angular, bisection, adaptive)
   bool within_contract = true;  // the header's bound for exact-naive, exact, exact-ieee, adaptive
@@ -59,8 +59,8 @@ struct RunInfo {
 void write_bench_json(std::FILE* out, const RunInfo& info, const std::vector<Record>& records);
 
 // Fills speedup_vs_exact and speedup_vs_exact_naive of every record from the records of the same case,
-// kind, ISA and thread count (records of other cases are ignored, so pass one case at a time or all: the key covers it).
-// The baseline is the faster entry point of exact (exact-naive): the strongest kernel, whatever the entry.
+// kind, ISA and thread count (records of other cases are ignored, so pass one case at a time or all: the key covers
+// it). The baseline is the faster entry point of exact (exact-naive): the strongest kernel, whatever the entry.
 void fill_speedups(std::vector<Record>& records);
 
 }  // namespace spanshade::bench

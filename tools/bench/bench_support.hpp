@@ -63,10 +63,10 @@ class ErrorStats {
 double error_lsb(float got, double ref);
 
 // Describing the run, for the JSON metadata and the report.
-std::string cpu_model();       // "model name" from /proc/cpuinfo
-std::string compiler_id();     // compiler name and version this file was built with
-std::string build_flags();     // build type and compile flags, as configured by CMake
-std::string source_commit();   // `git describe --always --dirty` of the source tree, or "unknown"
+std::string cpu_model();      // "model name" from /proc/cpuinfo
+std::string compiler_id();    // compiler name and version this file was built with
+std::string build_flags();    // build type and compile flags, as configured by CMake
+std::string source_commit();  // `git describe --always --dirty` of the source tree, or "unknown"
 std::string utc_now_iso8601();
 
 }  // namespace spanshade::bench

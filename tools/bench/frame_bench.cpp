@@ -21,7 +21,7 @@ namespace {
 // The visible runs as shade_spans() jobs, grouped into one batch per row.
 struct Batches {
   std::vector<SpanJob> jobs;
-  std::vector<std::size_t> row_begin;  // batch b is jobs[row_begin[b], row_begin[b+1])
+  std::vector<std::size_t> row_begin;     // batch b is jobs[row_begin[b], row_begin[b+1])
   std::vector<std::size_t> pixel_offset;  // first pixel of run k in run-pixel order
   std::size_t pixels = 0;
 };
@@ -34,7 +34,8 @@ Batches make_batches(const raster::Frame& frame, std::uint32_t* rgba) {
     if (k == 0 || r.y != frame.visible[k - 1].y) b.row_begin.push_back(k);
     SpanJob j;
     j.span = raster::to_span(r);
-    j.rgba = rgba + static_cast<std::size_t>(r.y) * static_cast<std::size_t>(frame.width) + static_cast<std::size_t>(r.x0);
+    j.rgba =
+        rgba + static_cast<std::size_t>(r.y) * static_cast<std::size_t>(frame.width) + static_cast<std::size_t>(r.x0);
     b.jobs.push_back(j);
     b.pixel_offset.push_back(b.pixels);
     b.pixels += static_cast<std::size_t>(r.count);
@@ -46,8 +47,8 @@ Batches make_batches(const raster::Frame& frame, std::uint32_t* rgba) {
 // The same runs grouped by triangle, for shade_triangle() (a forward rasterizer hands them over that way).
 struct TriangleBatches {
   std::vector<TriangleSpan> spans;
-  std::vector<std::size_t> begin;       // triangle group g is spans[begin[g], begin[g+1])
-  std::vector<std::uint32_t> triangle;  // its triangle
+  std::vector<std::size_t> begin;         // triangle group g is spans[begin[g], begin[g+1])
+  std::vector<std::uint32_t> triangle;    // its triangle
   std::vector<std::size_t> pixel_offset;  // first pixel of spans[k] in run-pixel order (Batches')
 };
 
@@ -102,8 +103,7 @@ void phong_triangle_runs(const reference::Lighting& lit, const raster::Frame& fr
 void shade_batches(const Shader& shader, const Batches& b) {
   for (std::size_t i = 0; i + 1 < b.row_begin.size(); ++i) {
     const std::size_t first = b.row_begin[i];
-    const Status st =
-        shade_spans(shader, b.jobs.data() + first, static_cast<std::int32_t>(b.row_begin[i + 1] - first));
+    const Status st = shade_spans(shader, b.jobs.data() + first, static_cast<std::int32_t>(b.row_begin[i + 1] - first));
     if (st != Status::ok) throw std::runtime_error(std::string("shade_spans: ") + status_message(st));
   }
 }
@@ -164,7 +164,8 @@ void set_times(Record& r, const std::vector<double>& seconds) {
 
 std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& frame, const std::vector<Config>& configs,
                                   const ShadingSetup& material, const CaseOptions& options) {
-  std::vector<std::uint32_t> framebuffer(static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height));
+  std::vector<std::uint32_t> framebuffer(static_cast<std::size_t>(frame.width) *
+                                         static_cast<std::size_t>(frame.height));
   Batches batches = make_batches(frame, framebuffer.data());
   const TriangleBatches triangles = make_triangle_batches(frame, batches);
   const auto shade = [&](const Config& c, const Batches& rows, const TriangleBatches& tris) {
@@ -197,7 +198,8 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
   std::vector<Record> records;
   std::vector<float> intensity(batches.pixels);
   Batches checked = batches;
-  for (std::size_t k = 0; k < checked.jobs.size(); ++k) checked.jobs[k].intensity = intensity.data() + checked.pixel_offset[k];
+  for (std::size_t k = 0; k < checked.jobs.size(); ++k)
+    checked.jobs[k].intensity = intensity.data() + checked.pixel_offset[k];
   const TriangleBatches checked_tris = make_triangle_batches(frame, checked);
   for (const Config& c : configs) {
     shade(c, checked, checked_tris);
@@ -227,8 +229,8 @@ std::vector<Record> bench_shading(const CaseInfo& info, const raster::Frame& fra
 
   const int n = static_cast<int>(configs.size());
   const auto seconds = time_interleaved(
-      n, options.rounds, [&](int c) { shade(configs[static_cast<std::size_t>(c)], batches, triangles); },
-      options.seed, [&](int round) {
+      n, options.rounds, [&](int c) { shade(configs[static_cast<std::size_t>(c)], batches, triangles); }, options.seed,
+      [&](int round) {
         if (options.progress && (round + 1) % 5 == 0) {
           options.progress("shading round " + std::to_string(round + 1) + "/" + std::to_string(options.rounds));
         }
@@ -250,7 +252,8 @@ std::vector<Record> bench_whole_frame(const CaseInfo& info, const raster::Scene&
       static_cast<int>(nc * nt), options.frame_rounds,
       [&](int k) {
         const std::size_t c = static_cast<std::size_t>(k) / nt, t = static_cast<std::size_t>(k) % nt;
-        stats[static_cast<std::size_t>(k)] = contexts[t]->render(scene, info.width, info.height, configs[c]->shader, render);
+        stats[static_cast<std::size_t>(k)] =
+            contexts[t]->render(scene, info.width, info.height, configs[c]->shader, render);
       },
       options.seed + 1);
   std::vector<Record> records;
@@ -270,7 +273,8 @@ std::vector<Record> bench_whole_frame(const CaseInfo& info, const raster::Scene&
     // (shade_triangle() shades those methods span by span).
     const Record* best = nullptr;
     for (const Record& s : shade_records) {
-      const bool same_tol = s.tolerance_lsb == r.tolerance_lsb || (std::isnan(s.tolerance_lsb) && std::isnan(r.tolerance_lsb));
+      const bool same_tol =
+          s.tolerance_lsb == r.tolerance_lsb || (std::isnan(s.tolerance_lsb) && std::isnan(r.tolerance_lsb));
       if (s.method == r.method && s.isa == r.isa && same_tol && (best == nullptr || s.entry == r.entry)) best = &s;
     }
     if (best != nullptr) {

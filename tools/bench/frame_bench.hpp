@@ -24,8 +24,8 @@ struct CaseInfo {
 };
 
 struct CaseOptions {
-  int rounds = 15;        // interleaved rounds of shading the captured frame
-  int frame_rounds = 9;   // interleaved rounds of whole frames
+  int rounds = 15;       // interleaved rounds of shading the captured frame
+  int frame_rounds = 9;  // interleaved rounds of whole frames
   raster::ShadingPass pass = raster::ShadingPass::visible;
   std::uint32_t seed = 1;
   std::function<void(const std::string&)> progress;  // optional status line

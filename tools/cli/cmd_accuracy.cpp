@@ -87,8 +87,8 @@ struct Sweep {
 };
 
 // Max and mean error of one method at one psi, over lengths, light directions and random orientations.
-Stats measure(Method method, Isa isa, float tolerance, double psi, float exponent, double end_ratio,
-              const Sweep& sweep, std::mt19937& rng) {
+Stats measure(Method method, Isa isa, float tolerance, double psi, float exponent, double end_ratio, const Sweep& sweep,
+              std::mt19937& rng) {
   Stats st;
   std::normal_distribution<double> gauss;
   std::vector<float> out;
@@ -134,8 +134,10 @@ Stats measure(Method method, Isa isa, float tolerance, double psi, float exponen
 // float64 reference computed once per span. Returns false if adaptive exceeded its tolerance anywhere.
 bool run_positional(Isa isa, float tolerance, long long spans_per_family) {
   const Method methods[] = {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive};
-  std::printf("\npoint lights, local viewer (positions per pixel, docs/MATH.md §11): %lld spans per family and "
-              "material, 1-128 px; max / mean LSB\n", spans_per_family);
+  std::printf(
+      "\npoint lights, local viewer (positions per pixel, docs/MATH.md §11): %lld spans per family and "
+      "material, 1-128 px; max / mean LSB\n",
+      spans_per_family);
   bool within = true;
   for (bool specular : {false, true}) {
     for (int lights : {1, 2}) {
@@ -157,9 +159,11 @@ bool run_positional(Isa isa, float tolerance, long long spans_per_family) {
           out.resize(std::size_t(c.span.count));
           for (int mi = 0; mi < 4; ++mi) {
             Shader shader;
-            if (prepare(positional_setup(c, lights, specular, methods[mi], isa, tolerance), &shader) != Status::ok) continue;
+            if (prepare(positional_setup(c, lights, specular, methods[mi], isa, tolerance), &shader) != Status::ok)
+              continue;
             shade_span(shader, c.span, out.data(), nullptr);
-            for (int i = 0; i < c.span.count; ++i) st[mi].add(255.0 * std::abs(double(out[std::size_t(i)]) - ref[std::size_t(i)]));
+            for (int i = 0; i < c.span.count; ++i)
+              st[mi].add(255.0 * std::abs(double(out[std::size_t(i)]) - ref[std::size_t(i)]));
           }
         }
         std::printf("%-28s", family_name(family));
@@ -187,7 +191,8 @@ int run(const Args& args) {
         "  material; --quick 2500). Exit status 1 if adaptive exceeds its tolerance.\n");
     return 0;
   }
-  if (const std::string bad = opt.unknown({"--isa", "--quick", "--tolerance", "--positional-spans", "--positional-only"});
+  if (const std::string bad =
+          opt.unknown({"--isa", "--quick", "--tolerance", "--positional-spans", "--positional-only"});
       !bad.empty()) {
     return fail("accuracy", "unknown option " + bad);
   }
@@ -213,16 +218,16 @@ int run(const Args& args) {
   sweep.spans_per_case = quick ? 1 : 3;
 
   std::printf("spanshade accuracy: error in LSB (1/255) against float64 standard Phong, normalize(lerp)\n");
-  std::printf("isa %s, adaptive tolerance %.3g LSB, k = 1 per term, lengths", isa_name(isa == Isa::best ? default_isa() : isa),
-              tolerance);
+  std::printf("isa %s, adaptive tolerance %.3g LSB, k = 1 per term, lengths",
+              isa_name(isa == Isa::best ? default_isa() : isa), tolerance);
   for (int n : sweep.lengths) std::printf(" %d", n);
   std::printf(" px, %d light/half-vector directions per span\n", 2 * sweep.arc_steps + 62);
 
   for (double end_ratio : {1.0, 0.94}) {
     for (float n : sweep.exponents) {
       std::printf("\n%s, %s ends (|Nb'| / |Na'| = %.2f): max / mean LSB\n",
-                  n > 0.0f ? ("specular n = " + std::to_string(int(n))).c_str() : "diffuse", end_ratio == 1.0 ? "unit" : "non-unit",
-                  end_ratio);
+                  n > 0.0f ? ("specular n = " + std::to_string(int(n))).c_str() : "diffuse",
+                  end_ratio == 1.0 ? "unit" : "non-unit", end_ratio);
       std::printf("%-12s", "method");
       for (double p : sweep.psis_deg) std::printf(" %15.0f", p);
       std::printf("   (psi, deg)\n");

@@ -128,9 +128,8 @@ bool parse_count(const Options& opt, const char* flag, int* out, std::string* er
 
 bool make_plan(const Args& args, Plan* plan, std::string* error) {
   const Options opt(args);
-  const std::string bad =
-      opt.unknown({"--mesh", "--json", "--quick", "--isa", "--size", "--rounds", "--frame-rounds", "--cpu", "--threads",
-                   "--pass", "--light", "--viewer", "--help"});
+  const std::string bad = opt.unknown({"--mesh", "--json", "--quick", "--isa", "--size", "--rounds", "--frame-rounds",
+                                       "--cpu", "--threads", "--pass", "--light", "--viewer", "--help"});
   if (!bad.empty()) {
     *error = "unknown option '" + bad + "' (see spanshade bench --help)";
     return false;
@@ -337,8 +336,8 @@ int run(const Args& args) {
   std::size_t budgeted_sets = 0;
   for (bool b : plan.budgeted) budgeted_sets += b ? 1 : 0;
   // (at most: the budgeted sets skip meshes outside their triangle range)
-  const std::size_t total_cases =
-      plan.meshes.size() * plan.sizes.size() * 2 * ((plan.scenes.size() - budgeted_sets) * plan.views.size() + budgeted_sets);
+  const std::size_t total_cases = plan.meshes.size() * plan.sizes.size() * 2 *
+                                  ((plan.scenes.size() - budgeted_sets) * plan.views.size() + budgeted_sets);
   std::size_t case_no = 0;
   try {
     for (const auto& source : plan.meshes) {
@@ -353,17 +352,20 @@ int run(const Args& args) {
             const long long triangles = static_cast<long long>(mesh.triangles.size());
             bench::CaseOptions options = plan.options;
             if (plan.budgeted[set]) {
-              if (view != plan.views.front() || triangles < kBudgetMinTriangles || triangles > kBudgetMaxTriangles) continue;
+              if (view != plan.views.front() || triangles < kBudgetMinTriangles || triangles > kBudgetMaxTriangles)
+                continue;
               options.rounds = std::min(options.rounds, kBudgetRounds);
               options.frame_rounds = std::min(options.frame_rounds, kBudgetFrameRounds);
             }
             for (bool specular : {false, true}) {
               ++case_no;
-              bench::CaseInfo ci{source.name, static_cast<long long>(mesh.triangles.size()), view,
-                                 specular ? "specular" : "diffuse", size, size};
+              bench::CaseInfo ci{source.name, static_cast<long long>(mesh.triangles.size()),
+                                 view,        specular ? "specular" : "diffuse",
+                                 size,        size};
               char head[256];
-              std::snprintf(head, sizeof head, "bench [%zu/<=%zu] %s (%lld tris) view %d %dx%d %s, %s/%s, %zu px:", case_no,
-                            total_cases, ci.mesh.c_str(), ci.triangles, view, size, size, ci.material.c_str(),
+              std::snprintf(head, sizeof head,
+                            "bench [%zu/<=%zu] %s (%lld tris) view %d %dx%d %s, %s/%s, %zu px:", case_no, total_cases,
+                            ci.mesh.c_str(), ci.triangles, view, size, size, ci.material.c_str(),
                             lighting.lights_label().c_str(), lighting.viewer_label().c_str(),
                             static_cast<std::size_t>(frame.visible_pixels()));
               std::fprintf(stderr, "%s checking and timing\n", head);
@@ -391,7 +393,8 @@ int run(const Args& args) {
               // config's entry).
               std::vector<const bench::Config*> frame_configs;
               for (const auto& c : configs) {
-                if (c.entry == bench::Entry::spans && (c.method != Method::adaptive || c.tolerance_lsb == kFrameTolerance)) {
+                if (c.entry == bench::Entry::spans &&
+                    (c.method != Method::adaptive || c.tolerance_lsb == kFrameTolerance)) {
                   frame_configs.push_back(&c);
                 }
               }

@@ -62,9 +62,9 @@ int run(const Args& args) {
     usage();
     return 0;
   }
-  const std::string unknown = opt.unknown({"--method", "--tolerance", "--size", "--isa", "-o", "--error-map",
-                                           "--threads", "--view", "--material", "--capture", "--pass", "--light",
-                                           "--viewer", "--help"});
+  const std::string unknown =
+      opt.unknown({"--method", "--tolerance", "--size", "--isa", "-o", "--error-map", "--threads", "--view",
+                   "--material", "--capture", "--pass", "--light", "--viewer", "--help"});
   if (!unknown.empty()) return fail(kName, "unknown option '" + unknown + "' (see spanshade render --help)");
   for (const char* flag : {"--method", "--tolerance", "--size", "--isa", "-o", "--error-map", "--threads", "--view",
                            "--material", "--capture", "--pass", "--light", "--viewer"}) {
@@ -113,10 +113,10 @@ int run(const Args& args) {
 
   try {
     raster::check_image_size(width, height);
-    const raster::MeshSource source = opt.positional().empty()
-                                          ? raster::mesh_source_from_arg(std::string(raster::kProceduralPrefix) +
-                                                                         raster::kDefaultProcedural)
-                                          : raster::mesh_source_from_arg(opt.positional()[0]);
+    const raster::MeshSource source =
+        opt.positional().empty()
+            ? raster::mesh_source_from_arg(std::string(raster::kProceduralPrefix) + raster::kDefaultProcedural)
+            : raster::mesh_source_from_arg(opt.positional()[0]);
     const raster::Mesh mesh = raster::load_mesh_source(source);
     const int w = static_cast<int>(width), h = static_cast<int>(height), n = static_cast<int>(threads);
     const raster::Scene scene = raster::make_scene(mesh, raster::View{static_cast<int>(view)}, w, h);
@@ -126,7 +126,8 @@ int run(const Args& args) {
     apply_scene(lighting, scene.camera.view, centre, radius, &setup);
     Shader shader;
     const Status prepared = prepare(setup, &shader);
-    if (prepared != Status::ok) return fail(kName, std::string("cannot prepare the shader: ") + status_message(prepared));
+    if (prepared != Status::ok)
+      return fail(kName, std::string("cannot prepare the shader: ") + status_message(prepared));
     raster::FrameContext context(n);
     const raster::FrameStats drawn = context.render(scene, w, h, shader, render_options);
     const raster::Frame frame = raster::rasterize(scene, w, h, n);
@@ -147,24 +148,27 @@ int run(const Args& args) {
     if (opt.value("--capture")) raster::write_capture(outputs.stage(*opt.value("--capture")), {frame});
     outputs.commit();
 
-    std::printf("mesh: %s (%zu vertices, %zu degenerate triangles dropped)\n", mesh.name.c_str(),
-                mesh.positions.size(), mesh.dropped_degenerate);
+    std::printf("mesh: %s (%zu vertices, %zu degenerate triangles dropped)\n", mesh.name.c_str(), mesh.positions.size(),
+                mesh.dropped_degenerate);
     std::printf("setup: method %s, isa %s, material %s, lights %s, viewer %s, view %lld, %lldx%lld, %lld thread%s\n",
-                method_name(setup.method), isa_name(shader_isa(shader)), material.c_str(), lighting.lights_label().c_str(),
-                lighting.viewer_label().c_str(), view, width, height, threads, threads == 1 ? "" : "s");
+                method_name(setup.method), isa_name(shader_isa(shader)), material.c_str(),
+                lighting.lights_label().c_str(), lighting.viewer_label().c_str(), view, width, height, threads,
+                threads == 1 ? "" : "s");
     std::printf("raster: %s pass, back faces %s, %u triangles drawn, %u culled or outside, %llu pixels shaded\n",
-                raster::shading_pass_name(render_options.pass), scene.cull_back_faces ? "culled (closed mesh)" : "two-sided (open mesh)",
-                drawn.triangles_drawn, drawn.triangles_culled, static_cast<unsigned long long>(drawn.shaded_pixels));
+                raster::shading_pass_name(render_options.pass),
+                scene.cull_back_faces ? "culled (closed mesh)" : "two-sided (open mesh)", drawn.triangles_drawn,
+                drawn.triangles_culled, static_cast<unsigned long long>(drawn.shaded_pixels));
     if (method_uses_tolerance(setup.method)) std::printf("tolerance: %g LSB\n", double(setup.tolerance_lsb));
     std::printf("triangles: %u\n", frame.triangle_count);
     std::printf("spans: %zu\n", frame.spans.size());
     std::printf("mean span length: %.2f px\n", frame.mean_span_length());
     std::printf("visible runs: %zu (%llu pixels shaded)\n", frame.visible.size(),
                 static_cast<unsigned long long>(stats.pixels));
-    std::printf("error vs float64 Phong: max %.4g LSB, mean %.4g LSB, p99.9 %.4g LSB\n", stats.max_lsb,
-                stats.mean_lsb, stats.p999_lsb);
+    std::printf("error vs float64 Phong: max %.4g LSB, mean %.4g LSB, p99.9 %.4g LSB\n", stats.max_lsb, stats.mean_lsb,
+                stats.p999_lsb);
     if (opt.value("-o")) std::printf("image: %s\n", opt.value("-o")->c_str());
-    if (opt.value("--error-map")) std::printf("error map: %s (colour scale 0 .. %g LSB)\n", opt.value("--error-map")->c_str(), scale);
+    if (opt.value("--error-map"))
+      std::printf("error map: %s (colour scale 0 .. %g LSB)\n", opt.value("--error-map")->c_str(), scale);
     if (opt.value("--capture")) std::printf("capture: %s\n", opt.value("--capture")->c_str());
     return 0;
   } catch (const raster::Error& e) {

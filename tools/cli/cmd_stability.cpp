@@ -155,9 +155,11 @@ HostileResult measure_hostile(const HostileFamily& fam, Isa isa) {
 }
 
 void print_table5(const std::vector<HostileResult>& results, Isa isa) {
-  std::printf("\nTable 5: point lights and a local viewer on hostile geometry, max error (LSB) against float64 "
-              "standard Phong, isa %s, adaptive at 0.5 LSB\n(bounded families: exact methods <= %.3g LSB, adaptive <= "
-              "its tolerance; pixels with 1/w within float rounding of 0 skipped)\n\n", isa_name(isa), 2e-5 * 255.0);
+  std::printf(
+      "\nTable 5: point lights and a local viewer on hostile geometry, max error (LSB) against float64 "
+      "standard Phong, isa %s, adaptive at 0.5 LSB\n(bounded families: exact methods <= %.3g LSB, adaptive <= "
+      "its tolerance; pixels with 1/w within float rounding of 0 skipped)\n\n",
+      isa_name(isa), 2e-5 * 255.0);
   std::printf("%-42s %7s", "family", "pixels");
   for (Method m : kHostileMethods) std::printf(" %11s", method_name(m));
   std::printf(" %7s %5s %5s\n", "bounded", "over", "bad");
@@ -173,7 +175,8 @@ void print_table5(const std::vector<HostileResult>& results, Isa isa) {
                 bad + over ? "  <-- VIOLATION" : "");
   }
   std::printf("\nDocumented behaviour per family:\n");
-  for (const HostileResult& r : results) std::printf("  %-42s %s\n", r.family->name.c_str(), r.family->behaviour.c_str());
+  for (const HostileResult& r : results)
+    std::printf("  %-42s %s\n", r.family->name.c_str(), r.family->behaviour.c_str());
 }
 
 struct DriftRow {
@@ -184,8 +187,10 @@ struct DriftRow {
 };
 
 void print_table1(const std::vector<FamilyResult>& results, Isa isa) {
-  std::printf("Table 1: max error (LSB = 1/255) against float64 standard Phong, isa %s, adaptive at 0.5 LSB unless the "
-              "family sets it\n\n", isa_name(isa));
+  std::printf(
+      "Table 1: max error (LSB = 1/255) against float64 standard Phong, isa %s, adaptive at 0.5 LSB unless the "
+      "family sets it\n\n",
+      isa_name(isa));
   std::printf("%-48s %7s", "family", "pixels");
   for (int mi = 0; mi < kShadingMethodCount; ++mi) std::printf(" %11s", method_name(static_cast<Method>(mi)));
   std::printf(" %5s\n", "bad");
@@ -204,14 +209,18 @@ void print_table1(const std::vector<FamilyResult>& results, Isa isa) {
   std::printf("bad: pixels that were NaN or outside [0, 1] (or a refused setup/span), over all methods: %lld%s\n",
               total_bad, total_bad ? "  <-- VIOLATION" : "");
   std::printf("\nDocumented behaviour per family:\n");
-  for (const FamilyResult& r : results) std::printf("  %-48s %s\n", r.family->name.c_str(), r.family->behaviour.c_str());
+  for (const FamilyResult& r : results)
+    std::printf("  %-48s %s\n", r.family->name.c_str(), r.family->behaviour.c_str());
 }
 
 void print_table2(const std::vector<DriftRow>& rows, int trials) {
-  std::printf("\nTable 2a: sphere-angle recurrence (kernel/src/chebyshev.inl, compiled with the CLI's flags), pixels "
-              "p = 0..l, phi = psi / l,\nmax angle (rad) and max ||N| - 1| against float64 slerp, %d random arc "
-              "planes;\nMATH.md columns: the independent check quoted in docs/MATH.md section 7.4 (its own run, written for the recurrence on the 3D "
-              "normal; chebyshev.inl runs it on the coefficient pair (c, s))\n\n", trials);
+  std::printf(
+      "\nTable 2a: sphere-angle recurrence (kernel/src/chebyshev.inl, compiled with the CLI's flags), pixels "
+      "p = 0..l, phi = psi / l,\nmax angle (rad) and max ||N| - 1| against float64 slerp, %d random arc "
+      "planes;\nMATH.md columns: the independent check quoted in docs/MATH.md section 7.4 (its own run, written for "
+      "the recurrence on the 3D "
+      "normal; chebyshev.inl runs it on the coefficient pair (c, s))\n\n",
+      trials);
   std::printf("%6s %5s %11s %11s %11s %11s %11s %11s\n", "l", "psi", "naive", "MATH.md", "stable", "MATH.md",
               "naive |N|-1", "stable |N|-1");
   for (const DriftRow& r : rows) {
@@ -224,9 +233,10 @@ void print_table2(const std::vector<DriftRow>& rows, int trials) {
     std::printf("%6d %5g %11.3g %11s %11.3g %11s %11.3g %11.3g\n", r.l, r.psi_deg, r.rec.naive_angle_rad, naive_ref,
                 r.rec.stable_angle_rad, stable_ref, r.rec.naive_length_err, r.rec.stable_length_err);
   }
-  std::printf("\nTable 2b: linear normal, dN = (Nb - Na) / l in float32, pixels i = 0..l, max component error against "
-              "the float64 lerp of the same float32 inputs;\nMATH.md columns: docs/MATH.md section 7.3 at S = l px per segment "
-              "(its own run; it states no psi)\n\n");
+  std::printf(
+      "\nTable 2b: linear normal, dN = (Nb - Na) / l in float32, pixels i = 0..l, max component error against "
+      "the float64 lerp of the same float32 inputs;\nMATH.md columns: docs/MATH.md section 7.3 at S = l px per segment "
+      "(its own run; it states no psi)\n\n");
   std::printf("%6s %5s %11s %11s %11s %11s\n", "l", "psi", "N += dN", "MATH.md", "N0 + i dN", "MATH.md");
   for (const DriftRow& r : rows) {
     const MathLinear* m = math_linear(r.l);
@@ -266,7 +276,8 @@ void print_sweep(const char* title, const char* row_label, const std::vector<sta
   }
 }
 
-void write_sweep(bench::JsonWriter& w, const char* key, const char* field, const std::vector<stability::SweepRow>& rows) {
+void write_sweep(bench::JsonWriter& w, const char* key, const char* field,
+                 const std::vector<stability::SweepRow>& rows) {
   w.key(key);
   w.begin_array();
   for (const stability::SweepRow& r : rows) {
@@ -431,7 +442,8 @@ int run(const Args& args) {
         "  table 4: every method's max error (LSB) by the decade of the pixel's condition number\n"
         "           kappa = (|n0| + i |dn|) / |P_i|, 1 .. >= 1e7;\n"
         "  table 5: point lights and a local viewer on hostile geometry (a light on the surface, behind it, 1/w\n"
-        "           crossing or tending to 0, positions x 2^+-60, the viewer on the surface), every positional method.\n"
+        "           crossing or tending to 0, positions x 2^+-60, the viewer on the surface), every positional "
+        "method.\n"
         "  --isa I      scalar sse41 avx2 avx512 best (table 1; default best)\n"
         "  --quick      a smaller sweep (CI)\n"
         "  --json FILE  both tables as records\n");
@@ -479,11 +491,14 @@ int run(const Args& args) {
 
   const std::vector<stability::SweepRow> magnitude = stability::magnitude_sweep(isa, quick);
   const std::vector<stability::SweepRow> conditioning = stability::conditioning_sweep(isa, quick);
-  print_sweep("Table 3: max error (LSB) against float64 standard Phong by the decade of the span's largest normal "
-              "component (benign spans, psi <= 60 deg, 1-300 px; adaptive at 0.5 LSB)", "magnitude", magnitude, false);
-  print_sweep("Table 4: max error (LSB) against float64 standard Phong by the decade of the pixel's condition number "
-              "kappa = (|n0| + i |dn|) / |P_i| (spans ending, starting or passing near zero, and benign ones)",
-              "kappa", conditioning, true);
+  print_sweep(
+      "Table 3: max error (LSB) against float64 standard Phong by the decade of the span's largest normal "
+      "component (benign spans, psi <= 60 deg, 1-300 px; adaptive at 0.5 LSB)",
+      "magnitude", magnitude, false);
+  print_sweep(
+      "Table 4: max error (LSB) against float64 standard Phong by the decade of the pixel's condition number "
+      "kappa = (|n0| + i |dn|) / |P_i| (spans ending, starting or passing near zero, and benign ones)",
+      "kappa", conditioning, true);
   std::vector<HostileResult> hostile;
   const std::vector<HostileFamily> hostile_fams = hostile_families(quick);
   for (const HostileFamily& fam : hostile_fams) {
@@ -505,7 +520,8 @@ int run(const Args& args) {
   return violations == 0 ? 0 : 1;
 }
 
-const Register reg{{kName, "max error on stiff/extreme inputs; float32 drift of recurrences against span length", &run}};
+const Register reg{
+    {kName, "max error on stiff/extreme inputs; float32 drift of recurrences against span length", &run}};
 
 }  // namespace
 }  // namespace spanshade::cli

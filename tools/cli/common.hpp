@@ -14,9 +14,9 @@ namespace spanshade::cli {
 class Options {
  public:
   explicit Options(const Args& args);
-  bool has(const std::string& flag) const;                         // --flag present (with or without value)
-  std::optional<std::string> value(const std::string& flag) const; // its value, if any
-  std::vector<std::string> values(const std::string& flag) const;  // every value of a repeated flag, in order
+  bool has(const std::string& flag) const;                          // --flag present (with or without value)
+  std::optional<std::string> value(const std::string& flag) const;  // its value, if any
+  std::vector<std::string> values(const std::string& flag) const;   // every value of a repeated flag, in order
   const std::vector<std::string>& positional() const { return positional_; }
   // Flags seen that are not in `known` (for a clear "unknown option" error); empty if all known.
   std::string unknown(const std::vector<std::string>& known) const;

@@ -18,7 +18,8 @@ void put3(float* out, const glm::dvec3& v) {
 glm::dvec3 position_at(const Span& s, int i) {
   const double w = double(s.p0[3]) + i * double(s.dp[3]);
   return glm::dvec3(double(s.p0[0]) + i * double(s.dp[0]), double(s.p0[1]) + i * double(s.dp[1]),
-                    double(s.p0[2]) + i * double(s.dp[2])) / w;
+                    double(s.p0[2]) + i * double(s.dp[2])) /
+         w;
 }
 
 // The surface point behind the span's middle pixel, in view space (the span runs across a straight piece).
@@ -64,8 +65,8 @@ std::vector<HostileFamily> hostile_families(bool quick) {
        true},
       {"positions x 2^60", "surface, lights and eye scaled together: directions unchanged, shaded as Phong", true},
       {"positions x 2^-60", "surface, lights and eye scaled together: directions unchanged, shaded as Phong", true},
-      {"viewer at the surface", "V is a cancellation of rounded positions at the pixels next to the eye; finite, [0, 1]",
-       false},
+      {"viewer at the surface",
+       "V is a cancellation of rounded positions at the pixels next to the eye; finite, [0, 1]", false},
   };
   const int per_kind = quick ? 60 : 600;
   std::vector<HostileFamily> out;

@@ -27,8 +27,8 @@ struct HostileFamily {
   std::vector<HostileCase> cases;
 };
 
-inline constexpr Method kHostileMethods[] = {Method::exact_naive, Method::exact, Method::exact_ieee,
-                                             Method::adaptive, Method::floor};
+inline constexpr Method kHostileMethods[] = {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive,
+                                             Method::floor};
 
 std::vector<HostileFamily> hostile_families(bool quick);
 

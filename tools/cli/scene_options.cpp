@@ -19,7 +19,8 @@ bool parse_vec3(const std::string& text, glm::dvec3* out) {
     const bool last = k == 2;
     if (last != (comma == std::string::npos)) return false;
     float v = 0.0f;
-    if (!parse_float(text.substr(start, last ? std::string::npos : comma - start), &v) || !std::isfinite(v)) return false;
+    if (!parse_float(text.substr(start, last ? std::string::npos : comma - start), &v) || !std::isfinite(v))
+      return false;
     (*out)[k] = v;
     start = comma + 1;
   }
@@ -37,9 +38,7 @@ std::vector<std::string> split(const std::string& text, char sep) {
   }
 }
 
-const char* kind_label(LightKind k) {
-  return k == LightKind::point ? "point" : k == LightKind::spot ? "spot" : "dir";
-}
+const char* kind_label(LightKind k) { return k == LightKind::point ? "point" : k == LightKind::spot ? "spot" : "dir"; }
 
 }  // namespace
 
@@ -62,7 +61,8 @@ std::string SceneSpec::viewer_label() const { return local_viewer ? "local" : "i
 
 bool parse_light(const std::string& text, LightSpec* out, std::string* error) {
   const std::vector<std::string> parts = split(text, ':');
-  const std::string usage = "--light '" + text + "': expected dir:X,Y,Z, point:X,Y,Z or spot:X,Y,Z:DX,DY,DZ:CUTOFF_DEG:EXPONENT";
+  const std::string usage =
+      "--light '" + text + "': expected dir:X,Y,Z, point:X,Y,Z or spot:X,Y,Z:DX,DY,DZ:CUTOFF_DEG:EXPONENT";
   LightSpec l;
   if (parts[0] == "dir" || parts[0] == "point") {
     l.kind = parts[0] == "dir" ? LightKind::directional : LightKind::point;
@@ -90,7 +90,8 @@ bool parse_light(const std::string& text, LightSpec* out, std::string* error) {
   return true;
 }
 
-bool parse_scene(const std::vector<std::string>& lights, const std::string* viewer, SceneSpec* out, std::string* error) {
+bool parse_scene(const std::vector<std::string>& lights, const std::string* viewer, SceneSpec* out,
+                 std::string* error) {
   SceneSpec s;
   if (lights.size() > static_cast<std::size_t>(kMaxLights)) {
     *error = "--light given " + std::to_string(lights.size()) + " times: at most " + std::to_string(kMaxLights);
@@ -130,7 +131,9 @@ void apply_scene(const SceneSpec& scene, const glm::dmat4& view, const glm::dvec
   const auto put = [](float* out, const glm::dvec3& v) {
     for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(v[k]);
   };
-  const auto point_to_view = [&](const glm::dvec3& p) { return glm::dvec3(view * glm::dvec4(centre + radius * p, 1.0)); };
+  const auto point_to_view = [&](const glm::dvec3& p) {
+    return glm::dvec3(view * glm::dvec4(centre + radius * p, 1.0));
+  };
   const auto dir_to_view = [&](const glm::dvec3& d) { return glm::dvec3(view * glm::dvec4(d, 0.0)); };
   if (!scene.lights.empty()) {
     setup->light_count = static_cast<std::int32_t>(scene.lights.size());

@@ -17,8 +17,8 @@ namespace spanshade::cli {
 
 struct LightSpec {
   LightKind kind = LightKind::directional;
-  glm::dvec3 at{0.0, 0.0, 1.0};    // direction (dir) or position (point, spot), mesh frame
-  glm::dvec3 axis{0.0, 0.0, -1.0}; // spot axis, mesh frame
+  glm::dvec3 at{0.0, 0.0, 1.0};     // direction (dir) or position (point, spot), mesh frame
+  glm::dvec3 axis{0.0, 0.0, -1.0};  // spot axis, mesh frame
   float cutoff_deg = 45.0f, exponent = 0.0f;
 };
 

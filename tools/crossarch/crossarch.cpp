@@ -50,7 +50,7 @@ struct SplitMix64 {
     return z ^ (z >> 31);
   }
   float unit() { return static_cast<float>(next() >> 40) * 0x1p-24f; }  // [0, 1), exact
-  float symmetric() { return 2.0f * unit() - 1.0f; }                      // [-1, 1), exact
+  float symmetric() { return 2.0f * unit() - 1.0f; }                    // [-1, 1), exact
   int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
 };
 
@@ -132,8 +132,8 @@ std::vector<Config> configs() {
     const char* name;
     float specular, exponent;
   };
-  const Material materials[] = {{"diffuse", 0.0f, 0.0f},  {"n1", 0.5f, 1.0f},     {"n8", 0.5f, 8.0f},
-                                {"n32", 0.5f, 32.0f},     {"n128", 0.5f, 128.0f}, {"n4096", 0.5f, kMaxExponent},
+  const Material materials[] = {{"diffuse", 0.0f, 0.0f}, {"n1", 0.5f, 1.0f},     {"n8", 0.5f, 8.0f},
+                                {"n32", 0.5f, 32.0f},    {"n128", 0.5f, 128.0f}, {"n4096", 0.5f, kMaxExponent},
                                 {"n2.5", 0.5f, 2.5f}};
   std::vector<Config> out;
   for (int mi = 0; mi < kMethodCount; ++mi) {
@@ -330,8 +330,7 @@ int write_mode(const char* path, const std::vector<std::string>& isa_names) {
 
 // One span through shade_span(), into buffers of a fixed size whatever the count: the per-pixel instructions
 // executed are then the kernel's alone.
-int probe_mode(const std::string& isa_name_arg, const std::string& method_arg, const std::string& material,
-               int count) {
+int probe_mode(const std::string& isa_name_arg, const std::string& method_arg, const std::string& material, int count) {
   constexpr int kMaxProbe = 1 << 14;
   Isa isa{};
   Method method{};

@@ -15,8 +15,8 @@ namespace {
 constexpr int kWidth = 320, kHeight = 240;
 
 struct Vertex {
-  float x, y;     // screen position in pixels
-  float n[3];     // vertex normal (any length: the kernel normalizes per pixel)
+  float x, y;  // screen position in pixels
+  float n[3];  // vertex normal (any length: the kernel normalizes per pixel)
 };
 
 // Where row y crosses edge a-b, and the normal there (linear along the edge). False if it does not cross.

@@ -32,8 +32,8 @@ struct Vertex {
   float x, y, attr[kAttributes];  // screen position; normal and depth (larger = nearer)
 };
 
-std::vector<std::uint32_t> g_colour(kWidth * kHeight, 0xFF302820u);
-std::vector<float> g_depth(kWidth * kHeight, -1e30f);
+std::vector<std::uint32_t> g_colour(kWidth* kHeight, 0xFF302820u);
+std::vector<float> g_depth(kWidth* kHeight, -1e30f);
 thread_local spanshade::SpanQueue* t_queue = nullptr;  // this thread's queue, for the static hook
 
 // The host's hook: pixels x .. x2-1 of row y. Depth-tested pixel by pixel; each run of visible pixels becomes
@@ -116,8 +116,10 @@ std::vector<Vertex> make_scene() {
         static const int kSplit[2][3] = {{0, 1, 2}, {0, 2, 3}};
         for (const auto& t : kSplit) {
           const Vertex tri[3] = {q[t[0]], q[t[1]], q[t[2]]};
-          const float area = (tri[1].x - tri[0].x) * (tri[2].y - tri[0].y) - (tri[2].x - tri[0].x) * (tri[1].y - tri[0].y);
-          if (area != 0.0f && tri[0].attr[kNz] + tri[1].attr[kNz] + tri[2].attr[kNz] > 0.0f) tris.insert(tris.end(), tri, tri + 3);
+          const float area =
+              (tri[1].x - tri[0].x) * (tri[2].y - tri[0].y) - (tri[2].x - tri[0].x) * (tri[1].y - tri[0].y);
+          if (area != 0.0f && tri[0].attr[kNz] + tri[1].attr[kNz] + tri[2].attr[kNz] > 0.0f)
+            tris.insert(tris.end(), tri, tri + 3);
         }
       }
     }

@@ -173,15 +173,24 @@ int main(int argc, char** argv) {
       ++i;
       return v;
     };
-    if (a == "--mesh") mesh_arg = need();
-    else if (a == "--json") json_path = need();
-    else if (a == "--png") png_path = need();
-    else if (a == "--material") material = need();
-    else if (a == "--view") { if (!spanshade::cli::parse_int(need(), 0, spanshade::raster::kViewCount - 1, &view)) die(2, "bad --view"); }
-    else if (a == "--size") { if (!spanshade::cli::parse_int(need(), 16, 8192, &size)) die(2, "bad --size"); }
-    else if (a == "--threads") { if (!spanshade::cli::parse_int(need(), 1, 64, &threads)) die(2, "bad --threads"); }
-    else if (a == "--rounds") { if (!spanshade::cli::parse_int(need(), 1, 10000, &rounds)) die(2, "bad --rounds"); }
-    else die(2, "unknown argument '" + a + "'");
+    if (a == "--mesh")
+      mesh_arg = need();
+    else if (a == "--json")
+      json_path = need();
+    else if (a == "--png")
+      png_path = need();
+    else if (a == "--material")
+      material = need();
+    else if (a == "--view") {
+      if (!spanshade::cli::parse_int(need(), 0, spanshade::raster::kViewCount - 1, &view)) die(2, "bad --view");
+    } else if (a == "--size") {
+      if (!spanshade::cli::parse_int(need(), 16, 8192, &size)) die(2, "bad --size");
+    } else if (a == "--threads") {
+      if (!spanshade::cli::parse_int(need(), 1, 64, &threads)) die(2, "bad --threads");
+    } else if (a == "--rounds") {
+      if (!spanshade::cli::parse_int(need(), 1, 10000, &rounds)) die(2, "bad --rounds");
+    } else
+      die(2, "unknown argument '" + a + "'");
   }
   if (mesh_arg.empty()) die(2, "--mesh is required");
   if (material != "diffuse" && material != "specular") die(2, "--material: diffuse or specular");
@@ -203,17 +212,20 @@ int main(int argc, char** argv) {
 
   EGLDisplay dpy = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   EGLint major = 0, minor = 0;
-  if (dpy == EGL_NO_DISPLAY || !eglInitialize(dpy, &major, &minor)) die(3, "no EGL surfaceless display (Mesa's libegl-mesa0)");
+  if (dpy == EGL_NO_DISPLAY || !eglInitialize(dpy, &major, &minor))
+    die(3, "no EGL surfaceless display (Mesa's libegl-mesa0)");
   if (!eglBindAPI(EGL_OPENGL_API)) die(3, "EGL cannot bind OpenGL");
   // Rendering goes to an FBO: no surface, so no config is needed (EGL_KHR_no_config_context) when none fits.
   const EGLint config_attrs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
   EGLConfig config = EGL_NO_CONFIG_KHR;
   EGLint n_configs = 0;
   if (!eglChooseConfig(dpy, config_attrs, &config, 1, &n_configs) || n_configs < 1) config = EGL_NO_CONFIG_KHR;
-  const EGLint ctx_attrs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                              EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  const EGLint ctx_attrs[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   EGLContext ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, ctx_attrs);
-  if (ctx == EGL_NO_CONTEXT || !eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) die(3, "no OpenGL 4.5 core context");
+  if (ctx == EGL_NO_CONTEXT || !eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
+    die(3, "no OpenGL 4.5 core context");
   const std::string renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const std::string version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   if (renderer.find("llvmpipe") == std::string::npos) die(3, "the renderer is '" + renderer + "', not llvmpipe");
@@ -237,16 +249,19 @@ int main(int argc, char** argv) {
   glBindVertexArray(vao);
   glGenBuffers(2, vbo);
   glBindBuffer(GL_ARRAY_BUFFER, vbo[0]);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.positions.size() * sizeof(glm::vec3)), mesh.positions.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.positions.size() * sizeof(glm::vec3)), mesh.positions.data(),
+               GL_STATIC_DRAW);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
   glEnableVertexAttribArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, vbo[1]);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.normals.size() * sizeof(glm::vec3)), mesh.normals.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.normals.size() * sizeof(glm::vec3)), mesh.normals.data(),
+               GL_STATIC_DRAW);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
   glEnableVertexAttribArray(1);
   glGenBuffers(1, &ibo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.triangles.size() * sizeof(glm::uvec3)), mesh.triangles.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.triangles.size() * sizeof(glm::uvec3)), mesh.triangles.data(),
+               GL_STATIC_DRAW);
   const GLsizei index_count = static_cast<GLsizei>(mesh.triangles.size() * 3);
 
   glEnable(GL_DEPTH_TEST);
@@ -260,7 +275,8 @@ int main(int argc, char** argv) {
 
   const glm::mat4 clip_from_world(scene.camera.projection * scene.camera.view);
   const glm::mat3 view_from_world(glm::mat4(scene.camera.view));
-  const glm::vec3 l = glm::normalize(glm::vec3(setup.lights[0].direction[0], setup.lights[0].direction[1], setup.lights[0].direction[2]));
+  const glm::vec3 l = glm::normalize(
+      glm::vec3(setup.lights[0].direction[0], setup.lights[0].direction[1], setup.lights[0].direction[2]));
   const glm::vec3 v(setup.viewer.direction[0], setup.viewer.direction[1], setup.viewer.direction[2]);
   const glm::vec3 hv = glm::normalize(l + glm::normalize(v));
   const float* colour = setup.material.colour;
@@ -328,13 +344,15 @@ int main(int argc, char** argv) {
   std::fprintf(out, "  \"normals\": \"perspective\",\n  \"rounds\": %lld,\n", rounds);
   json_timing(out, "constant", t_const, px_const, true);
   json_timing(out, "phong", t_phong, px_phong, true);
-  std::fprintf(out,
-               "  \"compare\": {\"spanshade_covered\": %llu, \"both\": %llu, \"only_llvmpipe\": %llu, \"only_spanshade\": %llu, "
-               "\"max_channel_diff\": %d, \"mean_channel_diff\": %.4g, \"pixels_diff_over_1\": %llu, \"pixels_diff_over_2\": %llu}\n}\n",
-               static_cast<unsigned long long>(frame.stats().covered_pixels), static_cast<unsigned long long>(both),
-               static_cast<unsigned long long>(only_gl), static_cast<unsigned long long>(only_ours), max_diff,
-               both ? sum_diff / double(both) : 0.0, static_cast<unsigned long long>(over1),
-               static_cast<unsigned long long>(over2));
+  std::fprintf(
+      out,
+      "  \"compare\": {\"spanshade_covered\": %llu, \"both\": %llu, \"only_llvmpipe\": %llu, \"only_spanshade\": %llu, "
+      "\"max_channel_diff\": %d, \"mean_channel_diff\": %.4g, \"pixels_diff_over_1\": %llu, \"pixels_diff_over_2\": "
+      "%llu}\n}\n",
+      static_cast<unsigned long long>(frame.stats().covered_pixels), static_cast<unsigned long long>(both),
+      static_cast<unsigned long long>(only_gl), static_cast<unsigned long long>(only_ours), max_diff,
+      both ? sum_diff / double(both) : 0.0, static_cast<unsigned long long>(over1),
+      static_cast<unsigned long long>(over2));
   if (out != stdout) std::fclose(out);
   eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(dpy, ctx);

@@ -8,7 +8,7 @@ namespace spanshade::stability {
 
 // Pixels p = 0..l with phi = psi / l (docs/MATH.md §5.7's indexing), max over `trials` random arc planes.
 struct RecurrenceDrift {
-  double naive_angle_rad = 0.0, stable_angle_rad = 0.0;  // max angle to the float64 slerp normal
+  double naive_angle_rad = 0.0, stable_angle_rad = 0.0;    // max angle to the float64 slerp normal
   double naive_length_err = 0.0, stable_length_err = 0.0;  // max ||N| - 1|
 };
 RecurrenceDrift recurrence_drift(int l, double psi_deg, int trials);

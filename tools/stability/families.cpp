@@ -66,7 +66,8 @@ ShadingSetup setup_near(std::mt19937& rng, const Span& span, double exponent) {
 
 // Diffuse-only and specular n = 32, `trials` random orientations each, of the spans `make` draws.
 template <class Make>
-void add_cases(Family& f, int trials, std::mt19937& rng, Make&& make, std::vector<double> exponents = {kDiffuseOnly, 32.0}) {
+void add_cases(Family& f, int trials, std::mt19937& rng, Make&& make,
+               std::vector<double> exponents = {kDiffuseOnly, 32.0}) {
   for (double n : exponents) {
     for (int t = 0; t < trials; ++t) {
       const Span span = make(rng);
@@ -91,7 +92,8 @@ Span random_span(std::mt19937& rng) {
   const int count = 1 + int(u01(rng) * 2048);
   const double psi = u01(rng) < 0.5 ? 179.0 * u01(rng) : std::pow(10.0, -2.0 + u01(rng) * std::log10(4500.0));
   const bool unit = u01(rng) < 0.5;
-  return make_span(rng, count, psi, unit ? 1.0 : std::cos(u01(rng) * kPi / 6), unit ? 1.0 : std::cos(u01(rng) * kPi / 6));
+  return make_span(rng, count, psi, unit ? 1.0 : std::cos(u01(rng) * kPi / 6),
+                   unit ? 1.0 : std::cos(u01(rng) * kPi / 6));
 }
 
 }  // namespace
@@ -106,8 +108,9 @@ std::vector<Family> build_families(bool quick) {
     return fams.back();
   };
 
-  add_cases(family("psi 0 (identical ends)", "dn = 0: every method shades the constant normal; the arc methods see no arc"),
-            trials, rng, [](std::mt19937& r) { return make_span(r, 333, 0.0, 1.0, 1.0); });
+  add_cases(
+      family("psi 0 (identical ends)", "dn = 0: every method shades the constant normal; the arc methods see no arc"),
+      trials, rng, [](std::mt19937& r) { return make_span(r, 333, 0.0, 1.0, 1.0); });
   for (double psi : {179.0, 179.9, 179.99}) {
     if (psi == 179.0) {
       family("psi 179-179.99 (nearly antipodal)",
@@ -130,9 +133,10 @@ std::vector<Family> build_families(bool quick) {
   }
   for (double psi : {95.0, 120.0, 150.0, 178.0}) {
     if (psi == 95.0) {
-      family("psi 95-178 (> 90 deg)",
-             "adaptive: exact per pixel (it bisects only psi <= 45 deg); exact family: float32 rounding (the careful path "
-             "beyond ~150 deg); angular, bisection follow slerp (docs/MATH.md §3.2 gap against Phong)");
+      family(
+          "psi 95-178 (> 90 deg)",
+          "adaptive: exact per pixel (it bisects only psi <= 45 deg); exact family: float32 rounding (the careful path "
+          "beyond ~150 deg); angular, bisection follow slerp (docs/MATH.md §3.2 gap against Phong)");
     }
     add_cases(fams.back(), trials, rng, [psi](std::mt19937& r) { return make_span(r, 500, psi, 1.0, 0.95); });
   }
@@ -164,16 +168,19 @@ std::vector<Family> build_families(bool quick) {
     });
   }
   {
-    Family& f = family("denormal normals (2^-140, 1e-41)",
-                       "each span is rescaled by a power of two: shaded as at unit scale");
+    Family& f =
+        family("denormal normals (2^-140, 1e-41)", "each span is rescaled by a power of two: shaded as at unit scale");
     for (double factor : {std::ldexp(1.0, -140), 1e-41}) {
-      add_cases(f, trials, rng, [factor](std::mt19937& r) { return scaled(make_span(r, 1 + int(r() % 300), 40.0, 0.9, 0.7), factor); });
+      add_cases(f, trials, rng,
+                [factor](std::mt19937& r) { return scaled(make_span(r, 1 + int(r() % 300), 40.0, 0.9, 0.7), factor); });
     }
   }
   {
-    Family& f = family("huge normals (2^100, 1e30)", "each span is rescaled by a power of two: shaded as at unit scale");
+    Family& f =
+        family("huge normals (2^100, 1e30)", "each span is rescaled by a power of two: shaded as at unit scale");
     for (double factor : {std::ldexp(1.0, 100), 1e30}) {
-      add_cases(f, trials, rng, [factor](std::mt19937& r) { return scaled(make_span(r, 1 + int(r() % 300), 40.0, 0.9, 0.7), factor); });
+      add_cases(f, trials, rng,
+                [factor](std::mt19937& r) { return scaled(make_span(r, 1 + int(r() % 300), 40.0, 0.9, 0.7), factor); });
     }
   }
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
@@ -219,7 +226,8 @@ std::vector<Family> build_families(bool quick) {
                        "direction as standard Phong; lyon's series assumes |P| near 1 (docs/MATH.md §5.6)");
     add_cases(f, trials, rng, [](std::mt19937& r) { return make_span(r, 700, 30.0, 1e-3, 1.0); });
     add_cases(f, trials, rng, [](std::mt19937& r) { return make_span(r, 300, 20.0, 0.25, 1.0); });
-    add_cases(f, trials, rng, [](std::mt19937& r) { return make_span(r, 300, 20.0, std::cos(kPi / 6), std::cos(kPi / 12)); });
+    add_cases(f, trials, rng,
+              [](std::mt19937& r) { return make_span(r, 300, 20.0, std::cos(kPi / 6), std::cos(kPi / 12)); });
   }
   {
     Family& f = family("length 0, 1, 2, 3", "count 0 writes nothing; count 1 shades n0");
@@ -243,7 +251,9 @@ std::vector<Family> build_families(bool quick) {
     }
   }
   for (const float tol : {0.0f, 1e-6f, 1e6f}) {
-    Family& f = family(tol == 0.0f ? "tolerance 0" : tol < 1.0f ? "tolerance 1e-6" : "tolerance 1e6",
+    Family& f = family(tol == 0.0f  ? "tolerance 0"
+                       : tol < 1.0f ? "tolerance 1e-6"
+                                    : "tolerance 1e6",
                        tol == 0.0f  ? "adaptive shades as exact"
                        : tol < 1.0f ? "adaptive within 1e-6 LSB plus float rounding (as exact)"
                                     : "adaptive: any tier; its error is bounded only by the tolerance");
@@ -251,10 +261,10 @@ std::vector<Family> build_families(bool quick) {
     for (Case& c : f.cases) c.setup.tolerance_lsb = tol;
   }
   for (const double n : {0.0, 1.0, 1000.0, 2.5}) {
-    Family& f = family(n == 0.0    ? "exponent 0"
-                       : n == 1.0  ? "exponent 1"
-                       : n == 2.5  ? "exponent 2.5 (non-integer)"
-                                   : "exponent 1000",
+    Family& f = family(n == 0.0   ? "exponent 0"
+                       : n == 1.0 ? "exponent 1"
+                       : n == 2.5 ? "exponent 2.5 (non-integer)"
+                                  : "exponent 1000",
                        n == 0.0   ? "specular = ks everywhere (0^0 = 1)"
                        : n == 2.5 ? "general exponent: exp/log kernel"
                                   : "integer exponent: repeated squaring");

@@ -32,7 +32,8 @@ ShadingSetup setup_for(std::mt19937& rng, const glm::dvec3& centre, bool specula
   s.material.specular = specular ? 0.4f : 0.0f;
   s.material.exponent = 32.0f;
   s.viewer.kind = ViewerKind::half_vector;
-  const glm::dvec3 l = glm::normalize(centre + 1.2 * random_unit(rng)), h = glm::normalize(centre + 0.4 * random_unit(rng));
+  const glm::dvec3 l = glm::normalize(centre + 1.2 * random_unit(rng)),
+                   h = glm::normalize(centre + 0.4 * random_unit(rng));
   for (int k = 0; k < 3; ++k) {
     s.lights[0].direction[k] = static_cast<float>(l[k]);
     s.half_vectors[0][k] = static_cast<float>(h[k]);
@@ -105,7 +106,8 @@ std::vector<SweepRow> magnitude_sweep(Isa isa, bool quick) {
       const double psi = 60.0 * u01(rng) * kPi / 180.0;
       const glm::dvec3 b = (std::cos(psi) * a + std::sin(psi) * w) * (0.7 + 0.6 * u01(rng));
       // The largest end component, scaled into [10^d, 10^(d+1)) (clamped to the float range at both ends).
-      const double largest = std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z), std::abs(b.x), std::abs(b.y), std::abs(b.z)});
+      const double largest =
+          std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z), std::abs(b.x), std::abs(b.y), std::abs(b.z)});
       double target = std::pow(10.0, d + u01(rng));
       target = std::min(target, 3.0e38);
       const double f = target / largest;
@@ -129,10 +131,22 @@ std::vector<SweepRow> conditioning_sweep(Isa isa, bool quick) {
     const double eps = std::pow(10.0, -8.0 * u01(rng));
     glm::dvec3 n0, nm;
     switch (t % 4) {
-      case 0: n0 = a; nm = eps * w; break;                        // ends near zero
-      case 1: n0 = a + eps * w; nm = -a + eps * random_unit(rng); break;  // passes near zero (nearly antipodal)
-      case 2: n0 = eps * w; nm = a; break;                        // starts near zero
-      default: n0 = a; nm = glm::normalize(a + 2.0 * u01(rng) * random_unit(rng)); break;  // benign
+      case 0:
+        n0 = a;
+        nm = eps * w;
+        break;  // ends near zero
+      case 1:
+        n0 = a + eps * w;
+        nm = -a + eps * random_unit(rng);
+        break;  // passes near zero (nearly antipodal)
+      case 2:
+        n0 = eps * w;
+        nm = a;
+        break;  // starts near zero
+      default:
+        n0 = a;
+        nm = glm::normalize(a + 2.0 * u01(rng) * random_unit(rng));
+        break;  // benign
     }
     const Span span = span_from(n0, (nm - n0) / double(count - 1), count);
     const ShadingSetup setup = setup_for(rng, glm::normalize(n0 + nm + 1e-3 * w), t % 2 == 1);

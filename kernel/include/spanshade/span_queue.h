@@ -69,9 +69,9 @@ class SpanQueue {
   SPANSHADE_API Status refuse(std::int32_t count) const noexcept;  // push()'s status for a span it does not queue
 
   const Shader* shader_;
-  Status status_;              // the shader's: ok, or why every push is refused
-  std::uint32_t limit_;        // kMaxSpanPixels, or 0 for an unprepared shader
-  SpanJob* next_ = jobs_;      // where the next push goes
+  Status status_;          // the shader's: ok, or why every push is refused
+  std::uint32_t limit_;    // kMaxSpanPixels, or 0 for an unprepared shader
+  SpanJob* next_ = jobs_;  // where the next push goes
   SpanJob jobs_[kCapacity];
 };
 

@@ -66,7 +66,8 @@ namespace spanshade {
 // Every method shades the same model; they differ only in how the per-pixel normal is made unit.
 // Error figures are against float64 standard Phong, normalize(n0 + i*dn), in 8-bit LSB (1/255).
 enum class Method : std::uint8_t {
-  exact_naive,  // "exact-naive": per pixel P = n0 + i dn, one sqrt, three divisions (the paper's baseline). <= 1e-6 relative.
+  exact_naive,  // "exact-naive": per pixel P = n0 + i dn, one sqrt, three divisions (the paper's baseline). <= 1e-6
+                // relative.
   exact,        // "exact": N.L, N.H linear in i, |P|^2 quadratic, one inverse square root per pixel (rsqrt +
                 //   Newton step on SSE4.1/AVX2; IEEE sqrt + division on AVX-512, measured faster there on Zen 4),
                 //   per-span setup vectorized across spans. The fastest exact kernel: every speedup is quoted
@@ -77,27 +78,27 @@ enum class Method : std::uint8_t {
                 //   apart: <= kd max(sin(psi/2)/2, 1 - cos(psi/2)) per light (the terminator; beyond ~106 deg the
                 //   interpolated normal's shortfall 1 - |P| dominates; docs/MATH.md §5.5). Highlights inside a
                 //   span are lost.
-  lyon,         // "lyon": 3-term Taylor series of 1/sqrt(P.P) (docs/MATH.md §5.6); direction exact, length approximate.
-                //   Spans that come near zero length (the series diverges there) are shaded as exact.
-  angular,      // "angular": sphere-angle (Chebyshev) recurrence between the unit ends, stable form (ref. [6]):
-                //   slerp, so it carries the slerp-vs-Phong gap of docs/MATH.md §3.2.
-  bisection,    // "bisection": recursive bisection z <- sqrt(2+z) down to pixel level (ref. [5]): slerp.
-  adaptive,     // "adaptive": normalize only where the tolerance says it matters, decided per span from its own
-                //   residual (value-aware bounds against float64 standard Phong, computed in SIMD across spans;
-                //   shade_triangle() first tries tier 0 for the whole triangle from its vertex normals):
-                //   tier 0: |P| varies so little over the span that one constant stands in for 1/|P| (direction
-                //           exactly Phong's; the pixels cost what the no-normalization floor costs);
-                //   tier 1: normalize at three nodes only (the ends and the midpoint: one level of the paper's
-                //           bisection) and fill each normalized dot product with the quadratic through them
-                //           (one FMA per pixel more than the floor), bounded by its third derivative along the
-                //           span's great circle;
-                //   tier 2: spans >= 128 px take the paper's bisection z <- sqrt(2+z) with docs/MATH.md's corrections
-                //           (residual d <= d_max, linear dot products inside segments, slerp/Phong gap bounded),
-                //           everything else exact per pixel.
-                //   Max error <= tolerance_lsb against standard Phong on every pixel. Only tier-2 bisected spans
-                //   follow slerp (so the paper's d bound against slerp applies to them alone).
-  floor,        // "floor": no normalization at all (linear unnormalized normal). Not a shading method: the
-                //   speed floor the benchmarks time beside the others. Its error is unbounded.
+  lyon,       // "lyon": 3-term Taylor series of 1/sqrt(P.P) (docs/MATH.md §5.6); direction exact, length approximate.
+              //   Spans that come near zero length (the series diverges there) are shaded as exact.
+  angular,    // "angular": sphere-angle (Chebyshev) recurrence between the unit ends, stable form (ref. [6]):
+              //   slerp, so it carries the slerp-vs-Phong gap of docs/MATH.md §3.2.
+  bisection,  // "bisection": recursive bisection z <- sqrt(2+z) down to pixel level (ref. [5]): slerp.
+  adaptive,   // "adaptive": normalize only where the tolerance says it matters, decided per span from its own
+              //   residual (value-aware bounds against float64 standard Phong, computed in SIMD across spans;
+              //   shade_triangle() first tries tier 0 for the whole triangle from its vertex normals):
+              //   tier 0: |P| varies so little over the span that one constant stands in for 1/|P| (direction
+              //           exactly Phong's; the pixels cost what the no-normalization floor costs);
+              //   tier 1: normalize at three nodes only (the ends and the midpoint: one level of the paper's
+              //           bisection) and fill each normalized dot product with the quadratic through them
+              //           (one FMA per pixel more than the floor), bounded by its third derivative along the
+              //           span's great circle;
+              //   tier 2: spans >= 128 px take the paper's bisection z <- sqrt(2+z) with docs/MATH.md's corrections
+              //           (residual d <= d_max, linear dot products inside segments, slerp/Phong gap bounded),
+              //           everything else exact per pixel.
+              //   Max error <= tolerance_lsb against standard Phong on every pixel. Only tier-2 bisected spans
+              //   follow slerp (so the paper's d bound against slerp applies to them alone).
+  floor,      // "floor": no normalization at all (linear unnormalized normal). Not a shading method: the
+              //   speed floor the benchmarks time beside the others. Its error is unbounded.
 };
 // Positional scenes (a point or spot light, or a local viewer): exact-naive normalizes N, L, V and H per pixel
 // with sqrt and divisions; exact evaluates every dot product (P.Q, P.R, Q.R, |P|^2, |Q|^2, |R|^2) as a
@@ -110,7 +111,7 @@ enum class Method : std::uint8_t {
 inline constexpr int kMethodCount = 9;
 inline constexpr int kShadingMethodCount = 8;  // methods before `floor`
 
-SPANSHADE_API const char* method_name(Method m) noexcept;               // "exact-naive", ..., "floor"
+SPANSHADE_API const char* method_name(Method m) noexcept;  // "exact-naive", ..., "floor"
 SPANSHADE_API bool method_from_name(const char* name, Method* out) noexcept;
 // True if the method reads ShadingSetup::tolerance_lsb (only `adaptive`).
 SPANSHADE_API bool method_uses_tolerance(Method m) noexcept;
@@ -121,11 +122,11 @@ SPANSHADE_API bool method_uses_tolerance(Method m) noexcept;
 enum class Isa : std::uint8_t { scalar, sse41, avx2, avx512, neon, best = 255 };
 inline constexpr int kIsaCount = 5;
 
-SPANSHADE_API const char* isa_name(Isa isa) noexcept;                    // "scalar", "sse41", "avx2", "avx512", "neon", "best"
+SPANSHADE_API const char* isa_name(Isa isa) noexcept;  // "scalar", "sse41", "avx2", "avx512", "neon", "best"
 SPANSHADE_API bool isa_from_name(const char* name, Isa* out) noexcept;
-SPANSHADE_API bool isa_compiled(Isa isa) noexcept;                       // built into this library
-SPANSHADE_API bool isa_supported(Isa isa) noexcept;                      // compiled, and CPU + OS (XCR0) support it
-                                                                         // (neon: always, on AArch64)
+SPANSHADE_API bool isa_compiled(Isa isa) noexcept;   // built into this library
+SPANSHADE_API bool isa_supported(Isa isa) noexcept;  // compiled, and CPU + OS (XCR0) support it
+                                                     // (neon: always, on AArch64)
 // The ISA that Isa::best resolves to: SPANSHADE_ISA if set (read once), else the best supported one.
 // If SPANSHADE_ISA is invalid or names an ISA the CPU lacks, default_isa_status() says so and prepare()
 // with Isa::best fails with that status (never a silent fallback).
@@ -136,30 +137,30 @@ SPANSHADE_API Status default_isa_status() noexcept;
 // ---- status ----------------------------------------------------------------------------------------------
 enum class Status : std::uint8_t {
   ok,
-  bad_method,           // Method value out of range
-  bad_isa,              // Isa value out of range
-  isa_not_compiled,     // forced ISA not built into this library
-  isa_not_supported,    // forced ISA not supported by this CPU or OS
-  bad_env_isa,          // SPANSHADE_ISA names no ISA
-  env_isa_not_supported,// SPANSHADE_ISA names an ISA this CPU or OS lacks
-  bad_tolerance,        // tolerance_lsb NaN, negative or infinite
-  bad_exponent,         // exponent NaN, negative, in (0, 1), infinite or > kMaxExponent
-  bad_coefficient,      // ambient/diffuse/specular/colour/light intensity NaN, infinite or negative; a colour
-                        //   channel above 1; ambient, diffuse * intensity or specular * intensity above
-                        //   kMaxCoefficient
-  bad_light_count,      // light_count < 1 or > kMaxLights
-  bad_light_direction,  // a light or view direction is zero, NaN or infinite
-  unsupported_light,    // light kind out of range
-  unsupported_viewer,   // viewer kind out of range, or half_vector with a point or spot light
-  null_argument,        // a required pointer is null
-  bad_count,            // span count < 0 or > kMaxSpanPixels
-  bad_shader,           // shade_span() called with a Shader that prepare() did not fill
-  bad_light_position,   // a point/spot light or local viewer position is NaN or infinite
-  bad_attenuation,      // attenuation k_c, k_l, k_q not all finite and >= 0, or all zero
-  bad_spot,             // spot axis zero or non-finite, cut-off outside [0, 90] (and not 180), or exponent
-                        //   NaN, negative or > kMaxExponent
-  unsupported_method,   // the method does not shade this kind of scene (see Method)
-  bad_format,           // ShadingSetup::format value out of range
+  bad_method,             // Method value out of range
+  bad_isa,                // Isa value out of range
+  isa_not_compiled,       // forced ISA not built into this library
+  isa_not_supported,      // forced ISA not supported by this CPU or OS
+  bad_env_isa,            // SPANSHADE_ISA names no ISA
+  env_isa_not_supported,  // SPANSHADE_ISA names an ISA this CPU or OS lacks
+  bad_tolerance,          // tolerance_lsb NaN, negative or infinite
+  bad_exponent,           // exponent NaN, negative, in (0, 1), infinite or > kMaxExponent
+  bad_coefficient,        // ambient/diffuse/specular/colour/light intensity NaN, infinite or negative; a colour
+                          //   channel above 1; ambient, diffuse * intensity or specular * intensity above
+                          //   kMaxCoefficient
+  bad_light_count,        // light_count < 1 or > kMaxLights
+  bad_light_direction,    // a light or view direction is zero, NaN or infinite
+  unsupported_light,      // light kind out of range
+  unsupported_viewer,     // viewer kind out of range, or half_vector with a point or spot light
+  null_argument,          // a required pointer is null
+  bad_count,              // span count < 0 or > kMaxSpanPixels
+  bad_shader,             // shade_span() called with a Shader that prepare() did not fill
+  bad_light_position,     // a point/spot light or local viewer position is NaN or infinite
+  bad_attenuation,        // attenuation k_c, k_l, k_q not all finite and >= 0, or all zero
+  bad_spot,               // spot axis zero or non-finite, cut-off outside [0, 90] (and not 180), or exponent
+                          //   NaN, negative or > kMaxExponent
+  unsupported_method,     // the method does not shade this kind of scene (see Method)
+  bad_format,             // ShadingSetup::format value out of range
 };
 SPANSHADE_API const char* status_message(Status s) noexcept;
 
@@ -180,7 +181,7 @@ struct Light {
   LightKind kind = LightKind::directional;
   float direction[3] = {0.0f, 0.0f, 1.0f};  // directional only
   float position[3] = {0.0f, 0.0f, 0.0f};   // point and spot only; finite
-  float intensity = 1.0f;  // scales this light's diffuse and specular terms
+  float intensity = 1.0f;                   // scales this light's diffuse and specular terms
   // point and spot: intensity / (k_c + k_l d + k_q d^2) with d the true distance from the surface point to
   // the light; each finite and >= 0, not all zero. {1, 0, 0} (the default) is no attenuation and costs nothing.
   float attenuation[3] = {1.0f, 0.0f, 0.0f};  // k_c, k_l, k_q
@@ -257,7 +258,7 @@ SPANSHADE_API Status prepare(const ShadingSetup& setup, Shader* out) noexcept;
 // What prepare() chose. For a Shader prepare() did not fill: shader_prepared() is false, shader_isa()
 // returns Isa::best and shader_method() Method::exact.
 SPANSHADE_API bool shader_prepared(const Shader& shader) noexcept;
-SPANSHADE_API Isa shader_isa(const Shader& shader) noexcept;        // the ISA Isa::best resolved to, or the forced one
+SPANSHADE_API Isa shader_isa(const Shader& shader) noexcept;  // the ISA Isa::best resolved to, or the forced one
 SPANSHADE_API Method shader_method(const Shader& shader) noexcept;
 
 // ---- spans ---------------------------------------------------------------------------------------------------
@@ -308,8 +309,7 @@ SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const flo
 //   cone's edge or of 1/w = 0 may fall on either side; adaptive <= tolerance_lsb;
 //   every other method within 1 LSB in rgba between ISAs; gouraud, lyon, angular, bisection: as docs/MATH.md
 //   §5 derives.
-SPANSHADE_API Status shade_span(const Shader& shader, const Span& span, float* intensity,
-                                std::uint32_t* rgba) noexcept;
+SPANSHADE_API Status shade_span(const Shader& shader, const Span& span, float* intensity, std::uint32_t* rgba) noexcept;
 
 // A span and where its pixels go, for shade_spans().
 struct SpanJob {
@@ -352,14 +352,15 @@ struct TriangleSpan {
   std::uint32_t* rgba = nullptr;  // count packed pixels, or null
 };
 
-// Shades n spans of one triangle. Each span shades as the Span n0 = N(x + 0.5, y + 0.5), dn = dN/dx (p0, dp likewise) would,
-// with the same numerical contract per method against float64 standard Phong of the triangle's normal field
+// Shades n spans of one triangle. Each span shades as the Span n0 = N(x + 0.5, y + 0.5), dn = dN/dx (p0, dp likewise)
+// would, with the same numerical contract per method against float64 standard Phong of the triangle's normal field
 // (outputs may differ from shade_span() on such a Span by the float rounding of the plane equations).
 // The per-triangle decisions hold for pixel centres inside the triangle (on its edges included); spans that
 // reach outside it, and triangles the fast path cannot take (zero screen area, slivers whose planes would
 // lose precision in float, non-finite data, normals that come near zero, extreme magnitudes), are shaded span
 // by span with the shade_span() kernels: the contract holds for every span. Each span's output depends only
-// on the triangle and that span, not on the other spans of the call. Validates every count first (bad_count, nothing shaded); n <= 0 does nothing.
+// on the triangle and that span, not on the other spans of the call. Validates every count first (bad_count, nothing
+// shaded); n <= 0 does nothing.
 SPANSHADE_API Status shade_triangle(const Shader& shader, const Triangle& tri, const TriangleSpan* spans,
                                     std::int32_t n) noexcept;
 

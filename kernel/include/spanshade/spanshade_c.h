@@ -109,27 +109,27 @@ enum { SPANSHADE_VIEWER_INFINITE = 0, SPANSHADE_VIEWER_HALF_VECTOR = 1, SPANSHAD
 typedef struct spanshade_material {
   float ambient;
   float diffuse;
-  float specular; /* 0 selects the diffuse-only kernels */
-  float exponent; /* Blinn-Phong exponent in [0, SPANSHADE_MAX_EXPONENT] */
+  float specular;  /* 0 selects the diffuse-only kernels */
+  float exponent;  /* Blinn-Phong exponent in [0, SPANSHADE_MAX_EXPONENT] */
   float colour[3]; /* r, g, b in [0, 1] */
 } spanshade_material;
 
 typedef struct spanshade_light {
-  uint8_t kind;           /* SPANSHADE_LIGHT_* */
-  float direction[3];     /* directional: from the surface towards the light; normalized by prepare */
-  float position[3];      /* point and spot: in the space of the span positions (p0, dp) */
+  uint8_t kind;       /* SPANSHADE_LIGHT_* */
+  float direction[3]; /* directional: from the surface towards the light; normalized by prepare */
+  float position[3];  /* point and spot: in the space of the span positions (p0, dp) */
   float intensity;
-  float attenuation[3];   /* point and spot: k_c, k_l, k_q of intensity / (k_c + k_l d + k_q d^2), d the true
-                             distance; {1, 0, 0} (the default) is none */
-  float spot_axis[3];     /* spot: the cone's axis from the light outwards */
-  float spot_cutoff_deg;  /* spot: half-angle in [0, 90], or 180 (no cone) */
-  float spot_exponent;    /* spot: falloff exponent on -L.S, in [0, SPANSHADE_MAX_EXPONENT] */
+  float attenuation[3];  /* point and spot: k_c, k_l, k_q of intensity / (k_c + k_l d + k_q d^2), d the true
+                            distance; {1, 0, 0} (the default) is none */
+  float spot_axis[3];    /* spot: the cone's axis from the light outwards */
+  float spot_cutoff_deg; /* spot: half-angle in [0, 90], or 180 (no cone) */
+  float spot_exponent;   /* spot: falloff exponent on -L.S, in [0, SPANSHADE_MAX_EXPONENT] */
 } spanshade_light;
 
 typedef struct spanshade_viewer {
-  uint8_t kind;        /* SPANSHADE_VIEWER_* */
-  float direction[3];  /* infinite: from the surface towards the viewer */
-  float position[3];   /* local: the eye, in the space of the span positions */
+  uint8_t kind;       /* SPANSHADE_VIEWER_* */
+  float direction[3]; /* infinite: from the surface towards the viewer */
+  float position[3];  /* local: the eye, in the space of the span positions */
 } spanshade_viewer;
 
 typedef struct spanshade_setup {
@@ -186,8 +186,8 @@ SPANSHADE_API spanshade_span spanshade_span_between(int32_t count, const float n
 /* Shades one span into intensity (count floats) and rgba (count packed r | g<<8 | b<<16 | a<<24), either
  * may be null. Returns OK, BAD_COUNT (count < 0 or > SPANSHADE_MAX_SPAN_PIXELS), BAD_SHADER (not prepared)
  * or NULL_ARGUMENT (shader or span null); nothing is written unless OK. */
-SPANSHADE_API int spanshade_shade_span(const spanshade_shader* shader, const spanshade_span* span,
-                                       float* intensity, uint32_t* rgba);
+SPANSHADE_API int spanshade_shade_span(const spanshade_shader* shader, const spanshade_span* span, float* intensity,
+                                       uint32_t* rgba);
 
 /* A span and where its pixels go (mirrors spanshade::SpanJob). */
 typedef struct spanshade_span_job {
@@ -223,8 +223,8 @@ SPANSHADE_API int spanshade_span_queue_init(spanshade_span_queue* queue, const s
 /* Queues one span (pixel i to intensity[i] and rgba[i], either may be null) and shades the queue when it is
  * full. OK, BAD_COUNT (count < 0 or > SPANSHADE_MAX_SPAN_PIXELS), BAD_SHADER, or NULL_ARGUMENT (queue or span
  * null); a refused span is not queued. count 0 queues nothing. */
-SPANSHADE_API int spanshade_span_queue_push(spanshade_span_queue* queue, const spanshade_span* span,
-                                            float* intensity, uint32_t* rgba);
+SPANSHADE_API int spanshade_span_queue_push(spanshade_span_queue* queue, const spanshade_span* span, float* intensity,
+                                            uint32_t* rgba);
 
 /* Shades every queued span now, in push order, and empties the queue. OK, BAD_SHADER (a queue on an
  * unprepared shader) or NULL_ARGUMENT. */
@@ -235,14 +235,14 @@ SPANSHADE_API int32_t spanshade_span_queue_size(const spanshade_span_queue* queu
 
 /* ---- triangles: mirrors spanshade::Triangle / TriangleSpan / shade_triangle (see spanshade.h) ---- */
 typedef struct spanshade_triangle {
-  float x[3], y[3];       /* screen positions in pixels, pixel centres at integer + 0.5 */
-  float normal[3][3];     /* vertex normals, any length, interpolated affinely in screen space */
-  float position[3][4];   /* vertex homogeneous positions (X/w, Y/w, Z/w, 1/w), as spanshade_span's p0 */
+  float x[3], y[3];     /* screen positions in pixels, pixel centres at integer + 0.5 */
+  float normal[3][3];   /* vertex normals, any length, interpolated affinely in screen space */
+  float position[3][4]; /* vertex homogeneous positions (X/w, Y/w, Z/w, 1/w), as spanshade_span's p0 */
 } spanshade_triangle;
 typedef struct spanshade_triangle_span {
-  int32_t x, y, count;  /* pixels x .. x + count - 1 of row y */
-  float* intensity;     /* count floats, or null */
-  uint32_t* rgba;       /* count pixels, or null */
+  int32_t x, y, count; /* pixels x .. x + count - 1 of row y */
+  float* intensity;    /* count floats, or null */
+  uint32_t* rgba;      /* count pixels, or null */
 } spanshade_triangle_span;
 
 /* Shades n spans of one triangle. Every count is validated first: BAD_COUNT shades nothing. NULL_ARGUMENT
@@ -253,13 +253,13 @@ SPANSHADE_API int spanshade_shade_triangle(const spanshade_shader* shader, const
 /* ---- names and queries. Names are static strings; unknown values give "unknown". ---- */
 SPANSHADE_API const char* spanshade_method_name(int method);
 SPANSHADE_API int spanshade_method_from_name(const char* name, int* method); /* 1 if found, else 0 */
-SPANSHADE_API int spanshade_method_uses_tolerance(int method);             /* 1 only for adaptive */
+SPANSHADE_API int spanshade_method_uses_tolerance(int method);               /* 1 only for adaptive */
 SPANSHADE_API const char* spanshade_isa_name(int isa);
-SPANSHADE_API int spanshade_isa_from_name(const char* name, int* isa);      /* 1 if found ("best" too) */
-SPANSHADE_API int spanshade_isa_compiled(int isa);                          /* 1 if built into the library */
-SPANSHADE_API int spanshade_isa_supported(int isa);                         /* 1 if compiled and CPU + OS have it */
-SPANSHADE_API int spanshade_default_isa(void);                              /* what SPANSHADE_ISA_BEST resolves to */
-SPANSHADE_API int spanshade_default_isa_status(void);                       /* OK, or why SPANSHADE_ISA is refused */
+SPANSHADE_API int spanshade_isa_from_name(const char* name, int* isa); /* 1 if found ("best" too) */
+SPANSHADE_API int spanshade_isa_compiled(int isa);                     /* 1 if built into the library */
+SPANSHADE_API int spanshade_isa_supported(int isa);                    /* 1 if compiled and CPU + OS have it */
+SPANSHADE_API int spanshade_default_isa(void);                         /* what SPANSHADE_ISA_BEST resolves to */
+SPANSHADE_API int spanshade_default_isa_status(void);                  /* OK, or why SPANSHADE_ISA is refused */
 SPANSHADE_API const char* spanshade_status_message(int status);
 
 #ifdef __cplusplus

@@ -51,20 +51,20 @@ struct TriangleNormals {
 struct Frame {
   std::int32_t width = 0;
   std::int32_t height = 0;
-  std::uint32_t triangle_count = 0;              // triangles of the mesh drawn
+  std::uint32_t triangle_count = 0;               // triangles of the mesh drawn
   std::vector<TriangleNormals> triangle_normals;  // triangle_count entries
   // Per triangle, the screen-space triangle its attribute planes come from (the projected triangle, or for
   // one crossing the near plane the clipped polygon's largest fan triangle) with its normals: the
   // spanshade::Triangle that shade_triangle() takes for this triangle's spans. triangle_count entries;
   // those that cover nothing keep the default.
   std::vector<spanshade::Triangle> plane_triangles;
-  std::vector<SpanRecord> spans;    // every span, sorted by row, then by triangle order
+  std::vector<SpanRecord> spans;  // every span, sorted by row, then by triangle order
   // The depth-visible runs: the maximal pieces of each span whose pixels survived the depth test against
   // the whole frame. Each covered pixel lies in exactly one run; shading the runs shades each pixel once.
   // Same order as spans (row, triangle, x).
   std::vector<SpanRecord> visible;
 
-  double mean_span_length() const;   // pixels per span over `spans` (0 if none)
+  double mean_span_length() const;    // pixels per span over `spans` (0 if none)
   std::uint64_t span_pixels() const;  // sum of span counts
   std::uint64_t visible_pixels() const;
 };

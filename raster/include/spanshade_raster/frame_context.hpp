@@ -71,9 +71,9 @@ class FrameContext {
   int threads() const;
   int width() const;
   int height() const;
-  const std::uint32_t* rgba() const;   // width * height packed pixels, background where uncovered
-  const float* intensity() const;      // null unless the last render asked for it
-  Image image() const;                 // a copy of rgba()
+  const std::uint32_t* rgba() const;  // width * height packed pixels, background where uncovered
+  const float* intensity() const;     // null unless the last render asked for it
+  Image image() const;                // a copy of rgba()
   const FrameStats& stats() const;
 
   struct Impl;

@@ -17,11 +17,11 @@
 namespace spanshade::raster {
 
 struct Mesh {
-  std::string name;                   // file name (without directories) or procedural name
+  std::string name;  // file name (without directories) or procedural name
   std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;     // unit length, one per position
-  std::vector<glm::uvec3> triangles;  // indices into positions; every triangle has non-zero area
-  std::size_t dropped_degenerate = 0; // zero-area triangles removed by build_mesh()
+  std::vector<glm::vec3> normals;      // unit length, one per position
+  std::vector<glm::uvec3> triangles;   // indices into positions; every triangle has non-zero area
+  std::size_t dropped_degenerate = 0;  // zero-area triangles removed by build_mesh()
 };
 
 // Bounds that keep a hostile file from asking for unbounded memory or time.
@@ -31,7 +31,7 @@ inline constexpr std::size_t kMaxTriangles = 1u << 24;
 // Corners as a loader or generator produced them, before welding.
 struct RawMesh {
   std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;    // empty, or one per position (the file's own normals)
+  std::vector<glm::vec3> normals;  // empty, or one per position (the file's own normals)
   std::vector<glm::uvec3> triangles;
 };
 
