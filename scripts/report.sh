@@ -2,7 +2,7 @@
 # Builds spanshade, runs `spanshade bench` on the default mesh set, a high-resolution `spanshade bench` on a few
 # low- and mid-poly meshes (2048x2048, avx512 and avx2: about two minutes), Mesa's llvmpipe on the same scenes
 # (spanshade_llvmpipe, when built: half a minute), the micro-benchmarks and `spanshade stability`, and writes
-# BENCHMARKS.md with its plots in docs/images/. Takes about 17 minutes (build
+# BENCHMARKS.md with its plots in docs/images/. Takes about 21 minutes (build
 # included); run it on an otherwise idle machine (timings are recorded, never judged, but noise shows in every
 # number).
 #
@@ -11,7 +11,7 @@
 #                                 and writes the report and its images to build/report/quick/ (never
 #                                 overwrites BENCHMARKS.md)
 #   ./scripts/report.sh --full    the full report: BENCHMARKS.md, docs/benchmarks/*.md, docs/images/*.png
-#                                 (about 17 minutes on a quiet 2-core machine)
+#                                 (about 21 minutes on a quiet 2-core machine)
 #   --quick                       the default, accepted for scripts that name it
 #   --bin DIR                     use the executables in DIR (e.g. build-foo/bin) instead of building
 #                                 build/; output then goes to DIR/../report/
