@@ -10,6 +10,26 @@
 inline constexpr float kPosFitMargin = 3e-6f;
 // max_t |t (t - 1/2)(t - 1)| / 6 on [0, 1] = sqrt(3) / 216: the quadratic's interpolation error per m^3 |f'''|.
 inline constexpr float kQuadraticRemainder = 0.0080188f;
+// |u''| <= (2/sqrt 3) K^2 for a unit u turning at rate K (docs/MATH.md §11.3), and the Leibniz rule's
+// 3 (2/sqrt 3) = 2 sqrt 3 in P_3: 1.1547005 and 3.4641016, each rounded up in the last digit kept.
+inline constexpr float kSecondRateFactor = 1.1548f;
+inline constexpr float kThirdRateCross = 3.4642f;
+// The rate K = sqrt(c2 / min |A|^2) from a Newton-refined reciprocal (~1e-7 relative), a square root and a few
+// products, rounded up by 2e-6 relative: ten times their rounding, so K never comes out below its true value.
+inline constexpr float kRateRoundUp = 1.000002f;
+// b_min's two estimates, a Newton-refined reciprocal and inverse square root (~1e-7 relative each), rounded up
+// by 1e-6 relative so that the bounds built on 1/b_min and b_min^(-1/2) stay upper bounds.
+inline constexpr float kEstimateRoundUp = 1.000001f;
+// The float32 rounding of L.V at the midpoint node (three Newton-refined estimates and a few products, each
+// ~1e-7) taken off its lower bound c_lo, in units of the cosine.
+inline constexpr float kCosineMargin = 1e-6f;
+// The fit is used only while L.V >= -0.875 over the span, i.e. b = 2 + 2 L.V >= 0.25 (§11.3): beyond that
+// b^(-1/2) and its derivatives grow without bound as L nears -V.
+inline constexpr float kLowestCosine = -0.875f;
+inline constexpr float kLowestB = 2.0f + 2.0f * kLowestCosine;
+// A floor under squared lengths before an inverse square root: a zero-length vector gives a finite estimate,
+// and its dot products are 0 anyway.
+inline constexpr float kSquareFloor = 1e-30f;
 
 // The fitted quadratics of one span, broadcast (the accessors fitted_pixel reads).
 template <class Arch>
@@ -33,8 +53,8 @@ struct ProductRates {
 template <class F>
 SPANSHADE_INLINE ProductRates<F> product_rates(F ku, F kv) noexcept {
   const F s = ku + kv, uv = ku * kv;
-  return {s, broadcast<F>(1.1548f) * (ku * ku + kv * kv) + broadcast<F>(2.0f) * uv,
-          broadcast<F>(3.0f) * (ku * ku * ku + kv * kv * kv) + broadcast<F>(3.4642f) * uv * s};
+  return {s, broadcast<F>(kSecondRateFactor) * (ku * ku + kv * kv) + broadcast<F>(2.0f) * uv,
+          broadcast<F>(3.0f) * (ku * ku * ku + kv * kv * kv) + broadcast<F>(kThirdRateCross) * uv * s};
 }
 
 // The tier (1: fitted, 2: exact) of lanes [v, v + W) and, for tier 1, the fitted quadratics.
@@ -52,12 +72,12 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   const auto at = [](const Quad& c, F t) SPANSHADE_LAMBDA_INLINE { return c.c0 + t * (c.c1 + t * c.c2); };
   const F ts[3] = {zero, hm, mf};
   // K_A = |dA| / min |A| over the span, from |A|^2 = c0 + i (c1 + i c2): c2 = |dA|^2, the minimum at an end
-  // or at the vertex of the convex quadratic when it lies inside. Estimates with a Newton step, 1e-6 margin.
+  // or at the vertex of the convex quadratic when it lies inside. Estimates with a Newton step, kRateRoundUp.
   const auto rate = [&](const Quad& c) SPANSHADE_LAMBDA_INLINE {
     const auto inside = (c.c1 < zero) & ((zero - c.c1) < two * c.c2 * mf);
-    const F vertex = c.c0 - c.c1 * c.c1 * vrcp_nr(vmax(broadcast<F>(4.0f) * c.c2, broadcast<F>(1e-30f)));
-    const F lowest = vmax(vselect(inside, vertex, vmin(c.c0, at(c, mf))), broadcast<F>(1e-30f));
-    return vsqrt(vmax(c.c2, zero) * vrcp_nr(lowest)) * broadcast<F>(1.000002f);
+    const F vertex = c.c0 - c.c1 * c.c1 * vrcp_nr(vmax(broadcast<F>(4.0f) * c.c2, broadcast<F>(kSquareFloor)));
+    const F lowest = vmax(vselect(inside, vertex, vmin(c.c0, at(c, mf))), broadcast<F>(kSquareFloor));
+    return vsqrt(vmax(c.c2, zero) * vrcp_nr(lowest)) * broadcast<F>(kRateRoundUp);
   };
   const Quad pp = quad(s.pp), pr = quad(s.pr);
   const F kn = rate(pp);
@@ -66,8 +86,8 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   const Quad rr = Local ? quad(s.rr) : Quad{one, zero, zero};
   if constexpr (Local) kv = rate(rr);
   for (int j = 0; j < 3; ++j) {
-    rp[j] = vrsqrt_nr(vmax(at(pp, ts[j]), broadcast<F>(1e-30f)));
-    rv[j] = Local ? vrsqrt_nr(vmax(at(rr, ts[j]), broadcast<F>(1e-30f))) : one;
+    rp[j] = vrsqrt_nr(vmax(at(pp, ts[j]), broadcast<F>(kSquareFloor)));
+    rv[j] = Local ? vrsqrt_nr(vmax(at(rr, ts[j]), broadcast<F>(kSquareFloor))) : one;
     nv[j] = at(pr, ts[j]) * rp[j] * rv[j];
   }
   const F m3 = mf * mf * mf * broadcast<F>(kQuadraticRemainder);
@@ -89,7 +109,7 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
     const F kl = L.positional ? rate(qq) : zero;
     F rq[3], nl[3], d[3];
     for (int j = 0; j < 3; ++j) {
-      rq[j] = vrsqrt_nr(vmax(at(qq, ts[j]), broadcast<F>(1e-30f)));
+      rq[j] = vrsqrt_nr(vmax(at(qq, ts[j]), broadcast<F>(kSquareFloor)));
       nl[j] = at(pq, ts[j]) * rp[j] * rq[j];
       d[j] = broadcast<F>(L.kd) * nl[j];
     }
@@ -100,15 +120,16 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
       F nh[3], lv[3];
       for (int j = 0; j < 3; ++j) {
         lv[j] = at(qr, ts[j]) * rq[j] * rv[j];
-        nh[j] = (nl[j] + nv[j]) * vrsqrt_nr(vmax(two + two * lv[j], broadcast<F>(1e-30f)));
+        nh[j] = (nl[j] + nv[j]) * vrsqrt_nr(vmax(two + two * lv[j], broadcast<F>(kSquareFloor)));
       }
       // b = 2 + 2 L.V >= b_min over the span: L.V at the midpoint, the angle moving at most delta from it.
       const F delta = hm * (kl + kv);
       const F c = lv[1], sn = vsqrt(vmax(one - c * c, zero));
-      const F c_lo = vselect(c >= zero, c * (one - half * delta * delta), c) - sn * delta - broadcast<F>(1e-6f);
-      fits = fits & (delta <= half) & (c_lo >= broadcast<F>(-0.875f));
-      const F b_min = vmax(two + two * c_lo, broadcast<F>(0.25f));
-      const F ib = vrcp_nr(b_min) * broadcast<F>(1.000001f), b0 = vrsqrt_nr(b_min) * broadcast<F>(1.000001f);
+      const F c_lo = vselect(c >= zero, c * (one - half * delta * delta), c) - sn * delta - broadcast<F>(kCosineMargin);
+      fits = fits & (delta <= half) & (c_lo >= broadcast<F>(kLowestCosine));
+      const F b_min = vmax(two + two * c_lo, broadcast<F>(kLowestB));
+      const F ib = vrcp_nr(b_min) * broadcast<F>(kEstimateRoundUp),
+              b0 = vrsqrt_nr(b_min) * broadcast<F>(kEstimateRoundUp);
       const ProductRates<F> nvr = product_rates(kn, kv), lvr = product_rates(kl, kv);
       const F a1 = nlr.p1 + nvr.p1, a2 = nlr.p2 + nvr.p2, a3 = nlr.p3 + nvr.p3;
       const F b1 = two * lvr.p1, b2 = two * lvr.p2, b3 = two * lvr.p3;
