@@ -27,6 +27,20 @@
 // The error against float64 standard Phong is then within tolerance_lsb (prepare() splits the budget).
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
+// Tier 1's fit bound per unit amplitude R and per (m k)^3 (docs/MATH.md §5.9): the quadratic through
+// i = 0, m/2, m errs by at most m^3 max|f'''| / (72 sqrt 3), and |f'''| <= 4.95 R k^3: 4.95 / (72 sqrt 3) = 0.03969,
+// taken as 0.042. The triangle kernel's tier 1 (triangle_kernel.inl) uses the same bound.
+inline constexpr float kFitCubic = 0.042f;
+// Added to each bound of classify_lanes (tier 0's e0, the fit's delta, the amplitude R, the arc's top), all of
+// order 1 and each a handful of float32 operations on Newton-refined estimates (~2e-7 relative): several
+// times their rounding.
+inline constexpr float kBoundMargin = 1e-6f;
+// slerp vs nlerp of unit ends: the gap psi^3 / (36 sqrt 3) is the leading term; the exact maximum is at most
+// 1.032 times it up to psi = 45 deg (docs/MATH.md §3.2's sweep), so 1.05 bounds it there.
+inline constexpr float kSlerpGapSlack = 1.05f;
+// tan(22.5 deg): tier 2 bisects only arcs of at most 45 deg (wider ones are shaded exact).
+inline constexpr float kMaxTanHalfArc = 0.41421356f;
+
 // Upper bound on the direction gap (rad) between the method's arc and standard Phong for this span.
 //   slerp vs nlerp of unit ends: <= 1.05 psi^3 / (36 sqrt 3) for psi <= 45 deg (docs/MATH.md §3.2, with margin);
 //   unit ends vs unnormalized ends: <= 2 tan(psi/2) |sqrt(rho) - 1| / (sqrt(rho) + 1), rho = |P(m)| / |P(0)|
@@ -34,7 +48,7 @@
 // psi is bounded above by 2 tan(psi/2), which needs no trigonometry.
 inline float arc_gap_bound(const SpanSetup& s, float tan_half) noexcept {
   const float psi_up = 2.0f * tan_half;
-  const float slerp_gap = 1.05f * psi_up * psi_up * psi_up * (1.0f / (36.0f * 1.7320508f));
+  const float slerp_gap = kSlerpGapSlack * psi_up * psi_up * psi_up * (1.0f / (36.0f * 1.7320508f));
   const float root_rho = std::sqrt(std::sqrt(s.qm() / s.q0()));
   const float shift = std::fabs(root_rho - 1.0f) / (root_rho + 1.0f);
   return slerp_gap + psi_up * shift;
@@ -73,18 +87,18 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const F mf = vload_lanes<Arch>(&s.mf[v]);
   // Range of |P|^2 over the span: the ends, or the vertex of the convex quadratic when it lies inside.
   // Estimates with one Newton step (rcp, rsqrt: ~2e-7 relative) instead of IEEE sqrt and division: this runs
-  // for every span, and the bounds below keep a margin of 1e-6 for them.
+  // for every span, and the bounds below round them up (kEstimateRoundUp, kBoundMargin).
   const F qmax = vmax(q0, qm);
   const auto inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
-  const F qvertex = q0 - q1 * q1 * vrcp_nr(vmax(broadcast<F>(4.0f) * q2, broadcast<F>(1e-30f)));
-  const F qmin = vmax(vselect(inside, qvertex, vmin(q0, qm)), broadcast<F>(1e-30f));
-  const F inv_rmin = vrsqrt_nr(qmin) * broadcast<F>(1.000001f);
+  const F qvertex = q0 - q1 * q1 * vrcp_nr(vmax(broadcast<F>(4.0f) * q2, broadcast<F>(kSquareFloor)));
+  const F qmin = vmax(vselect(inside, qvertex, vmin(q0, qm)), broadcast<F>(kSquareFloor));
+  const F inv_rmin = vrsqrt_nr(qmin) * broadcast<F>(kEstimateRoundUp);
   // With s = sqrt(2 / (qmin + qmax)), x = s^2 |P|^2 lies in [1 - w, 1 + w], w = (qmax - qmin) / (qmax + qmin).
   //   tier 0, r = s:                 |sqrt(x) - 1| <= w / (2 - w) <= w (1 + w) / 2   (w <= 1/2; wider: e0 = 1)
   const F inv_sum = vrcp_nr(qmin + qmax);
-  const F w_raw = (qmax - qmin) * inv_sum * broadcast<F>(1.000001f);
+  const F w_raw = (qmax - qmin) * inv_sum * broadcast<F>(kEstimateRoundUp);
   const F w = vmin(w_raw, half);
-  const F e0 = vselect(w_raw < half, half * w * (one + w) + broadcast<F>(1e-6f), one);
+  const F e0 = vselect(w_raw < half, half * w * (one + w) + broadcast<F>(kBoundMargin), one);
   // Tier 1's bound (see the top of this file): (m k)^2 = m^2 |dn|^4 / |n0 x dn|^2, from the components (the
   // dot form 4 q0 q2 - q1^2 would cancel exactly where it matters).
   F n0[3], dn[3];
@@ -93,15 +107,15 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
     dn[c] = vload_lanes<Arch>(&s.dn[c][v]) * shrink;
   }
   const F cx = n0[1] * dn[2] - n0[2] * dn[1], cy = n0[2] * dn[0] - n0[0] * dn[2], cz = n0[0] * dn[1] - n0[1] * dn[0];
-  const F cross2 = vmax(cx * cx + cy * cy + cz * cz, broadcast<F>(1e-30f));
-  const F mk2 = mf * mf * q2 * q2 * vrcp_nr(cross2) * broadcast<F>(1.000001f);
-  const F delta = broadcast<F>(0.042f) * mk2 * vsqrt(mk2) + broadcast<F>(1e-6f);  // per unit amplitude R
+  const F cross2 = vmax(cx * cx + cy * cy + cz * cz, broadcast<F>(kSquareFloor));
+  const F mk2 = mf * mf * q2 * q2 * vrcp_nr(cross2) * broadcast<F>(kEstimateRoundUp);
+  const F delta = broadcast<F>(kFitCubic) * mk2 * vsqrt(mk2) + broadcast<F>(kBoundMargin);  // per unit amplitude R
   // R of a direction D is its amplitude in the plane of the span's great circle: sqrt(1 - (D.w)^2) for the
   // plane's unit normal w = (n0 x dn) / |n0 x dn| (a light seen edge-on by the span's arc varies little).
   const F inv_cross2 = vrcp_nr(cross2);
   const auto amplitude = [&](const float* d) SPANSHADE_LAMBDA_INLINE {
     const F dw = broadcast<F>(d[0]) * cx + broadcast<F>(d[1]) * cy + broadcast<F>(d[2]) * cz;
-    return vsqrt(vmax(one - dw * dw * inv_cross2, zero)) * broadcast<F>(1.000001f) + broadcast<F>(1e-6f);
+    return vsqrt(vmax(one - dw * dw * inv_cross2, zero)) * broadcast<F>(kEstimateRoundUp) + broadcast<F>(kBoundMargin);
   };
   // Tier 1 nodes: 1/|P| at i = 0, m/2, m.
   const F hm = half * mf;
@@ -115,7 +129,7 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const F arc_rise = broadcast<F>(0.125f) * mk2;
   const auto top_of = [&](F e, F f) SPANSHADE_LAMBDA_INLINE {
     const F linear = vmax(e, e + mf * f) * inv_rmin;
-    const F arc = vmax(e * r0, (e + mf * f) * rm) + arc_rise + broadcast<F>(1e-6f);
+    const F arc = vmax(e * r0, (e + mf * f) * rm) + arc_rise + broadcast<F>(kBoundMargin);
     return vmin(one, vmax(zero, vmin(arc, linear)));  // min's second operand on NaN: a node's NaN keeps the first
   };
   // Tier 0's error for a relative length error within +-e0: diffuse lit e0, with kd (N.L)+ <= max(0, a, a + m b)
@@ -248,7 +262,7 @@ bool shade_adaptive_tier2(const Shading<Arch, V>& sh, const SpanArgs& args, cons
   UnitEnds u;
   if (!unit_ends(p, s, u)) return false;
   const float tan_half = std::sqrt(u.chord2) / u.z1;  // |Nb - Na| / |Nb + Na| = tan(psi/2)
-  if (!(tan_half <= 0.41421356f)) return false;       // psi > 45 deg
+  if (!(tan_half <= kMaxTanHalfArc)) return false;    // psi > 45 deg
   if (!(arc_gap_bound(s, tan_half) <= p.gap_max)) return false;
 
   const float one_minus_cos = 0.5f * u.chord2;

@@ -40,7 +40,7 @@ struct PosBatch {
 template <class F>
 SPANSHADE_INLINE auto dips_below(F c0, F c1, F c2, F cm, F mf) noexcept {
   const F zero = broadcast<F>(0.0f);
-  const F floor_q = broadcast<F>(0.0625f) * vmax(c0, cm);
+  const F floor_q = broadcast<F>(kNearZeroFraction) * vmax(c0, cm);
   const F four_c2 = broadcast<F>(4.0f) * c2;
   const auto vertex_inside = (c1 < zero) & ((zero - c1) < broadcast<F>(2.0f) * c2 * mf);
   const auto dips = vertex_inside & !(four_c2 * c0 - c1 * c1 > four_c2 * floor_q);
@@ -313,7 +313,7 @@ SPANSHADE_INLINE void pos_dot_loop(const Prepared& p, const SpanArgs& args, cons
       (void)q;
       return broadcast<F>(1.0f);
     } else {
-      const F safe = vmax(q, broadcast<F>(1e-30f));  // a vector of zero length: its dot products are 0 too
+      const F safe = vmax(q, broadcast<F>(kSquareFloor));
       if constexpr (Ieee) {
         return vdiv(broadcast<F>(1.0f), vsqrt(safe));
       } else {

@@ -14,12 +14,9 @@ inline constexpr float kQuadraticRemainder = 0.0080188f;
 // 3 (2/sqrt 3) = 2 sqrt 3 in P_3: 1.1547005 and 3.4641016, each rounded up in the last digit kept.
 inline constexpr float kSecondRateFactor = 1.1548f;
 inline constexpr float kThirdRateCross = 3.4642f;
-// The rate K = sqrt(c2 / min |A|^2) from a Newton-refined reciprocal (~1e-7 relative), a square root and a few
-// products, rounded up by 2e-6 relative: ten times their rounding, so K never comes out below its true value.
+// The rate K = sqrt(c2 / min |A|^2) from a Newton-refined reciprocal (~2e-7 relative), a square root and a few
+// products, rounded up by 2e-6 relative: several times their rounding, so K never comes out below its true value.
 inline constexpr float kRateRoundUp = 1.000002f;
-// b_min's two estimates, a Newton-refined reciprocal and inverse square root (~1e-7 relative each), rounded up
-// by 1e-6 relative so that the bounds built on 1/b_min and b_min^(-1/2) stay upper bounds.
-inline constexpr float kEstimateRoundUp = 1.000001f;
 // The float32 rounding of L.V at the midpoint node (three Newton-refined estimates and a few products, each
 // ~1e-7) taken off its lower bound c_lo, in units of the cosine.
 inline constexpr float kCosineMargin = 1e-6f;
@@ -27,9 +24,6 @@ inline constexpr float kCosineMargin = 1e-6f;
 // b^(-1/2) and its derivatives grow without bound as L nears -V.
 inline constexpr float kLowestCosine = -0.875f;
 inline constexpr float kLowestB = 2.0f + 2.0f * kLowestCosine;
-// A floor under squared lengths before an inverse square root: a zero-length vector gives a finite estimate,
-// and its dot products are 0 anyway.
-inline constexpr float kSquareFloor = 1e-30f;
 
 // The fitted quadratics of one span, broadcast (the accessors fitted_pixel reads).
 template <class Arch>

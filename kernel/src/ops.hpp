@@ -242,6 +242,13 @@ inline FB<A> vrsqrt_nr(FB<A> q) noexcept {
 #endif  // __aarch64__
 #endif
 
+// Bounds built on vrcp_nr and vrsqrt_nr (~2e-7 relative on every ISA) and a few products multiply by this:
+// 1e-6 relative is several times their rounding, so the bound stays an upper bound.
+inline constexpr float kEstimateRoundUp = 1.000001f;
+// A floor under a squared length before vrcp_nr or vrsqrt_nr: a zero-length vector gives a finite estimate
+// (not Inf, whose product with 0 is NaN), and the dot products it scales are 0 anyway.
+inline constexpr float kSquareFloor = 1e-30f;
+
 template <class F>
 inline F broadcast(float v) noexcept {
   return F(v);

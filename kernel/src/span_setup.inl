@@ -103,10 +103,11 @@ struct SetupNeeds {
 // vertex test multiplies squares, so it runs on q scaled by an exact power of two (pow2_scale_for): unscaled,
 // 4 q2 q0 underflowed or overflowed for spans this setup does not rescale (|n| ~ 2^-41 or 2^36), and the
 // choice of path, hence the bits, depended on the span's magnitude (test_magnitude_sweep.cpp).
+inline constexpr float kNearZeroFraction = 0.0625f;  // 1/16: a power of two, so the floor is exact
 template <class F>
 SPANSHADE_INLINE auto near_zero_of(F q0, F q1, F q2, F qm, F mf) noexcept {
   const F zero = broadcast<F>(0.0f);
-  const F floor_q = broadcast<F>(0.0625f) * vmax(q0, qm);
+  const F floor_q = broadcast<F>(kNearZeroFraction) * vmax(q0, qm);
   const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
   const F shrink = pow2_scale_for(vmax(q0, qm)), shrink2 = shrink * shrink;
   const F q0n = q0 * shrink2, q1n = q1 * shrink2, four_q2n = broadcast<F>(4.0f) * q2 * shrink2;

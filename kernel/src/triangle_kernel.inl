@@ -152,6 +152,8 @@ struct SpanFallback {
 // take them (with the long-span segments of shade_spans()). Writes a, b, a2 (and e, f, e2) of tier 1.
 inline constexpr std::int32_t kSpanExact = 4;
 inline constexpr float kFitExactMaxPixels = float(kSegmentMinPixels - 1);  // longer: the span kernels' segments
+// |P|^2 at the nodes below this (|P| < 1e15), far inside float range: the fit's products stay finite.
+inline constexpr float kFitLargestSquare = 1e30f;
 template <class Arch, Variant V>
 inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const TriangleSpan* spans, int n,
                                SpanBatch& s) noexcept {
@@ -175,13 +177,14 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
                  (n0[0] * broadcast<F>(t.gx[0]) + n0[1] * broadcast<F>(t.gx[1]) + n0[2] * broadcast<F>(t.gx[2]));
     const F hm = half * mf;
     const F qh = q0 + hm * (q1 + hm * q2), qm = q0 + mf * (q1 + mf * q2);
-    const F cross2 = vmax(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2], broadcast<F>(1e-30f));
+    const F cross2 = vmax(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2], broadcast<F>(kSquareFloor));
     const F inv_cross2 = vrcp_nr(cross2);
-    const F mk2 = mf * mf * q2 * q2 * inv_cross2 * broadcast<F>(1.000001f);
-    const F delta = broadcast<F>(0.042f) * mk2 * vsqrt(mk2) + broadcast<F>(1e-6f);
+    const F mk2 = mf * mf * q2 * q2 * inv_cross2 * broadcast<F>(kEstimateRoundUp);
+    const F delta = broadcast<F>(kFitCubic) * mk2 * vsqrt(mk2) + broadcast<F>(kBoundMargin);
     const auto amplitude = [&](const float* dc) SPANSHADE_LAMBDA_INLINE {
       const F dw = broadcast<F>(dc[0]) + dy * broadcast<F>(dc[1]);
-      return vsqrt(vmax(one - dw * dw * inv_cross2, zero)) * broadcast<F>(1.000001f) + broadcast<F>(1e-6f);
+      return vsqrt(vmax(one - dw * dw * inv_cross2, zero)) * broadcast<F>(kEstimateRoundUp) +
+             broadcast<F>(kBoundMargin);
     };
     const F r0 = vrsqrt_nr(q0), rh = vrsqrt_nr(qh), rm = vrsqrt_nr(qm);
     const F inv_m = vselect(mf > zero, vrcp_nr(vmax(mf, one)), zero);
@@ -191,7 +194,7 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
       if constexpr (kSpecular<V>) {
         // N.H over the span is at most its larger normalized end + theta^2 / 8 (see top_of in classify_lanes).
         const F e = plane(t.e[l], dx, dy), f = broadcast<F>(t.e[l][1]);
-        const F arc_top = vmax(e * r0, (e + mf * f) * rm) + broadcast<F>(0.125f) * mk2 + broadcast<F>(1e-6f);
+        const F arc_top = vmax(e * r0, (e + mf * f) * rm) + broadcast<F>(0.125f) * mk2 + broadcast<F>(kBoundMargin);
         const F top = vmin(one, vmax(zero, arc_top) + delta);
         const float nexp = p.exponent;
         const F slope = nexp >= 1.0f ? broadcast<F>(nexp) * (kIntExponent<V> ? pow_int(top, p.int_exponent - 1)
@@ -202,14 +205,14 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
     }
     // Spans far outside the triangle may have extrapolated normals out of float range: the span kernels
     // rescale those.
-    const F big = broadcast<F>(1e30f);
+    const F big = broadcast<F>(kFitLargestSquare);
     const auto in_range = (q0 > zero) & (qh > zero) & (qm > zero) & (q0 < big) & (qh < big) & (qm < big);
     const auto fits = (fit_error <= broadcast<F>(p.budget)) & in_range;
     // Exact from the planes: short, and |P|^2 over the span above 1/16 of its largest (the dot form's guard,
     // as in setup_lanes; the vertex of the convex quadratic counts when it lies inside).
     const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
     const F four_q2 = broadcast<F>(4.0f) * q2;
-    const F floor_q = broadcast<F>(0.0625f) * vmax(q0, qm);
+    const F floor_q = broadcast<F>(kNearZeroFraction) * vmax(q0, qm);
     const auto dips = vertex_inside & !(four_q2 * q0 - q1 * q1 > four_q2 * floor_q);
     const auto exact =
         (!fits) & in_range & (mf < broadcast<F>(kFitExactMaxPixels)) & (vmin(q0, qm) > floor_q) & (!dips);
