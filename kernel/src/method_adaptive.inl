@@ -78,8 +78,8 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   // The bounds below take fourth powers of the normals (q1^2, q2^2, |n0 x dn|^2) and compare with fixed floors,
   // so they are computed on the span scaled by an exact power of two per lane (pow2_scale_for: |P|^2 into
   // [2^-8, 2^8); 1 at unit scale). Unscaled, spans the setup does not rescale (largest component in
-  // [2^-40, 2^40]) left float range here: at |n| ~ 2^-30 the cross product's floor hid the span's curvature
-  // and adaptive erred by 20 LSB (issue 14 item 1; FuzzRegressions-style test in test_contracts.cpp).
+  // [2^-40, 2^40]) would leave float range here: at |n| ~ 2^-30 the cross product's floor would hide the span's
+  // curvature and tier 1 would pass spans it should not (a test in test_contracts.cpp shades such spans).
   const F shrink = pow2_scale_for(vmax(vload_lanes<Arch>(&s.q0[v]), vload_lanes<Arch>(&s.qm[v])));
   const F shrink2 = shrink * shrink;  // the same for |P|^2
   const F q0 = vload_lanes<Arch>(&s.q0[v]) * shrink2, q1 = vload_lanes<Arch>(&s.q1[v]) * shrink2;
@@ -124,8 +124,8 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   //   max(e, e + m f) / rmin: the linear dot product of P over its shortest length;
   //   the larger normalized end + theta^2 / 8: N.H = R cos(phi - phi0) along the arc (R <= 1), whose peak
   //   lies within theta / 2 of an end, and 1 - cos(theta / 2) <= theta^2 / 8, theta <= m k.
-  // The second is what lets specular spans near a highlight take tier 1 (it was 2 m k: 46-56 % of the
-  // pixels of specular frames went exact; measured with the first bound alone on teapot and spot_1k).
+  // The second is what lets specular spans near a highlight take tier 1 (without it about half the pixels of
+  // specular frames were shaded exact: docs/EXPERIMENTS.md 7.2).
   const F arc_rise = broadcast<F>(0.125f) * mk2;
   const auto top_of = [&](F e, F f) SPANSHADE_LAMBDA_INLINE {
     const F linear = vmax(e, e + mf * f) * inv_rmin;
@@ -136,7 +136,7 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   // / rmin over the span (a + i b is linear); specular, for N.H = x <= top and y in [x (1 - e0), x (1 + e0)]
   // clamped to [0, 1]: |y^n - x^n| <= min(1, top (1 + e0))^n min(1, n e0) (n >= 1; 0 for n = 0). Written as one
   // power, never as top^n ((1 + e0)^n - 1): at n = 4096 top^n underflows to 0 while the growth is huge, and
-  // 0 * huge let a span take tier 0 next to a highlight (issue 14 item 2: 95 LSB).
+  // 0 * huge would let a span take tier 0 next to a highlight.
   const F e0_eff = vmin(e0, one);
   F tier0_error = zero;
   for (int l = 0; l < light_count<V>(p); ++l) {

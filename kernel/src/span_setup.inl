@@ -210,8 +210,8 @@ SPANSHADE_INLINE auto lane_states(const SpanBatch& s, int v, std::int32_t* state
                             vselect(near_zero, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk)))));
   // Finite lanes outside the safe range, including those that read as all-zero: under the caller's DAZ a
   // denormal input reads as zero, so only a look at its bits (rescale_batch) can tell. An end n0 + m dn that
-  // overflows (big = Inf) is huge too: every pixel's normal may still be representable (issue 14 item 3), and
-  // the rescale brings the whole span into range.
+  // overflows (big = Inf) is huge too: every pixel's normal may still be representable, and the rescale brings
+  // the whole span into range.
   const auto tiny = big < broadcast<F>(0x1p-40f), huge = !(big <= broadcast<F>(0x1p40f));
   store_codes<Arch>(rescale, vselect((probe == zero) & (tiny | huge), broadcast<F>(1.0f), zero));
   return ambient | near_zero;

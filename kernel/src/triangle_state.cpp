@@ -175,7 +175,7 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
   }
   // A common power of two changes no direction; it keeps float squares in range on the fast path, and the
   // fourth powers of adaptive's per-span bound (triangle_fit_batch: |N x gx|^2, q2^2) well above its floors
-  // (at 2^-20 they reached them, as classify_lanes' did for spans: issue 14 item 1).
+  // (at 2^-20 they would reach them, as classify_lanes' would for spans without its own scaling).
   if (big > 0.0 && (big < 0x1p-4 || big > 0x1p4)) {
     int e = 0;
     std::frexp(big, &e);
