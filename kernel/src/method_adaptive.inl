@@ -28,9 +28,10 @@
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
 // Tier 1's fit bound per unit amplitude R and per (m k)^3 (docs/MATH.md §5.9): the quadratic through
-// i = 0, m/2, m errs by at most m^3 max|f'''| / (72 sqrt 3), and |f'''| <= 4.95 R k^3: 4.95 / (72 sqrt 3) = 0.03969,
-// taken as 0.042. The triangle kernel's tier 1 (triangle_kernel.inl) uses the same bound.
-inline constexpr float kFitCubic = 0.042f;
+// i = 0, m/2, m errs by at most m^3 max|f'''| / (72 sqrt 3), and |f'''| <= 4.95 R k^3: 4.95 / (72 sqrt 3) = 0.039693,
+// rounded up in the last digit kept. The triangle kernel's tier 1 (triangle_kernel.inl) uses the same bound.
+inline constexpr float kFitCubic = 0.0397f;
+static_assert(kFitCubic * 72.0f * 1.7320508f >= 4.95f, "kFitCubic below 4.95 / (72 sqrt 3)");
 // Added to each bound of classify_lanes (tier 0's e0, the fit's delta, the amplitude R, the arc's top), all of
 // order 1 and each a handful of float32 operations on Newton-refined estimates (~2e-7 relative): several
 // times their rounding.

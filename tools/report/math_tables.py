@@ -8,10 +8,22 @@ runs it on docs/MATH.md, so the document cannot drift from its formulas).
 """
 import argparse
 import math
+import os
+import re
 import sys
 
 LSB = 1.0 / 255.0
 DEG = math.pi / 180.0
+
+
+def kernel_constant(source, name):
+    """The value of `inline constexpr float <name> = <value>f;` in kernel/src/<source>."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "kernel", "src", source)
+    with open(path, encoding="utf-8") as f:
+        m = re.search(r"inline constexpr float " + name + r" = ([0-9.eE+-]+)f;", f.read())
+    if m is None:
+        sys.exit(f"math_tables.py: no constant {name} in {path}")
+    return float(m.group(1))
 
 
 def nlerp_angle(t, psi, rho=1.0):
@@ -140,7 +152,7 @@ def tables():
                      fmt(5.0 * e ** 3 / 16.0)])
     t["baselines"] = table(["psi (deg)", "gouraud diffuse (LSB)", "lyon max abs(len - 1)", "lyon diffuse (LSB)",
                             "5 e^3/16"], rows)
-    # Tier 1's third-derivative constant (section 6.8): max over x, c of |g'''|, g(x) = cos(atan x - c).
+    # Tier 1's third-derivative constant (docs/MATH.md §5.9): max over x, c of |g'''|, g(x) = cos(atan x - c).
     h, best = 1e-3, 0.0
     for ci in range(0, 181, 2):
         c = ci * DEG
@@ -150,12 +162,16 @@ def tables():
             d3 = (g(x + 2 * h) - 2 * g(x + h) + 2 * g(x - h) - g(x - 2 * h)) / (2 * h ** 3)
             best = max(best, abs(d3))
     node_factor = 1.0 / (72.0 * math.sqrt(3.0))
+    # The kernel's constant itself, so that the table (and with it docs/MATH.md) says what the code uses.
+    fit_cubic = kernel_constant("method_adaptive.inl", "kFitCubic")
+    if fit_cubic < 4.95 * node_factor:
+        sys.exit(f"math_tables.py: kFitCubic = {fit_cubic} is below 4.95 / (72 sqrt 3) = {4.95 * node_factor:.6f}")
     t["tier1"] = table(["quantity", "value"], [
         ["max over x, c of g'''(x), g(x) = cos(atan x - c) (sweep)", fmt(best, 4)],
         ["analytic bound the kernel uses", "4.95"],
         ["1 / (72 sqrt 3): quadratic through 3 equally spaced nodes, per unit of m^3 max abs(f''')", fmt(node_factor, 4)],
         ["4.95 / (72 sqrt 3)", fmt(4.95 * node_factor, 4)],
-        ["kernel's coefficient (0.0397 rounded up)", "0.042"],
+        ["kernel's coefficient kFitCubic (kernel/src/method_adaptive.inl)", fmt(fit_cubic, 4)],
     ])
     return t
 
