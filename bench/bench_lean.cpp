@@ -56,34 +56,6 @@ struct LeanCase {
   bool per_call;  // shade_span() per span instead of shade_spans()
 };
 
-ShadingSetup lean_setup(bool specular, int lights) {
-  static const float dirs[kMaxLights][3] = {
-      {1.0f, 1.0f, 2.0f}, {-1.0f, 0.5f, 1.5f}, {0.3f, -1.0f, 1.0f}, {-0.5f, -0.5f, 2.0f}};
-  ShadingSetup s;
-  s.material.ambient = 0.1f;
-  s.material.diffuse = 0.6f;
-  s.material.specular = specular ? 0.3f : 0.0f;
-  s.material.exponent = 32.0f;
-  s.material.colour[0] = 0.85f;
-  s.material.colour[1] = 0.75f;
-  s.material.colour[2] = 0.55f;
-  s.light_count = lights;
-  s.viewer.kind = ViewerKind::half_vector;
-  for (int l = 0; l < lights; ++l) {
-    const float* d = dirs[l];
-    const float len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    float h[3];
-    for (int c = 0; c < 3; ++c) {
-      s.lights[l].direction[c] = d[c] / len;
-      h[c] = d[c] / len + (c == 2 ? 1.0f : 0.0f);
-    }
-    const float hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-    for (int c = 0; c < 3; ++c) s.half_vectors[l][c] = h[c] / hl;
-    s.lights[l].intensity = lights == 1 ? 1.0f : 0.4f;
-  }
-  return s;
-}
-
 struct Pool {
   std::vector<Span> spans;
   std::vector<std::size_t> offsets;
@@ -145,7 +117,7 @@ void check(const Shader& shader, const lean::Scene& scene, lean::Kernel ref_both
     return;
   }
   ref_both(scene, b.data(), static_cast<std::int32_t>(b.size()));
-  const reference::Lighting lit = reference::lighting_from(lean_setup(c.specular, c.lights));
+  const reference::Lighting lit = reference::lighting_from(lean::comparison_setup(c.specular, c.lights));
   std::vector<double> phong(pool.pixels);
   for (std::size_t k = 0; k < pool.spans.size(); ++k)
     reference::phong_span(lit, pool.spans[k], phong.data() + pool.offsets[k]);
@@ -166,7 +138,7 @@ void check(const Shader& shader, const lean::Scene& scene, lean::Kernel ref_both
 }
 
 void run_lean(benchmark::State& state, const LeanCase& c, Checked* checked) {
-  ShadingSetup setup = lean_setup(c.specular, c.lights);
+  ShadingSetup setup = lean::comparison_setup(c.specular, c.lights);
   setup.method = c.method;
   setup.isa = c.isa;
   Shader shader;

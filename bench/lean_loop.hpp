@@ -26,6 +26,10 @@ struct Scene {
   std::int32_t exponent = 0;  // integer specular exponent (repeated squaring at run time)
   float colour[3] = {1.0f, 1.0f, 1.0f};
 };
+// The lights and material the library and the reference are compared with (bench_lean.cpp's timings and
+// loop_count.cpp's instruction counts): 1 or 4 directional lights, diffuse or specular n = 32, a coloured
+// material, a half_vector viewer.
+ShadingSetup comparison_setup(bool specular, int lights);
 // The scene of a setup (directional lights, an integer exponent); false if it is not one the reference shades.
 bool scene_of(const ShadingSetup& setup, Scene* out);
 

@@ -26,32 +26,6 @@ constexpr int kCalls = 4;
 constexpr int kLoopLengths[] = {64, 128};  // multiples of every ISA's width: full vectors only
 constexpr int kCallLengths[] = {1, 4, 8, 16};
 
-// The lights and material of bench_lean.cpp's lean comparison.
-ShadingSetup setup_for(bool specular, int lights) {
-  static const float dirs[kMaxLights][3] = {
-      {1.0f, 1.0f, 2.0f}, {-1.0f, 0.5f, 1.5f}, {0.3f, -1.0f, 1.0f}, {-0.5f, -0.5f, 2.0f}};
-  ShadingSetup s;
-  s.material.ambient = 0.1f;
-  s.material.diffuse = 0.6f;
-  s.material.specular = specular ? 0.3f : 0.0f;
-  s.material.exponent = 32.0f;
-  s.light_count = lights;
-  s.viewer.kind = ViewerKind::half_vector;
-  for (int l = 0; l < lights; ++l) {
-    const float* d = dirs[l];
-    const float len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    float h[3];
-    for (int c = 0; c < 3; ++c) {
-      s.lights[l].direction[c] = d[c] / len;
-      h[c] = d[c] / len + (c == 2 ? 1.0f : 0.0f);
-    }
-    const float hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-    for (int c = 0; c < 3; ++c) s.half_vectors[l][c] = h[c] / hl;
-    s.lights[l].intensity = lights == 1 ? 1.0f : 0.4f;
-  }
-  return s;
-}
-
 const char* output_name(lean::Output o) {
   return o == lean::Output::intensity ? "float" : o == lean::Output::rgba ? "rgba" : "both";
 }
@@ -107,7 +81,7 @@ int main(int argc, char** argv) {
     for (Method method : {Method::exact, Method::floor}) {
       for (bool specular : {false, true}) {
         for (int lights : {1, 4}) {
-          ShadingSetup setup = setup_for(specular, lights);
+          ShadingSetup setup = lean::comparison_setup(specular, lights);
           setup.method = method;
           setup.isa = isa;
           Shader shader;
