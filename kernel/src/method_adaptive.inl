@@ -36,6 +36,11 @@ static_assert(kFitCubic * 72.0f * 1.7320508f >= 4.95f, "kFitCubic below 4.95 / (
 // order 1 and each a handful of float32 operations on Newton-refined estimates (~2e-7 relative): several
 // times their rounding.
 inline constexpr float kBoundMargin = 1e-6f;
+// The amplitude R = sqrt(1 - (D.w)^2) of a light or half vector D: 1 - (D.w)^2 carries a few 1e-7 of rounding
+// (D.w from a float cross product and an estimate of 1/|n0 x dn|), so where it is near 0 its root alone could
+// come out 0 for a true R of ~5e-4, and kd R would then bound nothing at a large kd. Added under the root, it
+// keeps R an upper bound (R >= 1e-3: such a light's share of the fit error is still tiny).
+inline constexpr float kAmplitudeRounding = 1e-6f;
 // slerp vs nlerp of unit ends: the gap psi^3 / (36 sqrt 3) is the leading term; the exact maximum is at most
 // 1.032 times it up to psi = 45 deg (docs/MATH.md §3.2's sweep), so 1.05 bounds it there.
 inline constexpr float kSlerpGapSlack = 1.05f;
@@ -116,7 +121,9 @@ inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
   const F inv_cross2 = vrcp_nr(cross2);
   const auto amplitude = [&](const float* d) SPANSHADE_LAMBDA_INLINE {
     const F dw = broadcast<F>(d[0]) * cx + broadcast<F>(d[1]) * cy + broadcast<F>(d[2]) * cz;
-    return vsqrt(vmax(one - dw * dw * inv_cross2, zero)) * broadcast<F>(kEstimateRoundUp) + broadcast<F>(kBoundMargin);
+    return vsqrt(vmax(one - dw * dw * inv_cross2, zero) + broadcast<F>(kAmplitudeRounding)) *
+               broadcast<F>(kEstimateRoundUp) +
+           broadcast<F>(kBoundMargin);
   };
   // Tier 1 nodes: 1/|P| at i = 0, m/2, m.
   const F hm = half * mf;

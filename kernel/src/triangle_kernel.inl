@@ -183,7 +183,8 @@ inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const 
     const F delta = broadcast<F>(kFitCubic) * mk2 * vsqrt(mk2) + broadcast<F>(kBoundMargin);
     const auto amplitude = [&](const float* dc) SPANSHADE_LAMBDA_INLINE {
       const F dw = broadcast<F>(dc[0]) + dy * broadcast<F>(dc[1]);
-      return vsqrt(vmax(one - dw * dw * inv_cross2, zero)) * broadcast<F>(kEstimateRoundUp) +
+      return vsqrt(vmax(one - dw * dw * inv_cross2, zero) + broadcast<F>(kAmplitudeRounding)) *
+                 broadcast<F>(kEstimateRoundUp) +
              broadcast<F>(kBoundMargin);
     };
     const F r0 = vrsqrt_nr(q0), rh = vrsqrt_nr(qh), rm = vrsqrt_nr(qm);

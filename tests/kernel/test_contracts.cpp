@@ -129,6 +129,53 @@ TEST(Contracts, AdaptiveNoGhostHighlightAtLargeExponents) {
   }
 }
 
+// adaptive with a light almost normal to the plane of a curved span's arc: N.L = R cos(phi - phi0) with R ~ 1e-4..
+// 5e-3, the float32 rounding of 1 - (L.w)^2 (a few 1e-7) as large as R^2. A large kd makes R's error count
+// (tier 0's bound fails, tier 1's is kd R times the fit's): every pixel within the tolerance plus exact's bound.
+TEST(Contracts, AdaptiveLightNearlyNormalToTheArcsPlane) {
+  constexpr float kd = 100.0f, tol = 0.5f;
+  for (Isa isa : supported_isas()) {
+    std::mt19937 rng(18006);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    double worst = 0.0;
+    int worst_span = -1;
+    for (int k = 0; k < 1500; ++k) {
+      // An orthonormal frame: the arc's plane spanned by e1, e2, its normal w.
+      const glm::dvec3 w = random_unit(rng);
+      const glm::dvec3 e1 = glm::normalize(glm::cross(w, random_unit(rng))), e2 = glm::cross(w, e1);
+      const double sweep = (100.0 + 50.0 * u(rng)) * M_PI / 180.0, shift = 0.3 * (u(rng) - 0.5);
+      const double x0 = std::tan(shift - 0.5 * sweep), x1 = std::tan(shift + 0.5 * sweep);
+      const int count = 16 + static_cast<int>(300.0 * u(rng));
+      float na[3], nb[3];
+      for (int c = 0; c < 3; ++c) {
+        na[c] = static_cast<float>(e1[c] + x0 * e2[c]);
+        nb[c] = static_cast<float>(e1[c] + x1 * e2[c]);
+      }
+      const double r = std::pow(10.0, -4.0 + 1.7 * u(rng)), phi = 2.0 * M_PI * u(rng);
+      const glm::dvec3 light = std::sqrt(1.0 - r * r) * w + r * (std::cos(phi) * e1 + std::sin(phi) * e2);
+      ShadingSetup setup;
+      setup.tolerance_lsb = tol;
+      setup.material.ambient = 0.3f;
+      setup.material.diffuse = kd;
+      setup.material.specular = 0.0f;
+      for (int c = 0; c < 3; ++c) setup.lights[0].direction[c] = static_cast<float>(light[c]);
+      const Span span = span_between(count, na, nb);
+      const reference::Lighting lit = lighting_of(setup);
+      const Shaded out = shade_with(setup, Method::adaptive, isa, span);
+      for (int i = 0; i < count; ++i) {
+        const double err = std::fabs(out.intensity[std::size_t(i)] - reference::phong_pixel(lit, span, i));
+        if (err > worst) {
+          worst = err;
+          worst_span = k;
+        }
+      }
+    }
+    // exact's float bound (spanshade.h): (Sum kd) 4e-5 + 1e-6.
+    EXPECT_LE(worst, tol / 255.0 + kd * 4e-5 + 1e-6)
+        << label_of(isa, Method::adaptive, "span " + std::to_string(worst_span)) << ": " << worst * 255.0 << " LSB";
+  }
+}
+
 // Tolerance 0 leaves adaptive no budget: it must shade like exact, bit for bit, at any exponent, any lights
 // and viewer.
 TEST(Contracts, AdaptiveAtToleranceZeroIsExact) {

@@ -679,6 +679,58 @@ TEST_P(Triangles, FarAwayFirstSpanKeepsTheOthersAccurate) {
   tally.print(isa());
 }
 
+// adaptive's tier 1 from the planes with a light almost normal to the plane every vertex normal lies in (the
+// spans' arcs all lie in it): N.L = R cos(phi - phi0), R ~ 1e-4..5e-3, as small as the rounding of
+// 1 - (L.w)^2 allows. At a large kd every pixel within the tolerance plus exact's bound.
+TEST_P(Triangles, AdaptiveLightNearlyNormalToTheNormalsPlane) {
+  constexpr float kd = 100.0f, tol = 0.5f;
+  std::mt19937 rng(18007);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worst = 0.0;
+  std::string worst_at;
+  for (int t = 0; t < scaled(60); ++t) {
+    const glm::dvec3 w = random_unit(rng);
+    const glm::dvec3 e1 = glm::normalize(glm::cross(w, random_unit(rng))), e2 = glm::cross(w, e1);
+    const double sweep = (100.0 + 50.0 * u(rng)) * M_PI / 180.0, shift = 0.3 * (u(rng) - 0.5);
+    const double x0 = std::tan(shift - 0.5 * sweep), x1 = std::tan(shift + 0.5 * sweep);
+    Triangle tri;
+    const float width = static_cast<float>(40 + static_cast<int>(200.0 * u(rng)));
+    const float xs[3] = {0.0f, width, 0.3f * width}, ys[3] = {0.0f, 3.0f, 40.0f};
+    const double along[3] = {x0, x1, x0 + 0.4 * (x1 - x0)};
+    for (int v = 0; v < 3; ++v) {
+      tri.x[v] = xs[v];
+      tri.y[v] = ys[v];
+      for (int c = 0; c < 3; ++c) tri.normal[v][c] = static_cast<float>(e1[c] + along[v] * e2[c]);
+    }
+    const double r = std::pow(10.0, -4.0 + 1.7 * u(rng)), phi = 2.0 * M_PI * u(rng);
+    const glm::dvec3 light = std::sqrt(1.0 - r * r) * w + r * (std::cos(phi) * e1 + std::sin(phi) * e2);
+    ShadingSetup setup;
+    setup.method = Method::adaptive;
+    setup.isa = isa();
+    setup.tolerance_lsb = tol;
+    setup.material.ambient = 0.3f;
+    setup.material.diffuse = kd;
+    setup.material.specular = 0.0f;
+    for (int c = 0; c < 3; ++c) setup.lights[0].direction[c] = static_cast<float>(light[c]);
+    const std::vector<PixelRun> runs = rasterize(tri);
+    const std::vector<Shaded> out = shade_runs(must_prepare(setup), tri, runs, label_of(isa(), setup.method));
+    const reference::Lighting lit = reference::lighting_from(setup);
+    const Field f(tri);
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      for (int i = 0; i < runs[k].count; ++i) {
+        const double err = std::fabs(out[k].intensity[std::size_t(i)] - reference_pixel(lit, f, runs[k], i));
+        if (err > worst) {
+          worst = err;
+          worst_at = "triangle " + std::to_string(t) + ", " + run_label(runs[k]);
+        }
+      }
+    }
+  }
+  // exact's float bound (spanshade.h): (Sum kd) 4e-5 + 1e-6.
+  EXPECT_LE(worst, tol / 255.0 + kd * 4e-5 + 1e-6)
+      << label_of(isa(), Method::adaptive, worst_at) << ": " << worst * 255.0 << " LSB";
+}
+
 INSTANTIATE_TEST_SUITE_P(AllIsas, Triangles, ::testing::ValuesIn(kAllIsas), IsaParamName{});
 
 }  // namespace
