@@ -149,7 +149,10 @@ spanshade::ShadingSetup fuzz_setup(FuzzedDataProvider& fdp, const std::vector<Is
   return s;
 }
 
-bool finite_nonneg(float x) { return std::isfinite(x) && x >= 0.0f; }
+// spanshade.h: prepare() flushes inputs below 2^-126 to 0 on their bits, so a negative denormal is an accepted 0.
+bool finite_nonneg(float x) {
+  return std::isfinite(x) && (x >= 0.0f || std::fabs(x) < std::numeric_limits<float>::min());
+}
 
 // prepare() said ok: the setup must be one spanshade.h allows.
 void check_accepted(const spanshade::ShadingSetup& s) {
