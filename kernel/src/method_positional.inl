@@ -162,8 +162,9 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
       vselect(ambient, broadcast<F>(float(kSpanAmbient)),
               vselect(near | behind | overflow, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk))));
   store_codes<Arch>(&s.state[v], state);
-  const auto out_n = (big_n < broadcast<F>(0x1p-40f)) | (big_n > broadcast<F>(0x1p40f));
-  const auto out_p = !((big_p >= broadcast<F>(0x1p-40f)) & (big_p <= broadcast<F>(0x1p40f)));
+  const F lo = broadcast<F>(0x1p-40f), hi = broadcast<F>(0x1p40f);
+  const auto out_n = (big_n < lo) | (big_n > hi);
+  const auto out_p = !((big_p >= lo) & (big_p <= hi));
   return finite_in & (out_n | out_p);
 }
 

@@ -145,6 +145,8 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
       store_fit(s.fh[l], nh);
     }
   }
-  const auto ok = fits & (error <= broadcast<F>(p.budget)) & (state_of_pos<Arch>(s, v) == zero);
+  const auto within_budget = error <= broadcast<F>(p.budget);
+  const auto span_ok = state_of_pos<Arch>(s, v) == zero;
+  const auto ok = fits & within_budget & span_ok;
   store_codes<Arch>(&s.tier[v], vselect(ok, one, two));
 }
