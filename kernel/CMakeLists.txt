@@ -33,13 +33,13 @@ set(_isa_flags_sse41 "-msse4.1")
 set(_isa_flags_avx2 "-mavx2;-mfma")
 set(_isa_flags_avx512 "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-mavx2;-mfma")
 set(_isa_flags_neon "")  # Advanced SIMD is baseline AArch64
-# gcc 12 defines some AVX-512BW intrinsics as macros with C casts when __OPTIMIZE__ is unset (-O0); those casts
-# reject xsimd 8.1's batch<int> (xsimd::select, reached from xsimd::log). -Og keeps Debug builds debuggable.
-list(APPEND _isa_flags_avx512 "$<$<CONFIG:Debug>:-Og>")
-# The micro-benchmarks build their reference kernels with the same flags (bench/lean_loop_<isa>.cpp).
+# The micro-benchmarks build their reference kernels with the same flags (bench/lean_loop_<isa>.cpp). Without
+# optimization gcc 12's AVX-512BW blend macros reject xsimd 8.1's batch<int>: isa_avx512.cpp redefines them,
+# the benchmark's avx512 unit takes -Og in Debug instead (no sanitizer or Debug job builds the benchmarks).
 foreach(isa sse41 avx2 avx512 neon)
   set(SPANSHADE_ISA_FLAGS_${isa} "${_isa_flags_${isa}}" PARENT_SCOPE)
 endforeach()
+set(SPANSHADE_ISA_FLAGS_avx512 "${_isa_flags_avx512};$<$<CONFIG:Debug>:-Og>" PARENT_SCOPE)
 # scalar means one lane: left to the auto-vectorizer, some kernels (the one-light floor) became SSE2 code and
 # others did not, so the scalar rows compared different things.
 set_source_files_properties(src/isa_scalar.cpp PROPERTIES COMPILE_OPTIONS
