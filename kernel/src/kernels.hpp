@@ -93,15 +93,14 @@ SPANSHADE_INLINE void shade_batch(const Shading<Arch, V>& sh, const SpanBatch& b
 
 // A batch whose common test failed (bad input, a rescale, a near-zero |P|): the careful setup, then each span
 // tested. Out of line, so that the common loop stays small (and its constants in registers: none escapes).
-// SetupArch: the lanes of the setup (ScalarArch for a single span, as in span_kernel).
-template <class SetupArch, class Arch, Method M, Variant V>
+template <class Arch, Method M, Variant V>
 __attribute__((noinline)) void shade_batch_careful(const Prepared& p, const SpanJob* part, int n,
                                                    SpanBatch& batch) noexcept {
   if constexpr (M == Method::adaptive) {
-    careful_setup<SetupArch, SetupNeeds<Arch, M, V>>(
-        p, part, n, batch, [&](SpanBatch& b, int v) { classify_lanes<SetupArch, V, true>(p, b, v); });
+    careful_setup<Arch, SetupNeeds<Arch, M, V>>(
+        p, part, n, batch, [&](SpanBatch& b, int v) { classify_lanes<Arch, V, true>(p, b, v); });
   } else {
-    careful_setup<SetupArch, SetupNeeds<Arch, M, V>>(p, part, n, batch, [](SpanBatch&, int) {});
+    careful_setup<Arch, SetupNeeds<Arch, M, V>>(p, part, n, batch, [](SpanBatch&, int) {});
   }
   const Shading<Arch, V> sh(p);
   for (int k = 0; k < n; ++k) {
@@ -133,7 +132,9 @@ SPANSHADE_INLINE bool shade_batch_if_flat(const Shading<Arch, V>& sh, const Span
 
 // A single span (shade_span, a rasterizer's per-span hook): its setup in one scalar lane (the same IEEE
 // operations as a vector lane, so the same bits as in a batch) instead of a vector of lanes for one span.
-// Not adaptive (its decisions use estimates whose scalar and vector forms differ).
+// Not adaptive (its decisions use estimates whose scalar and vector forms differ). A span that needs the careful
+// path takes the batch's (vector lanes, one in use): it is rare, and one instance of that path per kernel
+// instead of two keeps the kernel's code, and every build's compile time, smaller.
 template <class Arch, Method M, Variant V>
 __attribute__((noinline)) void shade_single(const Prepared& p, const SpanJob& job) noexcept {
 #if defined(__SSE4_1__)
@@ -145,14 +146,14 @@ __attribute__((noinline)) void shade_single(const Prepared& p, const SpanJob& jo
       return;
     }
     SpanBatch batch;
-    shade_batch_careful<ScalarArch, Arch, M, V>(p, &job, 1, batch);
+    shade_batch_careful<Arch, M, V>(p, &job, 1, batch);
     return;
   }
 #endif
   SpanBatch batch;
   if (__builtin_expect(!setup_batch<ScalarArch, SetupNeeds<Arch, M, V>>(p, &job, 1, batch, [](SpanBatch&, int) {}),
                        0)) {
-    shade_batch_careful<ScalarArch, Arch, M, V>(p, &job, 1, batch);
+    shade_batch_careful<Arch, M, V>(p, &job, 1, batch);
     return;
   }
   const Shading<Arch, V> sh(p);
@@ -181,7 +182,7 @@ __attribute__((noinline)) void shade_batches(const Prepared& p, const SpanJob* j
     if (__builtin_expect(common, 1)) {
       shade_batch<Arch, M, V>(sh, batch, in_batch, job);
     } else {
-      shade_batch_careful<Arch, Arch, M, V>(p, part, in_batch, batch);
+      shade_batch_careful<Arch, M, V>(p, part, in_batch, batch);
     }
   }
 }
