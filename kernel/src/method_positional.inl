@@ -399,11 +399,29 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
   };
   const auto dot = [](const F* x, const F* y)
                        SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  // The normal as the careful path takes it (method_careful.inl): scaled by a power of two so that the longest
+  // end component is in [2^60, 2^61) (exact: n0 s + i (dn s) = s (n0 + i dn)), every |P|^2 that counts is a
+  // normal float, and a pixel shorter than 2^-90 of that component shades as a zero normal (spanshade.h, Span).
+  float n0s[3], dns[3];
+  {
+    const double m = b.mf[k];
+    double big = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double end = double(b.n0[c][k]) + m * double(b.dn[c][k]);
+      big = std::fmax(big, std::fmax(std::fabs(double(b.n0[c][k])), std::fabs(end)));
+    }
+    const double scale = big > 0.0 ? std::ldexp(1.0, kCarefulTopExponent - std::ilogb(big)) : 1.0;
+    for (int c = 0; c < 3; ++c) {
+      n0s[c] = flushed(double(b.n0[c][k]) * scale);
+      dns[c] = flushed(double(b.dn[c][k]) * scale);
+    }
+  }
+  const F min_length = broadcast<F>(std::sqrt(kCarefulMinLength2));
   const int lights = p.light_count;
   for_each_vector<Arch>(p, args, [&](F i) SPANSHADE_LAMBDA_INLINE {
     F P[3], N[3], R[3], Vu[3];
-    affine(b.n0, b.dn, i, P);
-    unit(P, N);
+    for (int c = 0; c < 3; ++c) P[c] = broadcast<F>(n0s[c]) + i * broadcast<F>(dns[c]);
+    const auto long_enough = unit(P, N) >= min_length;
     affine(b.r0, b.dr, i, R);
     if constexpr (Local) {
       unit(R, Vu);
@@ -432,8 +450,11 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
       }
       sum = sum + term;
     }
-    // Behind the eye: ambient only. max(x, 0) first: it scrubs a NaN of overflowed inputs (maxps semantics).
-    sum = vselect(inv_w > zero, vmax(sum, zero), zero);
+    // Behind the eye, or a zero normal: ambient only (whatever the exponent: 0^0 = 1 lights nothing). max(x, 0)
+    // first: it scrubs a NaN of overflowed inputs (maxps semantics).
+    const auto in_front = inv_w > zero;
+    const auto lit = in_front & long_enough;
+    sum = vselect(lit, vmax(sum, zero), zero);
     return vmin(broadcast<F>(p.ambient) + sum, one);
   });
 }

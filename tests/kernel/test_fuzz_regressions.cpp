@@ -197,4 +197,66 @@ TEST(FuzzRegressions, NearlyOppositeLightAndViewer) {
   }
 }
 
+// Found as: a point light, exponent 0 with specular 1, a 19-pixel span whose step is 2^99: pixel 0 (a unit
+// normal) is 2^-103 of the span's largest end component, so spanshade.h makes it a zero normal, ambient only.
+// The positional vector form normalized it instead, and 0^0 = 1 lit it fully (1 against 2^-8). Every pixel is
+// checked against float64 Phong, which applies the same rule.
+TEST(FuzzRegressions, PositionalTinyPixelOfAHugeSpanIsAZeroNormal) {
+  spanshade::ShadingSetup setup;
+  setup.material.ambient = 0x1p-8f;
+  setup.material.diffuse = 1.0f;
+  setup.material.specular = 1.0f;
+  setup.material.exponent = 0.0f;
+  setup.lights[0].kind = spanshade::LightKind::point;
+  setup.lights[0].position[2] = 10.0f;
+  spanshade::Span span;
+  span.count = 19;
+  const float n0[3] = {0x1.bdbc8p-1f, -0x1.65ef88p-1f, -0x1.909cep-3f};
+  const float dn[3] = {0x1.93e594p+99f, -0x1.edb47p-1f, 0.0f};
+  for (int c = 0; c < 3; ++c) {
+    span.n0[c] = n0[c];
+    span.dn[c] = dn[c];
+  }
+  const spanshade::reference::Lighting lit = spanshade::reference::lighting_from(setup);
+  for (Isa isa : supported()) {
+    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
+      spanshade::Shader shader;
+      const std::vector<float> out = shade(setup, m, isa, span, &shader);
+      EXPECT_EQ(out[0], setup.material.ambient) << spanshade::isa_name(isa) << " " << spanshade::method_name(m);
+      for (int i = 0; i < span.count; ++i) {
+        EXPECT_NEAR(out[i], spanshade::reference::phong_pixel(lit, span, i), 1e-5)
+            << spanshade::isa_name(isa) << " " << spanshade::method_name(m) << " pixel " << i;
+      }
+    }
+  }
+}
+
+// A zero normal in a positional scene at exponent 0: ambient only, as in directional scenes (0^0 = 1 must not
+// light it), on the vector form that shades spans passing through zero length.
+TEST(FuzzRegressions, PositionalZeroNormalAtExponentZeroIsAmbient) {
+  spanshade::ShadingSetup setup;
+  setup.material.specular = 0.5f;
+  setup.material.exponent = 0.0f;
+  setup.lights[0].kind = spanshade::LightKind::point;
+  setup.lights[0].position[2] = 10.0f;
+  spanshade::Span span;  // pixel 2 is exactly zero
+  span.count = 5;
+  span.n0[0] = -1.0f;
+  span.n0[1] = 0.0f;
+  span.n0[2] = 0.0f;
+  span.dn[0] = 0.5f;
+  const spanshade::reference::Lighting lit = spanshade::reference::lighting_from(setup);
+  for (Isa isa : supported()) {
+    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
+      spanshade::Shader shader;
+      const std::vector<float> out = shade(setup, m, isa, span, &shader);
+      EXPECT_EQ(out[2], setup.material.ambient) << spanshade::isa_name(isa) << " " << spanshade::method_name(m);
+      for (int i = 0; i < span.count; ++i) {
+        EXPECT_NEAR(out[i], spanshade::reference::phong_pixel(lit, span, i), 1e-5)
+            << spanshade::isa_name(isa) << " " << spanshade::method_name(m) << " pixel " << i;
+      }
+    }
+  }
+}
+
 }  // namespace
