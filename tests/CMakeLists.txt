@@ -23,9 +23,15 @@ endif()
 # tests' own child processes (dispatch, CLI runs) read it from the SPANSHADE_TEST_LAUNCHER environment variable.
 list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " SPANSHADE_TEST_RUNNER)
 set(_test_env "")
+set(SPANSHADE_TEST_RUNNER_ENV "")
 if(SPANSHADE_TEST_RUNNER)
-  set(_test_env ENVIRONMENT "SPANSHADE_TEST_LAUNCHER=${SPANSHADE_TEST_RUNNER}")
+  set(SPANSHADE_TEST_RUNNER_ENV "SPANSHADE_TEST_LAUNCHER=${SPANSHADE_TEST_RUNNER}")
+  set(_test_env ENVIRONMENT "${SPANSHADE_TEST_RUNNER_ENV}")
 endif()
+# One ctest entry per test (the default) starts one process per test. A sanitizer build's test binaries are a
+# few hundred MB, and starting one costs about a second: SPANSHADE_TEST_SHARDS=N runs each binary as N gtest
+# shards instead (GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX; a failing shard's output names the failing tests).
+set(SPANSHADE_TEST_SHARDS 0 CACHE STRING "Run each gtest binary as this many ctest entries (0: one entry per test)")
 
 # The helpers every test directory may use: random spans and setups, the methods' bounds, FP control, small
 # mesh files, frame materials (kernel public API, the float64 reference, GoogleTest).
@@ -41,7 +47,16 @@ function(spanshade_add_test_executable library)
   set(_target spanshade_${library}_tests)
   add_executable(${_target} ${_sources})
   target_link_libraries(${_target} PRIVATE ${ARGN} spanshade_test_support spanshade_warnings)
-  gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 ${_test_env})
+  if(SPANSHADE_TEST_SHARDS GREATER 0)
+    foreach(_shard RANGE 1 ${SPANSHADE_TEST_SHARDS})
+      math(EXPR _index "${_shard} - 1")
+      add_test(NAME ${_target}/shard_${_shard}_of_${SPANSHADE_TEST_SHARDS} COMMAND ${_target})
+      set_tests_properties(${_target}/shard_${_shard}_of_${SPANSHADE_TEST_SHARDS} PROPERTIES TIMEOUT 1200
+        ENVIRONMENT "GTEST_TOTAL_SHARDS=${SPANSHADE_TEST_SHARDS};GTEST_SHARD_INDEX=${_index};${SPANSHADE_TEST_RUNNER_ENV}")
+    endforeach()
+  else()
+    gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 ${_test_env})
+  endif()
   set_property(GLOBAL APPEND PROPERTY SPANSHADE_TEST_EXECUTABLES ${_target})
 endfunction()
 

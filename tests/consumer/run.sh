@@ -4,6 +4,8 @@
 # with pkg-config; then builds the consumer again with add_subdirectory() of the source tree.
 # Also checks that the installed package names no xsimd/xtl/GLM and that the shared library exports
 # only spanshade symbols. Usage: tests/consumer/run.sh [work-dir] (default: a fresh temporary directory).
+# SPANSHADE_CONSUMER_STATIC_BUILD=<build dir>: install the static package from that already built Release tree
+# (CI passes build/, the README's build) instead of configuring and building the library again.
 set -euo pipefail
 src=$(cd "$(dirname "$0")/../.." && pwd)
 work=${1:-$(mktemp -d /tmp/spanshade-consumer.XXXXXX)}
@@ -12,10 +14,10 @@ jobs=${SPANSHADE_JOBS:-2}
 cxx=${CXX:-c++}
 cc=${CC:-cc}
 say() { echo "consumer: $*"; }
-# The static build compiles every ISA; the shared and add_subdirectory builds one SIMD ISA: what they check
-# (relocation, exports, the parent's options) does not depend on the ISA set, and each all-ISA kernel build
-# costs minutes of CI.
-one_isa=(-DSPANSHADE_ISAS=sse41)
+# The static package has every ISA; the shared and add_subdirectory builds compile the scalar kernel only: what
+# they check (relocation, exports, the parent's options) does not depend on the ISA set, and each SIMD kernel
+# unit costs minutes of CI.
+scalar_only=(-DSPANSHADE_ISAS=)
 fail() { echo "consumer: FAIL: $*" >&2; exit 1; }
 # Runs a command with its output in a log that is shown only if it fails.
 quiet() {
@@ -31,6 +33,22 @@ install_library() {
     -DCMAKE_INSTALL_PREFIX="$work/$name-prefix" "$@" >/dev/null
   quiet cmake --build "$work/$name-build" -j"$jobs"
   quiet cmake --install "$work/$name-build"
+  move_prefix "$name"
+}
+
+# The same package from a tree built elsewhere (a user's `cmake --install build --prefix ...`).
+install_prebuilt() {
+  local name=$1 tree=$2
+  rm -rf "$work/$name-prefix" "$work/$name-moved"
+  grep -q '^CMAKE_BUILD_TYPE:STRING=Release$' "$tree/CMakeCache.txt" || fail "$tree is not a Release build"
+  ! grep -q '^BUILD_SHARED_LIBS:BOOL=ON$' "$tree/CMakeCache.txt" || fail "$tree builds a shared library"
+  quiet cmake --build "$tree" -j"$jobs" --target spanshade
+  quiet cmake --install "$tree" --prefix "$work/$name-prefix"
+  move_prefix "$name"
+}
+
+move_prefix() {
+  local name=$1
   mv "$work/$name-prefix" "$work/$name-moved"  # nothing may point back at the install prefix
   if grep -rliE 'xsimd|xtl|glm' "$work/$name-moved/lib/cmake" "$work/$name-moved/lib/pkgconfig"; then
     fail "$name: the installed package refers to a build-only dependency (files above)"
@@ -80,12 +98,16 @@ consume_pkgconfig() {
 }
 
 t0=$SECONDS
-install_library static
+if [ -n "${SPANSHADE_CONSUMER_STATIC_BUILD:-}" ]; then
+  install_prebuilt static "$SPANSHADE_CONSUMER_STATIC_BUILD"
+else
+  install_library static
+fi
 consume_package static
 consume_pkgconfig static ""
 consume_pkgconfig static --static
 
-install_library shared -DBUILD_SHARED_LIBS=ON "${one_isa[@]}"
+install_library shared -DBUILD_SHARED_LIBS=ON "${scalar_only[@]}"
 consume_package shared
 consume_pkgconfig shared ""
 # Visibility: the shared library exports the C++ API (namespace spanshade) and the C API (spanshade_*) only.
@@ -97,7 +119,7 @@ say "shared: $(nm -D --defined-only "$lib" | wc -l) exported symbols, all spansh
 # add_subdirectory of the source tree: the parent's options must switch off tests, tools and benchmarks.
 rm -rf "$work/subdir-consumer"
 cmake -S "$src/tests/consumer" -B "$work/subdir-consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DSPANSHADE_CONSUMER_MODE=subdir -DSPANSHADE_SOURCE="$src" "${one_isa[@]}" >/dev/null
+  -DSPANSHADE_CONSUMER_MODE=subdir -DSPANSHADE_SOURCE="$src" "${scalar_only[@]}" >/dev/null
 if ninja -C "$work/subdir-consumer" -t targets all | grep -E '^spanshade_[a-z0-9_]+: phony'; then
   fail "add_subdirectory built spanshade's own tests/tools/benchmarks"
 fi
