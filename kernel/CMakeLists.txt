@@ -15,6 +15,12 @@ set(SPANSHADE_ISAS "${_target_isas}" CACHE STRING "SIMD ISAs compiled in (scalar
 add_library(spanshade
   src/names.cpp
   src/prepare.cpp
+  src/setup_checks.cpp
+  src/prepare_lights.cpp
+  src/adaptive_budget.cpp
+  src/isa_resolution.cpp
+  src/kernel_select.cpp
+  src/entry_points.cpp
   src/dispatch.cpp
   src/c_api.cpp
   src/span_queue.cpp

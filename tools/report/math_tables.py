@@ -55,7 +55,7 @@ def largest_psi(bound_of_psi, limit):
 
 
 def residual_budget(kd, ks, n, budget):
-    """Largest d with kd d + ks (1 - (1-d)^n) <= budget (prepare.cpp's residual_budget)."""
+    """Largest d with kd d + ks (1 - (1-d)^n) <= budget (kernel/src/adaptive_budget.cpp's residual_budget)."""
     err = lambda d: kd * d + (ks * -math.expm1(n * math.log1p(-d)) if n > 0 else 0.0)
     lo, hi = 0.0, 1.0
     for _ in range(200):

@@ -1,0 +1,23 @@
+// The steps of prepare() (prepare.cpp), one file each: which ISA, each light's constants, adaptive's budget,
+// and the kernels for the prepared setup.
+#pragma once
+
+#include "shader_state.hpp"
+
+namespace spanshade::detail {
+
+// The ISA a setup asks for (Isa::best: the process default), or why it cannot have it (isa_resolution.cpp).
+Status resolve_isa(Isa requested, Isa* out) noexcept;
+
+// Light l of the setup into pl, with the viewer's unit direction `view` (infinite viewer); the status of the
+// first thing wrong with it (prepare_lights.cpp).
+Status prepare_light(const ShadingSetup& setup, int l, const double view[3], PreparedLight& pl) noexcept;
+
+// adaptive's budget, stop thresholds and gap from p's tolerance and lights (every method: zeroed unless
+// adaptive) (adaptive_budget.cpp).
+void prepare_adaptive(Method method, Prepared& p) noexcept;
+
+// The span and triangle kernels of a prepared setup into state (kernel_select.cpp).
+void select_kernels(Method method, ShaderState& state) noexcept;
+
+}  // namespace spanshade::detail
