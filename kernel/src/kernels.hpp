@@ -97,8 +97,8 @@ template <class Arch, Method M, Variant V>
 __attribute__((noinline)) void shade_batch_careful(const Prepared& p, const SpanJob* part, int n,
                                                    SpanBatch& batch) noexcept {
   if constexpr (M == Method::adaptive) {
-    careful_setup<Arch, SetupNeeds<Arch, M, V>>(
-        p, part, n, batch, [&](SpanBatch& b, int v) { classify_lanes<Arch, V, true>(p, b, v); });
+    careful_setup<Arch, SetupNeeds<Arch, M, V>>(p, part, n, batch,
+                                                [&](SpanBatch& b, int v) { classify_lanes<Arch, V, true>(p, b, v); });
   } else {
     careful_setup<Arch, SetupNeeds<Arch, M, V>>(p, part, n, batch, [](SpanBatch&, int) {});
   }
