@@ -53,20 +53,26 @@ void print_case() {
     print_vec("colour", m.colour);
     std::fprintf(stderr, "\n  viewer kind %d", static_cast<int>(s.viewer.kind));
     print_vec("direction", s.viewer.direction);
+    print_vec("position", s.viewer.position);
     std::fprintf(stderr, "\n  light_count %d\n", s.light_count);
     for (int l = 0; l < s.light_count && l < spanshade::kMaxLights; ++l) {
       std::fprintf(stderr, "  light %d kind %d intensity %a", l, static_cast<int>(s.lights[l].kind),
                    s.lights[l].intensity);
       print_vec("direction", s.lights[l].direction);
       print_vec("half_vector", s.half_vectors[l]);
-      std::fprintf(stderr, "\n");
+      print_vec("position", s.lights[l].position);
+      print_vec("attenuation", s.lights[l].attenuation);
+      print_vec("spot_axis", s.lights[l].spot_axis);
+      std::fprintf(stderr, " spot_cutoff_deg %a spot_exponent %a\n", s.lights[l].spot_cutoff_deg,
+                   s.lights[l].spot_exponent);
     }
   }
   if (g_span != nullptr) {
     std::fprintf(stderr, "span: count %d", g_span->count);
     print_vec("n0", g_span->n0);
     print_vec("dn", g_span->dn);
-    std::fprintf(stderr, "\n");
+    std::fprintf(stderr, " p0 {%a, %a, %a, %a} dp {%a, %a, %a, %a}\n", g_span->p0[0], g_span->p0[1], g_span->p0[2],
+                 g_span->p0[3], g_span->dp[0], g_span->dp[1], g_span->dp[2], g_span->dp[3]);
   }
 }
 
@@ -234,6 +240,9 @@ void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& s
     lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
     lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
   }
+  // Positional scenes form H per pixel from L and the view direction: prepare()'s unit view too (a denormal
+  // component that prepare() flushes decides H where L is -V).
+  if (lit.positional && !lit.local_viewer) lit.view = glm::dvec3(prepared.view[0], prepared.view[1], prepared.view[2]);
   for (int i = 0; i < span.count; ++i) {
     const double ref = spanshade::reference::phong_pixel(lit, span, i);
     if (std::abs(intensity[i] - ref) > bound) {
