@@ -56,19 +56,23 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   const F zero = broadcast<F>(0.0f);
   const F mf = vload_lanes<Arch>(&s.mf[v]);
   F n0[3], dn[3], nm[3], w0[4], dw[4];
-  F probe = zero, big_n = zero;
+  // probe: NaN where an input is not finite (ambient only); probe_end: where an end overflowed float, which
+  // the caller's rescale brings back into range (spanshade.h accepts such spans).
+  F probe = zero, probe_end = zero, big_n = zero;
   for (int c = 0; c < 3; ++c) {
     n0[c] = vload_lanes<Arch>(&s.n0[c][v]);
     dn[c] = vload_lanes<Arch>(&s.dn[c][v]);
     nm[c] = n0[c] + mf * dn[c];
-    probe = probe + (n0[c] - n0[c]) + (dn[c] - dn[c]) + (nm[c] - nm[c]);
+    probe = probe + (n0[c] - n0[c]) + (dn[c] - dn[c]);
+    probe_end = probe_end + (nm[c] - nm[c]);
     big_n = vmax(big_n, vmax(vabs(n0[c]), vabs(nm[c])));
   }
   for (int c = 0; c < 4; ++c) {
     w0[c] = vload_lanes<Arch>(&s.p0[c][v]);
     dw[c] = vload_lanes<Arch>(&s.dp[c][v]);
     const F wm = w0[c] + mf * dw[c];
-    probe = probe + (w0[c] - w0[c]) + (dw[c] - dw[c]) + (wm - wm);
+    probe = probe + (w0[c] - w0[c]) + (dw[c] - dw[c]);
+    probe_end = probe_end + (wm - wm);
   }
   const auto dot = [](const F* x, const F* y)
                        SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
@@ -157,7 +161,8 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   // Coefficients that overflowed (inputs finite, products not) take the vector form, which scrubs them.
   const auto overflow = !(coef == zero);
   const auto finite_in = probe == zero;
-  const auto ambient = (!finite_in) | (!(big_n > zero));
+  const auto finite_end = probe_end == zero;
+  const auto ambient = (!finite_in) | (!finite_end) | (!(big_n > zero));
   const F state =
       vselect(ambient, broadcast<F>(float(kSpanAmbient)),
               vselect(near | behind | overflow, broadcast<F>(float(kSpanNearZero)), broadcast<F>(float(kSpanOk))));
@@ -165,7 +170,7 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   const F lo = broadcast<F>(0x1p-40f), hi = broadcast<F>(0x1p40f);
   const auto out_n = (big_n < lo) | (big_n > hi);
   const auto out_p = !((big_p >= lo) & (big_p <= hi));
-  return finite_in & (out_n | out_p);
+  return finite_in & (out_n | out_p | (!finite_end));
 }
 
 // Q and R of lane k (and their steps) from its homogeneous position: pos (1/w) - xyz in double, rounded once to

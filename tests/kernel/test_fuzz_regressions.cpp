@@ -259,4 +259,33 @@ TEST(FuzzRegressions, PositionalZeroNormalAtExponentZeroIsAmbient) {
   }
 }
 
+// Found as: a positional scene, a 2016-pixel span whose step is -FLT_MAX: its far end overflows float, which
+// spanshade.h accepts (the span is rescaled by a power of two). The positional setup counted the overflowed
+// end as a non-finite input and shaded the whole span ambient only (0.12 against float64's 0.41 at pixel 1).
+TEST(FuzzRegressions, PositionalSpanWhoseEndOverflowsIsShaded) {
+  spanshade::ShadingSetup setup;
+  setup.material.specular = 0.3f;
+  setup.lights[0].kind = spanshade::LightKind::point;
+  setup.lights[0].position[2] = 10.0f;
+  spanshade::Span span;
+  span.count = 2016;
+  const float n0[3] = {2.0f, 2.0f, -0x1.807c48p-2f};
+  const float dn[3] = {-0x1.fffffep+127f, -0x1.9cf82p-1f, 0.0f};
+  for (int c = 0; c < 3; ++c) {
+    span.n0[c] = n0[c];
+    span.dn[c] = dn[c];
+  }
+  const spanshade::reference::Lighting lit = spanshade::reference::lighting_from(setup);
+  for (Isa isa : supported()) {
+    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
+      spanshade::Shader shader;
+      const std::vector<float> out = shade(setup, m, isa, span, &shader);
+      for (int i = 0; i < span.count; ++i) {
+        EXPECT_NEAR(out[i], spanshade::reference::phong_pixel(lit, span, i), 1e-5)
+            << spanshade::isa_name(isa) << " " << spanshade::method_name(m) << " pixel " << i;
+      }
+    }
+  }
+}
+
 }  // namespace
