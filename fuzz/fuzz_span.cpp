@@ -243,6 +243,16 @@ void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& s
   // Positional scenes form H per pixel from L and the view direction: prepare()'s unit view too (a denormal
   // component that prepare() flushes decides H where L is -V).
   if (lit.positional && !lit.local_viewer) lit.view = glm::dvec3(prepared.view[0], prepared.view[1], prepared.view[2]);
+  // A directional light opposite the infinite viewer (L + V shorter than 1e-3) in a positional scene: the kernels
+  // form H per pixel from float L and V, whose sum has no direction left to round (spanshade.h: that light's
+  // specular term is not bounded there). Directional scenes take prepare()'s H, computed once in double.
+  if (lit.positional && !lit.local_viewer && prepared.specular) {
+    for (int l = 0; l < lit.light_count; ++l) {
+      const glm::dvec3 sum = lit.l[l] + lit.view;
+      const double sum2 = sum.x * sum.x + sum.y * sum.y + sum.z * sum.z;
+      if (lit.kind[l] == spanshade::LightKind::directional && sum2 < 1e-6) return;
+    }
+  }
   for (int i = 0; i < span.count; ++i) {
     const double ref = spanshade::reference::phong_pixel(lit, span, i);
     if (std::abs(intensity[i] - ref) > bound) {
@@ -333,7 +343,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   // Every supported ISA, and FTZ+DAZ: exact-ieee the same bits across ISAs; every method's rgba within 1 code
   // (adaptive: within 2 tolerance + 1) across ISAs and with FTZ+DAZ.
-  const int codes = setup.method == Method::adaptive ? 1 + static_cast<int>(std::ceil(2.0 * setup.tolerance_lsb)) : 1;
+  // (Any tolerance above 128 LSB allows every code: capped before the conversion to int.)
+  const int codes = setup.method == Method::adaptive
+                        ? 1 + static_cast<int>(std::ceil(std::fmin(2.0 * setup.tolerance_lsb, 256.0)))
+                        : 1;
   const double slack = 1e-6 + (setup.method == Method::adaptive ? 2.0 * setup.tolerance_lsb / 255.0 : 0.0);
   for (Isa isa : isas) {
     for (const bool ftz : {false, true}) {

@@ -40,11 +40,15 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 status=0
+# SPANSHADE_FUZZ_RUNS=N: a fixed seed and at most N inputs per fuzzer, so a run is a prefix of the same input
+# sequence on every machine (CI replays what passed here; exploring for new failures is a longer local run).
+repeatable=()
+[ -z "${SPANSHADE_FUZZ_RUNS:-}" ] || repeatable=(-seed=1 -runs="$SPANSHADE_FUZZ_RUNS")
 # One fuzzer: its run, then its summary in one block (the runs go side by side, their outputs do not interleave).
 fuzz_one() {
   local name=$1 corpus=$build/corpus/$1 crashes=$build/crashes/$1 start=$SECONDS rc=0
   mkdir -p "$corpus" "$crashes"
-  "$build/bin/$name" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
+  "$build/bin/$name" -max_total_time="$seconds" "${repeatable[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
     -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" "fuzz/corpus/$name" >"$build/$name.log" 2>&1 || rc=1
   {
     echo "== $name: ${seconds}s =="
