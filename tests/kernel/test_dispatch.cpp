@@ -183,13 +183,15 @@ TEST(DispatchChild, Check) {
 
 // Runs the child with SPANSHADE_ISA=value; true if its one test ran and passed. Under an emulator the child must
 // see the same CPU model: SPANSHADE_TEST_LAUNCHER (set by tests/qemu.cmake, e.g. "qemu-x86_64 -cpu Nehalem")
-// is put in front of the command.
+// is put in front of the command. The gtest shard variables are dropped: a sharded parent's (the ASan preset's
+// SPANSHADE_TEST_SHARDS) would filter the child's one test away.
 ::testing::AssertionResult child_passes(const std::string& value, const std::string& expect) {
   std::array<char, 4096> exe{};
   const ssize_t len = readlink("/proc/self/exe", exe.data(), exe.size() - 1);
   if (len <= 0) return ::testing::AssertionFailure() << "cannot read /proc/self/exe";
   const char* launcher = env("SPANSHADE_TEST_LAUNCHER");
-  const std::string cmd = "env SPANSHADE_ISA='" + value + "' SPANSHADE_CHILD_EXPECT='" + expect + "' " +
+  const std::string cmd = "env -u GTEST_TOTAL_SHARDS -u GTEST_SHARD_INDEX -u GTEST_SHARD_STATUS_FILE SPANSHADE_ISA='" +
+                          value + "' SPANSHADE_CHILD_EXPECT='" + expect + "' " +
                           (launcher ? std::string(launcher) + " '" : "'") + std::string(exe.data(), std::size_t(len)) +
                           "' --gtest_filter=DispatchChild.Check 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
