@@ -2,7 +2,8 @@
 #   -cpu Nehalem: SSE4.1, no AVX: dispatch must pick sse41;   -cpu Haswell: AVX2+FMA, no AVX-512: avx2.
 # A higher instruction leaking into a lower path (for example a COMDAT the linker took from the AVX2 or AVX-512
 # object in a Debug build) is SIGILL there. Works in any build type (the binary is whatever was built).
-# SPANSHADE_TEST_QUICK shrinks the random sweeps so each run stays well under 2 minutes of emulation;
+# SPANSHADE_TEST_QUICK shrinks the random sweeps (a Release run takes ~30 s; a Debug one at -O0 4-5 minutes,
+# hence the timeout);
 # SPANSHADE_TEST_LAUNCHER lets the dispatch tests run their child processes under the same CPU model.
 # x86 builds only: an AArch64 build has no x86 ISA to check (its own emulated run is scripts/cross-aarch64.sh).
 find_program(SPANSHADE_QEMU_X86_64 qemu-x86_64)
@@ -22,7 +23,7 @@ elseif(SPANSHADE_QEMU_X86_64)
              COMMAND ${SPANSHADE_QEMU_X86_64} -cpu ${_model} $<TARGET_FILE:spanshade_kernel_tests>
                      --gtest_filter=${_qemu_filter})
     set_tests_properties(qemu_${_model} PROPERTIES
-      TIMEOUT 300
+      TIMEOUT 900
       ENVIRONMENT "SPANSHADE_EXPECT_ISA=${_isa};SPANSHADE_TEST_QUICK=1;SPANSHADE_TEST_LAUNCHER=${SPANSHADE_QEMU_X86_64} -cpu ${_model}")
   endforeach()
 else()
