@@ -197,6 +197,27 @@ TEST(FuzzRegressions, NearlyOppositeLightAndViewer) {
   }
 }
 
+// Every exact method and adaptive, on every supported ISA: each pixel within 1e-5 of float64 Phong, and pixel
+// `ambient_pixel` (if >= 0) exactly the ambient term.
+void expect_positional_span_matches_reference(const spanshade::ShadingSetup& setup, const spanshade::Span& span,
+                                              int ambient_pixel) {
+  const spanshade::reference::Lighting lit = spanshade::reference::lighting_from(setup);
+  for (Isa isa : supported()) {
+    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
+      spanshade::Shader shader;
+      const std::vector<float> out = shade(setup, m, isa, span, &shader);
+      if (ambient_pixel >= 0) {
+        EXPECT_EQ(out[ambient_pixel], setup.material.ambient)
+            << spanshade::isa_name(isa) << " " << spanshade::method_name(m);
+      }
+      for (int i = 0; i < span.count; ++i) {
+        EXPECT_NEAR(out[i], spanshade::reference::phong_pixel(lit, span, i), 1e-5)
+            << spanshade::isa_name(isa) << " " << spanshade::method_name(m) << " pixel " << i;
+      }
+    }
+  }
+}
+
 // Found as: a point light, exponent 0 with specular 1, a 19-pixel span whose step is 2^99: pixel 0 (a unit
 // normal) is 2^-103 of the span's largest end component, so spanshade.h makes it a zero normal, ambient only.
 // The positional vector form normalized it instead, and 0^0 = 1 lit it fully (1 against 2^-8). Every pixel is
@@ -217,18 +238,7 @@ TEST(FuzzRegressions, PositionalTinyPixelOfAHugeSpanIsAZeroNormal) {
     span.n0[c] = n0[c];
     span.dn[c] = dn[c];
   }
-  const spanshade::reference::Lighting lit = spanshade::reference::lighting_from(setup);
-  for (Isa isa : supported()) {
-    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
-      spanshade::Shader shader;
-      const std::vector<float> out = shade(setup, m, isa, span, &shader);
-      EXPECT_EQ(out[0], setup.material.ambient) << spanshade::isa_name(isa) << " " << spanshade::method_name(m);
-      for (int i = 0; i < span.count; ++i) {
-        EXPECT_NEAR(out[i], spanshade::reference::phong_pixel(lit, span, i), 1e-5)
-            << spanshade::isa_name(isa) << " " << spanshade::method_name(m) << " pixel " << i;
-      }
-    }
-  }
+  expect_positional_span_matches_reference(setup, span, 0);
 }
 
 // A zero normal in a positional scene at exponent 0: ambient only, as in directional scenes (0^0 = 1 must not
@@ -245,18 +255,7 @@ TEST(FuzzRegressions, PositionalZeroNormalAtExponentZeroIsAmbient) {
   span.n0[1] = 0.0f;
   span.n0[2] = 0.0f;
   span.dn[0] = 0.5f;
-  const spanshade::reference::Lighting lit = spanshade::reference::lighting_from(setup);
-  for (Isa isa : supported()) {
-    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
-      spanshade::Shader shader;
-      const std::vector<float> out = shade(setup, m, isa, span, &shader);
-      EXPECT_EQ(out[2], setup.material.ambient) << spanshade::isa_name(isa) << " " << spanshade::method_name(m);
-      for (int i = 0; i < span.count; ++i) {
-        EXPECT_NEAR(out[i], spanshade::reference::phong_pixel(lit, span, i), 1e-5)
-            << spanshade::isa_name(isa) << " " << spanshade::method_name(m) << " pixel " << i;
-      }
-    }
-  }
+  expect_positional_span_matches_reference(setup, span, 2);
 }
 
 // Found as: a positional scene, a 2016-pixel span whose step is -FLT_MAX: its far end overflows float, which
@@ -275,17 +274,7 @@ TEST(FuzzRegressions, PositionalSpanWhoseEndOverflowsIsShaded) {
     span.n0[c] = n0[c];
     span.dn[c] = dn[c];
   }
-  const spanshade::reference::Lighting lit = spanshade::reference::lighting_from(setup);
-  for (Isa isa : supported()) {
-    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
-      spanshade::Shader shader;
-      const std::vector<float> out = shade(setup, m, isa, span, &shader);
-      for (int i = 0; i < span.count; ++i) {
-        EXPECT_NEAR(out[i], spanshade::reference::phong_pixel(lit, span, i), 1e-5)
-            << spanshade::isa_name(isa) << " " << spanshade::method_name(m) << " pixel " << i;
-      }
-    }
-  }
+  expect_positional_span_matches_reference(setup, span, -1);
 }
 
 }  // namespace
