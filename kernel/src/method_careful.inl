@@ -26,11 +26,19 @@ inline constexpr float kCarefulMinLength2 = 0x1p-60f;  // scaled |P|^2 below thi
 // Components below the normal range are flushed here, explicitly, so that FTZ/DAZ cannot change them.
 inline float flushed(double x) noexcept { return std::fabs(x) < 0x1p-126 ? 0.0f : static_cast<float>(x); }
 
+// x as a double, exactly, on its bits: the caller's DAZ would read a float denormal as zero in a conversion.
+inline double exact_double(float x) noexcept {
+  const std::uint32_t b = float_bits(x);
+  if ((b & 0x7F800000u) != 0) return double(x);
+  const double mag = double(b & 0x7FFFFFu) * 0x1p-149;  // an integer converts exactly; the product is normal
+  return (b >> 31) != 0 ? -mag : mag;
+}
+
 inline Recentred recentre(const SpanSetup& s) noexcept {
   double n0[3], dn[3], nm[3];
   for (int k = 0; k < 3; ++k) {
-    n0[k] = s.n0(k);
-    dn[k] = s.m > 0 ? double(s.dn(k)) : 0.0;
+    n0[k] = exact_double(s.n0(k));
+    dn[k] = s.m > 0 ? exact_double(s.dn(k)) : 0.0;
     nm[k] = n0[k] + double(s.m) * dn[k];
   }
   const double dd = dn[0] * dn[0] + dn[1] * dn[1] + dn[2] * dn[2];
