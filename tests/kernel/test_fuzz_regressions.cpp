@@ -5,6 +5,8 @@
 #include <spanshade/spanshade.h>
 #include <shader_state.hpp>
 
+#include "fp_control.hpp"
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -278,3 +280,34 @@ TEST(FuzzRegressions, PositionalSpanWhoseEndOverflowsIsShaded) {
 }
 
 }  // namespace
+
+// Gouraud on a span whose first normal has a denormal component and lies 2^-132 below the span's largest one
+// (light (0, 0, 2^-126), exponent 0): its end was normalized from float inputs that the caller's DAZ reads
+// as zero, so FTZ/DAZ turned the end's direction and every interpolated pixel moved (0.03 at pixel 0). Such a
+// pixel is a zero normal for exact (docs/MATH.md: the careful path's zero rule), and now for gouraud's ends too.
+TEST(FuzzRegressions, GouraudEndFarBelowItsSpanIsTheSameUnderFtzDaz) {
+  spanshade::ShadingSetup setup;
+  setup.material.diffuse = 0x1.ccccccp-1f;
+  setup.material.specular = 0.5f;
+  setup.material.exponent = 0.0f;
+  setup.lights[0].direction[0] = setup.lights[0].direction[1] = 0.0f;
+  setup.lights[0].direction[2] = 0x1p-126f;
+  spanshade::Span span;
+  span.count = 2033;
+  span.n0[0] = 0.0f;
+  span.n0[1] = 0x1.fcp-128f;  // denormal
+  span.n0[2] = 0x1.017fp-125f;
+  span.dn[0] = -0x1.99999ap-5f;
+  span.dn[1] = -0x1.999998p-5f;
+  span.dn[2] = 0.0f;
+  const std::uint64_t saved = spanshade::test::fp_control();
+  for (Isa isa : supported()) {
+    spanshade::Shader shader;
+    const std::vector<float> plain = shade(setup, Method::gouraud, isa, span, &shader);
+    spanshade::test::set_fp_control(saved | spanshade::test::kFlushDenormals);
+    const std::vector<float> flushed = shade(setup, Method::gouraud, isa, span, &shader);
+    spanshade::test::set_fp_control(saved);
+    EXPECT_EQ(plain, flushed) << spanshade::isa_name(isa);
+    EXPECT_EQ(plain[0], setup.material.ambient) << spanshade::isa_name(isa) << ": the end far below its span is a zero normal";
+  }
+}
