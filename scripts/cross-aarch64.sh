@@ -5,6 +5,7 @@
 #   scripts/cross-aarch64.sh --quick    the same with SPANSHADE_TEST_QUICK=1 and only the kernel tests (CI)
 #   scripts/cross-aarch64.sh --build    install and build only
 #   scripts/cross-aarch64.sh --probe    install and build only spanshade_crossarch (scripts/report.sh's NEON counts)
+#   scripts/cross-aarch64.sh --install  install only (CI, before jobs that run apt-get no more run side by side)
 #
 # Debian packages only: the cross compiler (crossbuild-essential-arm64), qemu-user, and with
 # `dpkg --add-architecture arm64` the arm64 -dev packages the build links (gtest, assimp, png; xsimd's
@@ -21,7 +22,8 @@ case "${1:-}" in
   --quick) mode=quick ;;
   --build) mode=build ;;
   --probe) mode=probe ;;
-  *) echo "usage: scripts/cross-aarch64.sh [--quick|--build|--probe]" >&2; exit 2 ;;
+  --install) mode=install ;;
+  *) echo "usage: scripts/cross-aarch64.sh [--quick|--build|--probe|--install]" >&2; exit 2 ;;
 esac
 
 # ---- install ----
@@ -52,6 +54,8 @@ if [ ${#missing[@]} -gt 0 ]; then
     "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
   fi
 fi
+
+[ "$mode" = install ] && exit 0
 
 # ---- build ----
 launcher=()

@@ -10,8 +10,11 @@ find_program(SPANSHADE_QEMU_X86_64 qemu-x86_64)
 if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   message(STATUS "not an x86-64 build: the qemu-x86_64 Nehalem/Haswell CPU-model tests are not registered")
 elseif(SPANSHADE_QEMU_X86_64)
-  # Every kernel suite (each runs per ISA; the unsupported ISAs skip) and the dispatch checks.
-  set(_qemu_filter "Dispatch*:AllIsas/*:Names.*")
+  # Nehalem: every kernel suite on scalar and sse41 (the higher ISAs skip) and the dispatch checks: an AVX, AVX2
+  # or AVX-512 instruction in the code those paths run is SIGILL there. Haswell adds only what Nehalem cannot
+  # see, an AVX-512 instruction in the avx2 paths: the avx2 instances of the suites and the dispatch checks.
+  set(_qemu_filter_Nehalem "Dispatch*:AllIsas/*:Names.*")
+  set(_qemu_filter_Haswell "Dispatch*:AllIsas/*/avx2:Names.*")
   foreach(model_isa IN ITEMS "Nehalem:sse41" "Haswell:avx2")
     string(REPLACE ":" ";" _pair ${model_isa})
     list(GET _pair 0 _model)
@@ -21,7 +24,7 @@ elseif(SPANSHADE_QEMU_X86_64)
     endif()
     add_test(NAME qemu_${_model}
              COMMAND ${SPANSHADE_QEMU_X86_64} -cpu ${_model} $<TARGET_FILE:spanshade_kernel_tests>
-                     --gtest_filter=${_qemu_filter})
+                     --gtest_filter=${_qemu_filter_${_model}})
     set_tests_properties(qemu_${_model} PROPERTIES
       TIMEOUT 900
       ENVIRONMENT "SPANSHADE_EXPECT_ISA=${_isa};SPANSHADE_TEST_QUICK=1;SPANSHADE_TEST_LAUNCHER=${SPANSHADE_QEMU_X86_64} -cpu ${_model}")
