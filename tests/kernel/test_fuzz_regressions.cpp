@@ -308,6 +308,7 @@ TEST(FuzzRegressions, GouraudEndFarBelowItsSpanIsTheSameUnderFtzDaz) {
     const std::vector<float> flushed = shade(setup, Method::gouraud, isa, span, &shader);
     spanshade::test::set_fp_control(saved);
     EXPECT_EQ(plain, flushed) << spanshade::isa_name(isa);
-    EXPECT_EQ(plain[0], setup.material.ambient) << spanshade::isa_name(isa) << ": the end far below its span is a zero normal";
+    EXPECT_EQ(plain[0], setup.material.ambient)
+        << spanshade::isa_name(isa) << ": the end far below its span is a zero normal";
   }
 }
