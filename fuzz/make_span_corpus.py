@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes seed inputs for fuzz/fuzz_span.cpp that decode to exact setups and spans (the issues' reproductions).
+"""Writes seed inputs for fuzz/fuzz_span.cpp that decode to exact setups and spans at the edges the kernels guard.
 
   fuzz/make_span_corpus.py [OUT_DIR]      (default: fuzz/corpus/fuzz_span)
 
@@ -91,7 +91,8 @@ def h(s):
     return float.fromhex(s)
 
 
-# Issue 14's reproductions (values as the issue gives them, %a).
+# Setups and spans at the edges the kernels guard, values exact in %a. The file names are the committed
+# corpus's: a rename could reorder the seeds that CI's seeded fuzz run (SPANSHADE_FUZZ_RUNS) replays.
 CASES = {
     "issue14-1-adaptive-small-magnitude": {
         "method": "adaptive", "tolerance": 0.5,

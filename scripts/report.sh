@@ -152,7 +152,7 @@ fi
 echo "report: spanshade_bench_micro ${micro_args[*]}" >&2
 "$bin/spanshade_bench_micro" "${micro_args[@]}" > "$out/micro.json"
 
-# Issue 13's comparison: the library against its lean-loop variant (bench/bench_lean.cpp), and the instructions
+# The library against its lean-loop variant (bench/bench_lean.cpp), and the instructions
 # per vector of each output: callgrind where valgrind runs (spanshade_loop_count, a few seconds), the
 # disassembly of every ISA's kernel objects in the full report (half a minute of objdump).
 echo "report: spanshade_bench_micro ${lean_args[*]}" >&2

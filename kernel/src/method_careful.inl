@@ -6,7 +6,7 @@
 //     kappa up to 1e7 in hostile inputs: LSBs off). Recentred on the pixel c nearest the vertex of |P|^2
 //     (computed once per span in double), P(i) = P(c) + (i - c) dn has |P(c)| <= |P(i)| and |(i - c) dn| <=
 //     2 |P(i)| (P(t*) is perpendicular to dn at the vertex t*), so each component is within ~4u |P(i)|: kappa
-//     no longer enters.
+//     does not enter.
 //   - The span is scaled by a power of two so that its longest end component is ~2^60: |P|^2 of any pixel at
 //     least 2^-90 of that is a normal float, with or without the caller's FTZ/DAZ (unscaled, a pixel 2^-25
 //     below its span's largest normal can have a denormal |P|^2). Shorter pixels, and zero ones, shade with

@@ -271,13 +271,13 @@ void rescale_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s) 
     for (int c = 0; c < 3; ++c) {
       top = exponent_bits(sp.n0[c]) > top ? exponent_bits(sp.n0[c]) : top;
       // A one-pixel span never uses dn (m = 0): a large dn must not keep a tiny n0 from being scaled up
-      // (fuzz_span: n0 ~ 2^-77 with dn ~ 2^-5 shaded ambient only, its |n0|^2 underflowing).
+      // (n0 ~ 2^-77 with dn ~ 2^-5 would shade ambient only, its |n0|^2 underflowing).
       if (sp.count > 1) top = exponent_bits(sp.dn[c]) + reach > top ? exponent_bits(sp.dn[c]) + reach : top;
     }
     if (top == kNoExponent || (top >= -40 && top <= 40)) continue;
     for (int c = 0; c < 3; ++c) {
       s.n0[c][k] = scale_bits(sp.n0[c], -top);
-      // ... and scaled with n0 it may overflow: |dn|^2 = inf times i = 0 is NaN (fuzz_span: exact-ieee gave 1).
+      // ... and scaled with n0 it may overflow: |dn|^2 = inf times i = 0 is NaN (exact-ieee would shade 1).
       s.dn[c][k] = sp.count > 1 ? scale_bits(sp.dn[c], -top) : 0.0f;
     }
   }

@@ -1,6 +1,6 @@
 // spanshade.h's output formula, rgba8 = round(255 clamp(I colour_c, 0, 1)) per channel with the clamp after
-// the colour, intensity output clamp(I, 0, 1) (issue 16 item 1: the kernel clamped I first, so a highlight on a
-// coloured material could never whiten), on every method, ISA and entry point.
+// the colour, intensity output clamp(I, 0, 1) (clamping I first would keep a highlight on a coloured material
+// from ever whitening), on every method, ISA and entry point.
 #include "support.hpp"
 #include "triangle_support.hpp"
 
@@ -14,8 +14,9 @@ std::uint32_t channel(std::uint32_t px, int c) { return (px >> (8 * c)) & 0xFFu;
 
 class RgbaFormula : public IsaTest {};
 
-// The issue's case: ambient 0.1, diffuse 0.7, specular 0.5, n = 32, colour (1, 0.5, 0.25), light and viewer +z,
-// N = +z: I = 1.3, so R = 255, G = round(255 * 0.65) = 166, B = round(255 * 0.325) = 83 (the kernel wrote 128, 64).
+// A highlight: ambient 0.1, diffuse 0.7, specular 0.5, n = 32, colour (1, 0.5, 0.25), light and viewer +z,
+// N = +z: I = 1.3, so R = 255, G = round(255 * 0.65) = 166, B = round(255 * 0.325) = 83 (clamping I first
+// would give 128, 64).
 TEST_P(RgbaFormula, HighlightsWhitenOnAColouredMaterial) {
   ShadingSetup setup;
   setup.material.ambient = 0.1f;

@@ -86,7 +86,7 @@ struct Plan {
   std::vector<bool> budgeted;
 };
 
-// The default point-light scene sets are the goal cells, on a budget (the full report runs them in
+// The default point-light scene sets are the goal's cells, on a budget (the full report runs them in
 // a few minutes): the meshes of 300-1500 triangles, view 0 only (every size), at most 7 shading and 3
 // whole-frame rounds. A scene given by --light / --viewer runs on every case of the plan instead.
 constexpr long long kBudgetMinTriangles = 300, kBudgetMaxTriangles = 1500;

@@ -3,7 +3,7 @@
 
   check_stability_json.py STABILITY.json
 
-- every family the "Robustness and embedding" issue lists and every shading method has a max-error record,
+- every family of FAMILIES and every shading method has a max-error record,
   with a finite error and pixels shaded (the "length 0, 1, 2, 3" family too: counts 1-3 shade pixels);
 - no NaN or out-of-[0, 1] output anywhere (nan_or_out_of_range == 0);
 - the drift sweep covers l in {16, 64, 256, 1024, 4096, 8192, 65535} x psi in {1, 10, 60} deg for both
@@ -22,7 +22,7 @@ import math
 import sys
 
 METHODS = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection", "adaptive"]
-# The families of the issue, by the names `spanshade stability` gives them (tools/stability/families.cpp).
+# The hostile-input families the library documents a behaviour for, by the names `spanshade stability` gives them (tools/stability/families.cpp).
 FAMILIES = [
     "psi 0 (identical ends)", "psi 179-179.99 (nearly antipodal)", "antipodal (Na + Nb = 0)",
     "psi 95-178 (> 90 deg)", "zero-length normals", "denormal normals (2^-140, 1e-41)",

@@ -9,7 +9,7 @@ import bench_data as bd
 from claim_sections import CLAIM_TRIANGLES, PRIMARY_TOLERANCE, adaptive_name, claim_meshes
 from md_format import fmt, fx
 
-# The project's goal for `adaptive` (issue "Make the paper's idea pay on SIMD").
+# The project's goal for `adaptive`: make the paper's idea pay on SIMD.
 GOAL_VS_EXACT, GOAL_VS_NAIVE, GOAL_FLOOR_RATIO = 1.3, 2.0, 1.3
 
 

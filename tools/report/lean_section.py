@@ -204,11 +204,11 @@ def call_instructions(callgrind):
 
 def intro(ctx):
     return [f"`spanshade_bench_micro`'s lean/ benchmarks (bench/bench_lean.cpp) time the library beside the reference "
-            "design of issue 13, built into the benchmarks (bench/lean_loop.hpp: W spans at a time with their records "
+            "design, built into the benchmarks (bench/lean_loop.hpp: W spans at a time with their records "
             "copied into lanes, per lane the dot-form coefficients, then per span a plain loop over its vectors with one "
             "rsqrt and one Newton step, or none for the floor, and a masked store for the last vector; it keeps none of "
             "the library's contracts, its shading model, clamps and RGBA8 rounding are the library's, and its output "
-            "is checked against the library's before it is timed). Spans: issue 13's, unit ends 20 deg apart with "
+            "is checked against the library's before it is timed). Spans: unit ends 20 deg apart with "
             "their bisector within 40 deg of +z, ~4096 pixels per call (len:1-40: uniform lengths); light L = "
             "normalize(1, 1, 2) and three more for lights:4, H = normalize(L + V) as half vectors, ambient 0.1, diffuse "
             "0.6, specular 0 or 0.3 with n = 32. Each iteration times both kernels once, in alternating order "
@@ -241,9 +241,12 @@ def summary_line(cells):
             "library is faster): " + "; ".join(parts) + tail + ".")
 
 
+TITLE = "## Lean kernels against the reference design"
+
+
 def section(lean_path, appendix_link=None):
     """Lines of the main file's section: one summary line and a link to the appendix."""
-    lines = ["## Lean kernels against the reference design (issue 13)", ""]
+    lines = [TITLE, ""]
     if not lean_path:
         return lines + ["*Not measured in this report (no lean/ benchmarks).*", ""]
     _, cells = load(lean_path)
