@@ -7,7 +7,16 @@ if(SPANSHADE_PYTHON3 AND TARGET spanshade_cli AND TARGET spanshade_raster)
     COMMAND sh -c "${SPANSHADE_TEST_RUNNER} \"$0\" bench --quick --size 128 --mesh procedural:icosphere-320 --rounds 1 --frame-rounds 1 --json \"$1\" >/dev/null && \"$2\" \"$3\" --bench \"$1\""
       $<TARGET_FILE:spanshade_cli> ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json
       ${SPANSHADE_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/report/check_bench_json.py)
-  set_tests_properties(bench_cli_json PROPERTIES TIMEOUT 300)
+  set_tests_properties(bench_cli_json PROPERTIES TIMEOUT 300 FIXTURES_SETUP bench_smoke_json)
+  # BENCHMARKS.md's layout from that JSON (tools/report/check_benchmarks_md.py): the main file under 250 lines,
+  # summary first, machine last, every appendix written, linked and linking back. The JSON stands in for the
+  # high-resolution run too, so that section's code runs.
+  add_test(NAME benchmarks_md_layout
+    COMMAND sh -c "\"$0\" \"$1\" --bench \"$3\" --hires \"$3\" --isa-loops-skipped test -o \"$4\" >/dev/null && \"$0\" \"$2\" \"$4\""
+      ${SPANSHADE_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/report/make_benchmarks_md.py
+      ${PROJECT_SOURCE_DIR}/tools/report/check_benchmarks_md.py ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json
+      ${CMAKE_CURRENT_BINARY_DIR}/benchmarks_md/BENCHMARKS.md)
+  set_tests_properties(benchmarks_md_layout PROPERTIES FIXTURES_REQUIRED bench_smoke_json)
   # --size replaces the frame sizes (the report's high-resolution run uses it).
   add_test(NAME bench_cli_size
     COMMAND sh -c "${SPANSHADE_TEST_RUNNER} \"$0\" bench --quick --size 96 --isa scalar --mesh procedural:icosphere-320 --rounds 1 --frame-rounds 1 --json \"$1\" >/dev/null && grep -q '\"width\": 96' \"$1\""

@@ -22,7 +22,8 @@ import math
 import sys
 
 METHODS = ["exact-naive", "exact", "exact-ieee", "gouraud", "lyon", "angular", "bisection", "adaptive"]
-# The hostile-input families the library documents a behaviour for, by the names `spanshade stability` gives them (tools/stability/families.cpp).
+# The hostile-input families the library documents a behaviour for, by the names `spanshade stability` gives
+# them (tools/stability/families.cpp).
 FAMILIES = [
     "psi 0 (identical ends)", "psi 179-179.99 (nearly antipodal)", "antipodal (Na + Nb = 0)",
     "psi 95-178 (> 90 deg)", "zero-length normals", "denormal normals (2^-140, 1e-41)",

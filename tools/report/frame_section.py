@@ -1,10 +1,11 @@
-"""The "Whole frames" section of BENCHMARKS.md: raster + shade per covered pixel, the shading share, thread
-scaling, and Mesa's llvmpipe on the same scenes.
+"""The "Whole frames" section of BENCHMARKS.md (raster + shade per covered pixel: `exact` at every ISA, and Mesa's
+llvmpipe on the same scenes) and its appendix (every method with its shading share and thread scaling, and
+llvmpipe's images compared with spanshade's).
 
 From the `spanshade bench --json` "frame" records (raster::FrameContext::render on 1 and N threads) and the
 "shade" records of the same frames (shading only), and from `spanshade_llvmpipe` JSON files (one per mesh and
 thread count; scripts/report.sh writes them, or a file saying why it could not). Every figure is computed
-from those files; the constants are the goal of issue 17, stated where used.
+from those files; the constants are the project's goals for whole frames, stated where used.
 """
 import json
 import os
@@ -13,7 +14,7 @@ import bench_data as bd
 from claim_sections import CLAIM_TRIANGLES, PRIMARY_TOLERANCE
 from md_format import fmt, fx
 
-# Issue 17's goal: a whole `exact` Phong frame at 1024x1024 on one thread at most this fraction of llvmpipe's
+# The goal: a whole `exact` Phong frame at 1024x1024 on one thread at most this fraction of llvmpipe's
 # single-threaded Phong frame (and faster than its constant-colour frame); on all cores at least this scaling.
 GOAL_VS_LLVMPIPE, GOAL_SCALING, GOAL_SIZE = 0.5, 1.8, 1024
 
@@ -57,18 +58,30 @@ def load_llvmpipe(paths):
     return runs, skipped
 
 
-def section(records, llvmpipe_paths, default_isa):
+def _frames(records, default_isa):
+    """(frame records with thread counts, the thread counts, the ISA the sections show) of a run."""
     frames = [r for r in records if r.get("kind") == "frame" and "threads" in r]
+    threads = sorted({r["threads"] for r in frames})
+    isa = default_isa if any(r["isa"] == default_isa for r in frames) else (bd.isas_in(frames) or ["?"])[-1]
+    return frames, threads, isa
+
+
+def _claim_sizes(frames):
+    lo, hi = CLAIM_TRIANGLES
+    claim = [r for r in frames if lo <= r["triangles"] <= hi]
+    return claim, sorted({(r["width"], r["height"]) for r in claim}, reverse=True)
+
+
+def section(records, llvmpipe_paths, default_isa, appendix_link=None):
+    """The main file's section: what a frame is, `exact` at every ISA, and llvmpipe beside it."""
+    frames, threads, isa = _frames(records, default_isa)
     lines = ["## Whole frames: the rasterizer, threads, and llvmpipe", ""]
     if not frames:
         return lines + ["No whole-frame records with thread counts in this run (a bench older than the frame "
                         "context).", ""]
-    shade = bd.shade_records(records)
-    threads = sorted({r["threads"] for r in frames})
     many = threads[-1]
-    isa = default_isa if any(r["isa"] == default_isa for r in frames) else bd.isas_in(frames)[-1]
     lo, hi = CLAIM_TRIANGLES
-    claim = [r for r in frames if lo <= r["triangles"] <= hi]
+    claim, sizes = _claim_sizes(frames)
     passes = sorted({r.get("pass", "?") for r in frames})
     lines.append(
         "Each frame is `raster::FrameContext::render()`: float vertex transform, back faces culled on closed meshes "
@@ -76,14 +89,45 @@ def section(records, llvmpipe_paths, default_isa):
         "per band a SIMD depth pass writing depth and triangle ids, then every triangle's visible runs shaded once "
         f"through `shade_triangle()` (pass: {', '.join(passes)}). Buffers belong to the reused context: no "
         "allocation or page fault per frame. Time per frame over covered pixels (median of the interleaved "
-        f"rounds); the shading share is the same frame's shading-only time (the bench's `shade` record, "
-        f"`shade_triangle()` entry where it has one) over the whole frame's. Threads: {', '.join(map(str, threads))} "
+        f"rounds). Threads: {', '.join(map(str, threads))} "
         f"(extra threads pinned to the other CPUs). ISA {isa} (the default) unless stated; `adaptive` at "
         f"{PRIMARY_TOLERANCE:g} LSB.")
+    if appendix_link:
+        lines.append(f"Every method with its shading share and thread scaling, and llvmpipe's images compared "
+                     f"with spanshade's: {appendix_link}.")
     lines.append("")
 
-    # All methods, claim meshes, per material and size.
-    sizes = sorted({(r["width"], r["height"]) for r in claim}, reverse=True)
+    # exact at every ISA, one thread.
+    lines.append(f"**`exact`, every ISA, one thread, {lo}-{hi}-triangle meshes** (ns per covered pixel; the raster's "
+                 "SIMD loops follow the shader's ISA: AVX-512, AVX2, scalar for sse41 and scalar)")
+    lines.append("")
+    isas = bd.isas_in(frames)
+    lines.append("| material | size | " + " | ".join(isas) + " |")
+    lines.append("|---|---|" + "---|" * len(isas))
+    for mat in bd.MATERIALS:
+        for w, h in sizes:
+            cells = [fmt(_weighted_ns([r for r in claim if r["material"] == mat and (r["width"], r["height"]) == (w, h)
+                                       and r["isa"] == i and r["method"] == "exact" and r["threads"] == 1]))
+                     for i in isas]
+            lines.append(f"| {mat} | {w}x{h} | " + " | ".join(cells) + " |")
+    lines.append("")
+
+    lines += _llvmpipe(frames, llvmpipe_paths, isa, many)
+    return lines
+
+
+def appendix(records, llvmpipe_paths, default_isa):
+    """Every method's whole frames (time, shading share, thread scaling) and the images beside llvmpipe's."""
+    frames, threads, isa = _frames(records, default_isa)
+    if not frames:
+        return []
+    shade = bd.shade_records(records)
+    many = threads[-1]
+    lo, hi = CLAIM_TRIANGLES
+    claim, sizes = _claim_sizes(frames)
+    lines = ["## Whole frames, every method", "",
+             "The shading share is the same frame's shading-only time (the bench's `shade` record, `shade_triangle()` "
+             "entry where it has one) over the whole frame's.", ""]
     lines.append(f"**Every method, {lo}-{hi}-triangle meshes, ISA {isa}** (ns per covered pixel over all their frames "
                  f"and views; scaling = 1-thread time / {many}-thread time, geometric mean over frames)")
     lines.append("")
@@ -107,27 +151,11 @@ def section(records, llvmpipe_paths, default_isa):
                              f"{fmt(_weighted_ns(par)) if many > 1 else 'n/a'} | "
                              f"{fx(bd.geomean(scal)) if scal else 'n/a'} |")
     lines.append("")
-
-    # exact at every ISA, one thread.
-    lines.append(f"**`exact`, every ISA, one thread, {lo}-{hi}-triangle meshes** (ns per covered pixel; the raster's "
-                 "SIMD loops follow the shader's ISA: AVX-512, AVX2, scalar for sse41 and scalar)")
-    lines.append("")
-    isas = bd.isas_in(frames)
-    lines.append("| material | size | " + " | ".join(isas) + " |")
-    lines.append("|---|---|" + "---|" * len(isas))
-    for mat in bd.MATERIALS:
-        for w, h in sizes:
-            cells = [fmt(_weighted_ns([r for r in claim if r["material"] == mat and (r["width"], r["height"]) == (w, h)
-                                       and r["isa"] == i and r["method"] == "exact" and r["threads"] == 1]))
-                     for i in isas]
-            lines.append(f"| {mat} | {w}x{h} | " + " | ".join(cells) + " |")
-    lines.append("")
-
-    lines += _llvmpipe(frames, shade, llvmpipe_paths, isa, many)
+    lines += _images_compared(llvmpipe_paths)
     return lines
 
 
-def _llvmpipe(frames, shade, paths, isa, many):
+def _llvmpipe(frames, paths, isa, many):
     lines = ["### Beside Mesa's llvmpipe", ""]
     runs, skipped = load_llvmpipe(paths)
     if not runs:
@@ -191,8 +219,15 @@ def _llvmpipe(frames, shade, paths, isa, many):
                      f"[{min(scal):.2f}-{max(scal):.2f}] over {len(scal)} frames (goal {GOAL_SCALING:g}x: "
                      f"{'**met**' if g >= GOAL_SCALING else 'not met'}).")
     lines.append("")
-    lines.append("**Images compared** (llvmpipe's single-thread Phong image against spanshade's `exact` frame of the "
-                 "same scene, per pixel: coverage, and the largest channel difference where both cover)")
+    return lines
+
+
+def _images_compared(paths):
+    runs, _ = load_llvmpipe(paths)
+    if not runs:
+        return []
+    lines = ["**Images compared** (llvmpipe's single-thread Phong image against spanshade's `exact` frame of the "
+             "same scene, per pixel: coverage, and the largest channel difference where both cover)"]
     lines.append("")
     lines.append("| mesh | covered (llvmpipe) | covered (spanshade) | only llvmpipe | only spanshade | max channel diff | "
                  "mean channel diff | pixels > 1 apart |")

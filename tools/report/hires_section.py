@@ -1,4 +1,5 @@
-"""The "High resolution" section of BENCHMARKS.md, from the report's high-resolution `spanshade bench` runs.
+"""The "High resolution" section of BENCHMARKS.md and its per-mesh appendix, from the report's high-resolution
+`spanshade bench` runs.
 
 scripts/report.sh runs `spanshade bench` on a few low- and mid-poly meshes at 2048x2048 (one run per ISA), where the
 visible runs are long: the regime in which adaptive normalization has the most to save. Every figure comes
@@ -30,22 +31,19 @@ def _stats_cell(recs):
     return "n/a" if g is None else f"{fx(g)} [{mn:.2f}-{mx:.2f}]", g
 
 
-def section(paths):
-    lines = [TITLE, ""]
+def _cells(paths):
+    """(the appendix's lines or None without runs, the cells that reach the goal, the files missing)."""
     runs, missing = _load_runs(paths)
     if not paths or not runs:
-        what = ", ".join(f"`{p}`" for p in missing) if missing else "no high-resolution JSON was given"
-        return lines + [f"Not measured in this report: {what} (`scripts/report.sh` writes it with its "
-                        "high-resolution `spanshade bench` runs; a report made by an older script has none).", ""]
+        return None, [], missing
     records = [r for _, recs in runs for r in bd.shade_records(recs)]
     metas = [m for m, _ in runs]
     sizes = sorted({s for m in metas for s in m.get("sizes", [])})
-    lines.append(f"Shading only, sizes {', '.join(sizes)}, views {metas[0].get('views')}, "
-                 f"{metas[0].get('rounds')} rounds; `adaptive` at {PRIMARY_TOLERANCE:g} LSB through each entry and "
-                 "`floor` through its faster entry per frame, against `exact` through its faster entry "
-                 "(speedup_vs_exact, geometric mean [min-max] over views). Error: the largest over both adaptive "
-                 "entries. Runs:")
-    lines.append("")
+    lines = [f"Shading only, sizes {', '.join(sizes)}, views {metas[0].get('views')}, "
+             f"{metas[0].get('rounds')} rounds; `adaptive` at {PRIMARY_TOLERANCE:g} LSB through each entry and "
+             "`floor` through its faster entry per frame, against `exact` through its faster entry "
+             "(speedup_vs_exact, geometric mean [min-max] over views). Error: the largest over both adaptive "
+             "entries. Runs:", ""]
     for m in metas:
         lines.append(f"- `{m.get('command_line', '?')}`: ISAs {', '.join(m.get('isas', []))}, commit "
                      f"`{m.get('commit', '?')}`, {fmt(m.get('elapsed_s'), 4)} s")
@@ -77,10 +75,32 @@ def section(paths):
                 lines.append(f"| {mesh} | {tris} | {isa} | {mat} | {mean_px:.1f} | {cells[0]} | {cells[1]} | {room} | "
                              f"{fmt(max(r['max_err_lsb'] for r in ad))} |")
     lines.append("")
+    return lines, reached, missing
+
+
+def _reached_line(reached):
     if reached:
-        lines.append(f"Cells where `adaptive` reaches >= {GOAL_VS_EXACT:g}x `exact` (geometric mean): "
-                     + "; ".join(reached) + ".")
-    else:
-        lines.append(f"No cell reaches {GOAL_VS_EXACT:g}x `exact` (geometric mean over views), through either entry.")
-    lines.append("")
-    return lines
+        return (f"Cells where `adaptive` reaches >= {GOAL_VS_EXACT:g}x `exact` (geometric mean): "
+                + "; ".join(reached) + ".")
+    return f"No cell reaches {GOAL_VS_EXACT:g}x `exact` (geometric mean over views), through either entry."
+
+
+def section(paths, appendix_link=None):
+    """The main file's section: which cells reach the goal, and where the per-mesh table is."""
+    lines = [TITLE, ""]
+    body, reached, missing = _cells(paths)
+    if body is None:
+        what = ", ".join(f"`{p}`" for p in missing) if missing else "no high-resolution JSON was given"
+        return lines + [f"Not measured in this report: {what} (`scripts/report.sh` writes it with its "
+                        "high-resolution `spanshade bench` runs; a report made by an older script has none).", ""]
+    lines.append("Shading only, low- and mid-poly meshes at high resolution, where the visible runs are long: "
+                 "the regime in which adaptive normalization has the most to save. " + _reached_line(reached)
+                 + (f" Per mesh, ISA and material: {appendix_link}." if appendix_link else ""))
+    return lines + [""]
+
+
+def appendix(paths):
+    body, reached, _ = _cells(paths)
+    if body is None:
+        return []
+    return [TITLE, ""] + body + [_reached_line(reached), ""]

@@ -8,13 +8,14 @@
 Every number in the document is computed from the JSON files (or copied from their metadata); the only
 constants are the paper's claim (20-30 %, 300-1500 triangles) and the project's thresholds used to
 classify results, which are stated where they are used. The sections live in summary_section.py,
-claim_sections.py, goal_section.py, frame_section.py, hires_section.py, hosts_section.py, pointlight_section.py, stability_section.py, isa_loop_section.py,
-lean_section.py and micro_table.py; the rest are here.
+claim_sections.py, goal_section.py, frame_section.py, hires_section.py, hosts_section.py, pointlight_section.py,
+stability_section.py, isa_loop_section.py, lean_section.py and micro_table.py; the rest are here.
 
 Layout: BENCHMARKS.md opens with the summary table, the error-against-time plots and the verdict, then the
-short sections a reader needs, then the list of appendices, then machine and commands. The long tables are
-appendices, one file each under --appendix-dir (default: docs/benchmarks/ beside the output), listed in
-APPENDICES below: to add one, write a function returning its lines and add a row there.
+short sections a reader needs (each a few lines, computed from the same JSON, linking to its appendix), then
+the list of appendices, then machine and commands. The long tables are appendices, one file each under
+--appendix-dir (default: docs/benchmarks/ beside the output), listed in APPENDICES below: to add one, write a
+function returning its lines and add a row there.
 """
 import argparse
 import os
@@ -141,11 +142,25 @@ def section_all_methods(records):
     return lines
 
 
+DIRECTIONS_MD = os.path.join(os.path.dirname(os.path.abspath(__file__)), "adaptive_directions.md")
+
+
 def section_directions():
     """The record of the directions tried for `adaptive` (development measurements, a static file)."""
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "adaptive_directions.md")
-    with open(path) as f:
+    with open(DIRECTIONS_MD) as f:
         return f.read().rstrip("\n").split("\n") + [""]
+
+
+def section_directions_link(appendix_link):
+    """The main file's pointer to that record: how many directions, how many kept (counted from the file)."""
+    lines = section_directions()
+    rows = [ln for ln in lines if ln.startswith("| ") and not ln.startswith("| direction")]
+    verdicts = [ln.rstrip(" |").rsplit("|", 1)[-1].strip() for ln in rows]
+    kept, dropped = sum(v.startswith("yes") for v in verdicts), sum(v.startswith("no") for v in verdicts)
+    return [lines[0], "",
+            f"{len(rows)} directions tried during development, each with its measured effect and whether it was kept "
+            f"({kept} kept, {dropped} dropped, {len(rows) - kept - dropped} kept in part or measurements only): "
+            f"{appendix_link}; [docs/EXPERIMENTS.md](docs/EXPERIMENTS.md) has the harnesses and every figure.", ""]
 
 
 def section_plots(images_dir, out_dir):
@@ -176,35 +191,59 @@ def section_micro(micro_path):
             "### Cycles per pixel against the operation-count floor", "", micro_table.cycles_table(ctx, results)]
 
 
-# The appendices: (file name, title, function of the parsed arguments and records returning its lines; an
-# empty list leaves the appendix out). Other report sections with long tables belong here.
+# The appendices: (file name, title, function of the parsed arguments and the run's records returning its
+# lines; an empty list leaves the appendix out). The main file keeps one short section per topic and links
+# here for the long tables.
 APPENDICES = [
-    ("per-mesh.md", "`adaptive` per mesh, 300-1500 triangles", lambda a, records: section_claim_meshes(records)),
-    ("all-methods.md", "All methods, all frames", lambda a, records: section_all_methods(records)),
-    ("micro.md", "Micro-benchmarks and cycles per pixel", lambda a, records: section_micro(a.micro)),
-    ("lean.md", "Lean kernels against the reference design (issue 13)",
-     lambda a, records: lean_section.appendix(a.lean, a.loop_counts, a.loop_static)),
-    ("stability.md", "Stability", lambda a, records: stability_section.section(a.stability) if a.stability else []),
+    ("per-mesh.md", "`adaptive` per mesh, 300-1500 triangles", lambda a, run: section_claim_meshes(run.records)),
+    ("all-methods.md", "All methods, all frames", lambda a, run: section_all_methods(run.records)),
+    ("frames.md", "Whole frames, every method",
+     lambda a, run: frame_section.appendix(run.records, a.llvmpipe, run.meta.get("default_isa"))),
+    ("high-resolution.md", "High resolution, per mesh", lambda a, run: hires_section.appendix(a.hires)),
+    ("point-lights.md", "Point lights and a local viewer, every cell",
+     lambda a, run: pointlight_section.appendix(run.all_records)),
+    ("directions.md", "Directions tried for `adaptive`", lambda a, run: section_directions()),
+    ("hooks.md", "Per-span hooks", lambda a, run: hosts_section.appendix(run.host_records)),
+    ("arm.md", "ARM (AArch64 NEON) instructions per pixel", lambda a, run: isa_loop_section.appendix(a.isa_loops)),
+    ("micro.md", "Micro-benchmarks and cycles per pixel", lambda a, run: section_micro(a.micro)),
+    ("lean.md", "Lean kernels against the reference design",
+     lambda a, run: lean_section.appendix(a.lean, a.loop_counts, a.loop_static)),
+    ("stability.md", "Stability", lambda a, run: stability_section.section(a.stability) if a.stability else []),
 ]
 
 
-def write_appendices(a, records, appendix_dir, out_dir):
-    """Writes each appendix file; returns the main file's list of links."""
+class Run:
+    """The bench run's records as the sections read them."""
+
+    def __init__(self, bench_path):
+        self.meta, self.all_records = bd.load(bench_path)
+        # The directional sections read directional scenes only; point lights have their own section.
+        self.records = pointlight_section.directional_records(self.all_records)
+        self.host_records = bd.load(bench_path, host_entries=True)[1]
+
+
+def write_appendices(a, run, appendix_dir, out_dir):
+    """Writes each appendix file; returns the main file's list of links and {file name: link} of those written."""
     os.makedirs(appendix_dir, exist_ok=True)
     links = ["## Appendices", ""]
+    written = {}
     for name, title, make in APPENDICES:
-        body = make(a, records)
-        if not body:
-            continue
+        body = make(a, run)
         path = os.path.join(appendix_dir, name)
+        if not body:
+            if os.path.exists(path):
+                os.remove(path)  # a file from an earlier report that this run's inputs no longer make
+            continue
         back = os.path.relpath(os.path.abspath(a.output), appendix_dir)
         with open(path, "w") as f:
             f.write("\n".join([f"# Benchmarks appendix: {title}", "",
                                f"Part of [BENCHMARKS.md]({back}), generated with it by "
                                "`tools/report/make_benchmarks_md.py` from the same JSON; do not edit by hand.", ""]
                               + body).rstrip() + "\n")
-        links.append(f"- [{title}]({os.path.relpath(path, out_dir)})")
-    return links + [""]
+        rel = os.path.relpath(path, out_dir)
+        links.append(f"- [{title}]({rel})")
+        written[name] = f"[appendix]({rel})"
+    return links + [""], written
 
 
 def main():
@@ -228,11 +267,10 @@ def main():
     ap.add_argument("-o", "--output", default="BENCHMARKS.md")
     ap.add_argument("--appendix-dir", help="where the appendix files go (default: docs/benchmarks/ beside --output)")
     a = ap.parse_args()
-    meta, all_records = bd.load(a.bench)
-    if not all_records:
+    run = Run(a.bench)
+    meta, records = run.meta, run.records
+    if not run.all_records:
         sys.exit(f"make_benchmarks_md.py: no records in {a.bench}")
-    # The directional sections read directional scenes only; point lights have their own section.
-    records = pointlight_section.directional_records(all_records)
     micro_ctx = micro_table.load(a.micro)[0] if a.micro else None
     out_dir = os.path.dirname(os.path.abspath(a.output))
     lines = ["# spanshade benchmarks", "",
@@ -241,20 +279,20 @@ def main():
              "is computed from those files. The machine is a shared 2-core VM, so timings carry noise; the ranges "
              "show how much.", ""]
     appendix_dir = a.appendix_dir or os.path.join(out_dir, "docs", "benchmarks")
+    appendix_list, link = write_appendices(a, run, appendix_dir, out_dir)
     lines += summary_section.section(records)
     lines += section_plots(os.path.abspath(a.images), out_dir)
     lines += section_verdict(records)
     lines += section_goal(records)
-    lines += frame_section.section(records, a.llvmpipe, meta.get("default_isa"))
-    lines += hires_section.section(a.hires)
-    lines += pointlight_section.section(all_records)
-    lines += section_directions()
-    lines += hosts_section.section(bd.load(a.bench, host_entries=True)[1])
-    lines += isa_loop_section.section(a.isa_loops, a.isa_loops_skipped)
-    lines += lean_section.section(a.lean, "[appendix](" + os.path.relpath(os.path.join(appendix_dir, "lean.md"), out_dir)
-                                  + ")")
+    lines += frame_section.section(records, a.llvmpipe, meta.get("default_isa"), link.get("frames.md"))
+    lines += hires_section.section(a.hires, link.get("high-resolution.md"))
+    lines += pointlight_section.section(run.all_records, link.get("point-lights.md"))
+    lines += section_directions_link(link["directions.md"])
+    lines += hosts_section.section(run.host_records, link.get("hooks.md"))
+    lines += isa_loop_section.section(a.isa_loops, a.isa_loops_skipped, link.get("arm.md"))
+    lines += lean_section.section(a.lean, link.get("lean.md"))
     lines += section_method(meta, records)
-    lines += write_appendices(a, records, appendix_dir, out_dir)
+    lines += appendix_list
     lines += section_machine(meta, micro_ctx, a.command)
     with open(a.output, "w") as f:
         f.write("\n".join(lines).rstrip() + "\n")
