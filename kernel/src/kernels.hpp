@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "kernel_table.hpp"
 #include "method_traits.hpp"
@@ -57,7 +58,7 @@ SPANSHADE_INLINE void shade_one(const Shading<Arch, V>& sh, const SpanArgs& args
     bool done = false;
     if constexpr (M == Method::angular) done = shade_angular<Arch, V>(sh.p, args, s);
     if constexpr (M == Method::bisection) done = shade_bisection<Arch, V>(sh.p, args, s);
-    if constexpr (M == Method::adaptive) done = shade_adaptive<Arch, V, Tight>(sh, args, s);
+    if constexpr (M == Method::adaptive) done = shade_adaptive<Arch, V, Tight>(sh, args, AdaptiveSpan{s});
     // The method's own fallback: exact per pixel.
     if (!done) shade_exact<Arch, V, RFrom::rsqrt_nr, Tight && !kSlerp>(sh, args, s);
   }
@@ -81,10 +82,14 @@ inline SpanArgs args_of(const SpanJob& j) noexcept {
   return SpanArgs{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba};
 }
 
+// The setup batch of method M: adaptive's keeps its tiers too.
+template <Method M>
+using BatchOf = std::conditional_t<M == Method::adaptive, AdaptiveBatch, SpanBatch>;
+
 // Shades the spans in slots [0, n) of a setup batch whose every span is in state kSpanOk; job(k) gives slot
 // k's count and outputs.
 template <class Arch, Method M, Variant V, class Job>
-SPANSHADE_INLINE void shade_batch(const Shading<Arch, V>& sh, const SpanBatch& batch, int n, Job&& job) noexcept {
+SPANSHADE_INLINE void shade_batch(const Shading<Arch, V>& sh, const BatchOf<M>& batch, int n, Job&& job) noexcept {
   for (int k = 0; k < n; ++k) {
     const SpanArgs args = job(k);
     shade_ok<Arch, M, V>(sh, args, SpanSetup{batch, k, args.count, args.count - 1});
@@ -95,10 +100,10 @@ SPANSHADE_INLINE void shade_batch(const Shading<Arch, V>& sh, const SpanBatch& b
 // tested. Out of line, so that the common loop stays small (and its constants in registers: none escapes).
 template <class Arch, Method M, Variant V>
 __attribute__((noinline)) void shade_batch_careful(const Prepared& p, const SpanJob* part, int n,
-                                                   SpanBatch& batch) noexcept {
+                                                   BatchOf<M>& batch) noexcept {
   if constexpr (M == Method::adaptive) {
-    careful_setup<Arch, SetupNeeds<Arch, M, V>>(p, part, n, batch,
-                                                [&](SpanBatch& b, int v) { classify_lanes<Arch, V, true>(p, b, v); });
+    careful_setup<Arch, SetupNeeds<Arch, M, V>>(
+        p, part, n, batch, [&](AdaptiveBatch& b, int v) { classify_lanes<Arch, V, true>(p, b, v); });
   } else {
     careful_setup<Arch, SetupNeeds<Arch, M, V>>(p, part, n, batch, [](SpanBatch&, int) {});
   }
@@ -112,22 +117,6 @@ __attribute__((noinline)) void shade_batch_careful(const Prepared& p, const Span
     }
     shade_one<Arch, M, V, false>(sh, args, SpanSetup{batch, k, args.count, args.count - 1, true});
   }
-}
-
-// adaptive: when every span of the batch is tier 0 (their constants already folded into the dot products),
-// run the loop with r = 1 for all of them: one predictable branch per batch (smooth regions give whole
-// batches of tier 0) instead of an unpredictable one per span. Bit-identical to the mixed-batch loop.
-template <class Arch, Variant V, class Job>
-SPANSHADE_INLINE bool shade_batch_if_flat(const Shading<Arch, V>& sh, const SpanBatch& batch, int n,
-                                          Job&& job) noexcept {
-  for (int k = 0; k < n; ++k) {
-    if (batch.tier[k] != 0) return false;
-  }
-  for (int k = 0; k < n; ++k) {
-    const SpanArgs args = job(k);
-    dot_form_loop<Arch, V, RFrom::unit>(sh, args, SpanSetup{batch, k, args.count, args.count - 1});
-  }
-  return true;
 }
 
 // A single span (shade_span, a rasterizer's per-span hook): its setup in one scalar lane (the same IEEE
@@ -166,7 +155,7 @@ template <class Arch, Method M, Variant V>
 __attribute__((noinline)) void shade_batches(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
   using Needs = SetupNeeds<Arch, M, V>;
   const Shading<Arch, V> sh(p);
-  SpanBatch batch;
+  BatchOf<M> batch;
   for (std::int32_t first = 0; first < n; first += kBatch) {
     const int in_batch = n - first < kBatch ? static_cast<int>(n - first) : kBatch;
     const SpanJob* part = jobs + first;
@@ -174,7 +163,7 @@ __attribute__((noinline)) void shade_batches(const Prepared& p, const SpanJob* j
     bool common;
     if constexpr (M == Method::adaptive) {
       common = setup_batch<Arch, Needs>(p, part, in_batch, batch,
-                                        [&](SpanBatch& b, int v) { classify_lanes<Arch, V, false>(p, b, v); });
+                                        [&](AdaptiveBatch& b, int v) { classify_lanes<Arch, V, false>(p, b, v); });
       if (common && shade_batch_if_flat<Arch, V>(sh, batch, in_batch, job)) continue;
     } else {
       common = setup_batch<Arch, Needs>(p, part, in_batch, batch, [](SpanBatch&, int) {});

@@ -27,6 +27,78 @@
 // The error against float64 standard Phong is then within tolerance_lsb (prepare() splits the budget).
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
+// adaptive's batch: the common setup and what classify_lanes decides for each span.
+struct AdaptiveBatch : SpanBatch {
+  alignas(64) std::int32_t tier[kBatch];  // which normalization each span needs
+  alignas(64) float fit_error[kBatch];    // tier 1's error bound for the whole span (it scales with length^3)
+  alignas(64) float a2[kMaxLights][kBatch],
+      e2[kMaxLights][kBatch];  // tiers 0-1: kd L.N ~ a + i (b + i a2), likewise H.N
+};
+// One span of an AdaptiveBatch: SpanSetup's accessors and the tier's. adaptive's spans are always lanes of an
+// AdaptiveBatch (kernels.hpp's BatchOf), so the downcast in fits() is to the batch's own type.
+struct AdaptiveSpan : SpanSetup {
+  const AdaptiveBatch& fits() const noexcept { return static_cast<const AdaptiveBatch&>(batch); }
+  int tier() const noexcept { return fits().tier[k]; }
+  float fit_error() const noexcept { return fits().fit_error[k]; }
+  float a2(int l) const noexcept { return fits().a2[l][k]; }
+  float e2(int l) const noexcept { return fits().e2[l][k]; }
+};
+
+// Tiers 0-1 of one span, broadcast: the dot products' quadratics kd L.N ~ a + i (b + i a2), likewise H.N.
+template <class Arch, Variant V>
+struct FitCoef : Coef<Arch, V> {
+  typename Lanes<Arch>::F a2[Coef<Arch, V>::kLights], e2[Coef<Arch, V>::kLights];
+};
+template <class Arch, Variant V, class Sh, class S>
+SPANSHADE_INLINE FitCoef<Arch, V> fit_coef_of(const Sh& sh, const S& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  FitCoef<Arch, V> c;
+  for (int l = 0; l < sh.count(); ++l) {
+    c.a[l] = broadcast<F>(s.a(l));
+    c.b[l] = broadcast<F>(s.b(l));
+    c.a2[l] = broadcast<F>(s.a2(l));
+    if constexpr (kSpecular<V>) {
+      c.e[l] = broadcast<F>(s.e(l));
+      c.f[l] = broadcast<F>(s.f(l));
+      c.e2[l] = broadcast<F>(s.e2(l));
+    }
+  }
+  return c;
+}
+
+// Tier 1 (and tier 0 in mixed batches): the normalized dot products as quadratics in i, fitted
+// through three normalized nodes by classify_lanes; no per-pixel normalization. Summed as floor_pixel sums:
+// with a2 = e2 = 0 (tier 0) fma(0, i, b) = b exactly, so a span shades to the same bits in a batch of tier-0
+// spans (floor_pixel) and in a mixed one (this loop): shade_spans() == shade_span().
+template <class Arch, Variant V, class C>
+SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Shading<Arch, V>& sh, const C& c,
+                                                      typename Lanes<Arch>::F idx) noexcept {
+  using F = typename Lanes<Arch>::F;
+  return shade_unit<Arch, V, true>(sh, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
+    d = vfma(vfma(c.a2[l], idx, c.b[l]), idx, c.a[l]);
+    if constexpr (kSpecular<V>) sp = vfma(vfma(c.e2[l], idx, c.f[l]), idx, c.e[l]);
+  });
+}
+
+// The same for coefficients read through accessors (c.a(l), ...: the positional kernels' PosFitCoef), unfused.
+template <class Arch, Variant V, class Acc>
+SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Prepared& p, const Acc& c,
+                                                      typename Lanes<Arch>::F idx) noexcept {
+  using F = typename Lanes<Arch>::F;
+  return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
+    d = vfma(vfma(c.a2(l), idx, c.b(l)), idx, c.a(l));
+    sp = vfma(vfma(c.e2(l), idx, c.f(l)), idx, c.e(l));
+  });
+}
+
+template <class Arch, Variant V, bool Tight = true, class S>
+SPANSHADE_INLINE void fitted_loop(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
+  using F = typename Lanes<Arch>::F;
+  const auto c = fit_coef_of<Arch, V>(sh, s);
+  for_each_vector<Arch, true, Tight>(sh, args,
+                                     [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(sh, c, idx); });
+}
+
 // Tier 1's fit bound per unit amplitude R and per (m k)^3 (docs/MATH.md §5.9): the quadratic through
 // i = 0, m/2, m errs by at most m^3 max|f'''| / (72 sqrt 3), and |f'''| <= 4.95 R k^3: 4.95 / (72 sqrt 3) = 0.039693,
 // rounded up in the last digit kept. The triangle kernel's tier 1 (triangle_kernel.inl) uses the same bound.
@@ -78,7 +150,7 @@ SPANSHADE_INLINE typename Lanes<Arch>::F state_of(const SpanBatch& s, int v) noe
 // The tier of lanes [v, v + W) of the batch and the constants the tier needs (see the top of this file).
 // Careful: the batch went through careful_setup, whose lanes not in state kSpanOk keep the guarded exact path.
 template <class Arch, Variant V, bool Careful>
-inline void classify_lanes(const Prepared& p, SpanBatch& s, int v) noexcept {
+inline void classify_lanes(const Prepared& p, AdaptiveBatch& s, int v) noexcept {
   using F = typename Lanes<Arch>::F;
   const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f), half = broadcast<F>(0.5f);
   // The bounds below take fourth powers of the normals (q1^2, q2^2, |n0 x dn|^2) and compare with fixed floors,
@@ -237,7 +309,7 @@ SPANSHADE_INLINE bool shade_segments(const Shading<Arch, V>& sh, const SpanArgs&
     const float th = t0 + 0.5f * ms, tm = t0 + ms;
     const float rh = inv_len(th), rm = inv_len(tm);
     const float inv_m = n > 1 ? 1.0f / ms : 0.0f;
-    Coef<Arch, V, true> c{};  // the segment's quadratics, broadcast (zeroed: diffuse never fills e, f, e2)
+    FitCoef<Arch, V> c{};  // the segment's quadratics, broadcast (zeroed: diffuse never fills e, f, e2)
     const auto fit = [&](float a, float b, F& k0, F& k1, F& k2) {
       const float v0 = (a + t0 * b) * r_start, vh = (a + th * b) * rh, vm = (a + tm * b) * rm;
       const float c2 = 2.0f * (v0 + vm - 2.0f * vh) * inv_m * inv_m;
@@ -261,7 +333,7 @@ SPANSHADE_INLINE bool shade_segments(const Shading<Arch, V>& sh, const SpanArgs&
 // Tier 2 of a span: segments or the paper's bisection where they pay, else false (exact per pixel). Out of line:
 // only spans of kBisectMinPixels or more get here.
 template <class Arch, Variant V>
-bool shade_adaptive_tier2(const Shading<Arch, V>& sh, const SpanArgs& args, const SpanSetup& s) noexcept {
+bool shade_adaptive_tier2(const Shading<Arch, V>& sh, const SpanArgs& args, const AdaptiveSpan& s) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   const Prepared& p = sh.p;
@@ -307,11 +379,27 @@ bool shade_adaptive_tier2(const Shading<Arch, V>& sh, const SpanArgs& args, cons
 }
 
 template <class Arch, Variant V, bool Tight = true>
-SPANSHADE_INLINE bool shade_adaptive(const Shading<Arch, V>& sh, const SpanArgs& args, const SpanSetup& s) noexcept {
+SPANSHADE_INLINE bool shade_adaptive(const Shading<Arch, V>& sh, const SpanArgs& args, const AdaptiveSpan& s) noexcept {
   if (s.tier() <= 1) {
     fitted_loop<Arch, V, Tight>(sh, args, s);
     return true;
   }
   // Spans of fewer pixels never take segments or bisection: no call for them.
   return s.count >= kBisectMinPixels && shade_adaptive_tier2<Arch, V>(sh, args, s);
+}
+
+// When every span of the batch is tier 0 (their constants already folded into the dot products),
+// run the loop with r = 1 for all of them: one predictable branch per batch (smooth regions give whole
+// batches of tier 0) instead of an unpredictable one per span. Bit-identical to the mixed-batch loop.
+template <class Arch, Variant V, class Job>
+SPANSHADE_INLINE bool shade_batch_if_flat(const Shading<Arch, V>& sh, const AdaptiveBatch& batch, int n,
+                                          Job&& job) noexcept {
+  for (int k = 0; k < n; ++k) {
+    if (batch.tier[k] != 0) return false;
+  }
+  for (int k = 0; k < n; ++k) {
+    const SpanArgs args = job(k);
+    dot_form_loop<Arch, V, RFrom::unit>(sh, args, SpanSetup{batch, k, args.count, args.count - 1});
+  }
+  return true;
 }

@@ -14,26 +14,24 @@ enum class RFrom {
   rsqrt_nr,       // exact: hardware estimate + Newton step, or IEEE sqrt and division (kSqrtBeatsRsqrt)
   rsqrt_nr_quad,  // exact on its own setup: the same from |P|^2 stored times 4 (SetupNeeds::quad_q)
   ieee,           // exact-ieee: IEEE sqrt and division
-  unit,           // adaptive tier 0 batches: r = 1 (the constant already folded into the dot products)
+  unit,           // floor, and adaptive's tier 0: r = 1 (adaptive folds its constant into the dot products)
 };
 // The mode of `exact` on the setup of kernel Arch and method M.
 template <class Arch, Method M>
 inline constexpr RFrom kExactMode = kQuadQ<Arch, M> ? RFrom::rsqrt_nr_quad : RFrom::rsqrt_nr;
 
 // One span's coefficients broadcast to every lane, read once per span so that the loop keeps them in registers.
-// Quadratic: adaptive's tiers 0-1 (kd L.N ~ a + i (b + i a2), likewise H.N).
-template <class Arch, Variant V, bool Quadratic = false>
+template <class Arch, Variant V>
 struct Coef {
   using F = typename Lanes<Arch>::F;
   static constexpr int kLights = kOneLight<V> ? 1 : kMaxLights;
   F q0, q1, q2;
   F a[kLights], b[kLights], e[kLights], f[kLights];
-  F a2[Quadratic ? kLights : 1], e2[Quadratic ? kLights : 1];
 };
-template <class Arch, Variant V, bool Quadratic = false, bool Q = true, class Sh, class S>
-SPANSHADE_INLINE Coef<Arch, V, Quadratic> coef_of(const Sh& sh, const S& s) noexcept {
+template <class Arch, Variant V, bool Q = true, class Sh, class S>
+SPANSHADE_INLINE Coef<Arch, V> coef_of(const Sh& sh, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
-  Coef<Arch, V, Quadratic> c;
+  Coef<Arch, V> c;
   if constexpr (Q) {
     c.q0 = broadcast<F>(s.q0());
     c.q1 = broadcast<F>(s.q1());
@@ -45,10 +43,6 @@ SPANSHADE_INLINE Coef<Arch, V, Quadratic> coef_of(const Sh& sh, const S& s) noex
     if constexpr (kSpecular<V>) {
       c.e[l] = broadcast<F>(s.e(l));
       c.f[l] = broadcast<F>(s.f(l));
-    }
-    if constexpr (Quadratic) {
-      c.a2[l] = broadcast<F>(s.a2(l));
-      if constexpr (kSpecular<V>) c.e2[l] = broadcast<F>(s.e2(l));
     }
   }
   return c;
@@ -65,33 +59,8 @@ SPANSHADE_INLINE typename Lanes<Arch>::F floor_pixel(const Shading<Arch, V>& sh,
   });
 }
 
-// adaptive tier 1 (and tier 0 in mixed batches): the normalized dot products as quadratics in i, fitted
-// through three normalized nodes by classify_lanes; no per-pixel normalization. Summed as floor_pixel sums:
-// with a2 = e2 = 0 (tier 0) fma(0, i, b) = b exactly, so a span shades to the same bits in a batch of tier-0
-// spans (floor_pixel) and in a mixed one (this loop): shade_spans() == shade_span().
-template <class Arch, Variant V, class C>
-SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Shading<Arch, V>& sh, const C& c,
-                                                      typename Lanes<Arch>::F idx) noexcept {
-  using F = typename Lanes<Arch>::F;
-  return shade_unit<Arch, V, true>(sh, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
-    d = vfma(vfma(c.a2[l], idx, c.b[l]), idx, c.a[l]);
-    if constexpr (kSpecular<V>) sp = vfma(vfma(c.e2[l], idx, c.f[l]), idx, c.e[l]);
-  });
-}
-
-// The same for coefficients read through accessors (c.a(l), ...: the positional kernels' PosFitCoef), unfused.
-template <class Arch, Variant V, class Acc>
-SPANSHADE_INLINE typename Lanes<Arch>::F fitted_pixel(const Prepared& p, const Acc& c,
-                                                      typename Lanes<Arch>::F idx) noexcept {
-  using F = typename Lanes<Arch>::F;
-  return shade_unit<Arch, V>(p, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {
-    d = vfma(vfma(c.a2(l), idx, c.b(l)), idx, c.a(l));
-    sp = vfma(vfma(c.e2(l), idx, c.f(l)), idx, c.e(l));
-  });
-}
-
-// One vector of pixels of exact Phong in dot form (or, with Mode = unit, adaptive's tier-0 batches: the
-// floor's pixels on dot products that already carry the span's constant).
+// One vector of pixels of exact Phong in dot form, or with Mode = unit the floor's (adaptive's tier 0 runs it
+// on dot products that already carry the span's constant).
 template <class Arch, Variant V, RFrom Mode, class C>
 SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Shading<Arch, V>& sh, const C& c,
                                                         typename Lanes<Arch>::F idx) noexcept {
@@ -122,18 +91,10 @@ SPANSHADE_INLINE typename Lanes<Arch>::F dot_form_pixel(const Shading<Arch, V>& 
   }
 }
 
-template <class Arch, Variant V, bool Tight = true, class S>
-SPANSHADE_INLINE void fitted_loop(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
-  using F = typename Lanes<Arch>::F;
-  const auto c = coef_of<Arch, V, true, false>(sh, s);
-  for_each_vector<Arch, true, Tight>(sh, args,
-                                     [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(sh, c, idx); });
-}
-
 template <class Arch, Variant V, RFrom Mode, bool Tight = true, class S>
 SPANSHADE_INLINE void dot_form_loop(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
-  const auto c = coef_of<Arch, V, false, Mode != RFrom::unit>(sh, s);
+  const auto c = coef_of<Arch, V, Mode != RFrom::unit>(sh, s);
   for_each_vector<Arch, Mode != RFrom::ieee, Tight>(
       sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return dot_form_pixel<Arch, V, Mode>(sh, c, idx); });
 }
@@ -210,7 +171,7 @@ SPANSHADE_INLINE void shade_lyon(const Shading<Arch, V>& sh, const SpanArgs& arg
   const float c = std::sqrt(c2);
   const F sq0 = broadcast<F>(c2 * s.q0()), sq1 = broadcast<F>(c2 * s.q1()), sq2 = broadcast<F>(c2 * s.q2());
   const F k2 = broadcast<F>(3.0f * c / 8.0f), k1 = broadcast<F>(-10.0f * c / 8.0f), k0 = broadcast<F>(15.0f * c / 8.0f);
-  const auto co = coef_of<Arch, V, false, false>(sh, s);
+  const auto co = coef_of<Arch, V, false>(sh, s);
   for_each_vector<Arch, true, Tight>(sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     const F sl = vfma(vfma(sq2, idx, sq1), idx, sq0);
     const F r = vfma(vfma(k2, sl, k1), sl, k0);  // c (15 - 10 s + 3 s^2) / 8, applied to the unscaled P

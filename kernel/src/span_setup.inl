@@ -16,7 +16,8 @@ inline constexpr int kBatch = 16;  // spans per setup batch: a multiple of every
 
 enum SpanState : std::int32_t { kSpanOk = 0, kSpanAmbient = 1, kSpanNearZero = 2 };
 
-// Structure of arrays: field[lane]. Filled by setup_batch().
+// Structure of arrays: field[lane]. Filled by setup_batch(). What a method decides per span on top of this
+// lives with the method (AdaptiveBatch in method_adaptive.inl).
 struct SpanBatch {
   alignas(64) float n0[3][kBatch];
   alignas(64) float dn[3][kBatch];
@@ -27,11 +28,6 @@ struct SpanBatch {
   alignas(64) float e[kMaxLights][kBatch], f[kMaxLights][kBatch];
   alignas(64) std::int32_t state[kBatch];
   alignas(64) std::int32_t rescale[kBatch];  // lanes whose normals setup_lanes found outside the safe range
-  // adaptive only (classify_lanes in method_adaptive.inl): which normalization each span needs.
-  alignas(64) std::int32_t tier[kBatch];
-  alignas(64) float fit_error[kBatch];  // tier 1's error bound for the whole span (it scales with length^3)
-  alignas(64) float a2[kMaxLights][kBatch],
-      e2[kMaxLights][kBatch];  // tiers 0-1: kd L.N ~ a + i (b + i a2), likewise H.N
 };
 
 // One span of a batch, as the methods see it.
@@ -58,10 +54,6 @@ struct SpanSetup {
     for (int c = 0; c < 3; ++c) out[c] = batch.nm[c][k];
   }
   bool near_zero() const noexcept { return careful && batch.state[k] == kSpanNearZero; }
-  int tier() const noexcept { return batch.tier[k]; }
-  float fit_error() const noexcept { return batch.fit_error[k]; }
-  float a2(int l) const noexcept { return batch.a2[l][k]; }
-  float e2(int l) const noexcept { return batch.e2[l][k]; }
 };
 
 #include "span_records.inl"
@@ -290,8 +282,8 @@ void rescale_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s) 
 
 // The careful path of a batch whose common test failed (setup_batch): the records loaded again and kept, each
 // lane's state, the rescale of the lanes that need one, and a method's own per-lane decisions (classify).
-template <class Arch, class Needs, class Classify>
-void careful_setup(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, Classify&& classify) noexcept {
+template <class Arch, class Needs, class Batch, class Classify>
+void careful_setup(const Prepared& p, const SpanJob* jobs, int n, Batch& s, Classify&& classify) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;
@@ -311,8 +303,8 @@ void careful_setup(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s, 
 // a method's own per-lane decisions. Lanes past n repeat span n - 1 (never shaded). Returns false if any span
 // needs the careful path (bad input, a rescale, a near-zero |P|): the one test of the batch, so that a common
 // batch shades every span with no test of its state; the caller then runs careful_setup.
-template <class Arch, class Needs, class Classify>
-SPANSHADE_INLINE bool setup_batch(const Prepared& p, const SpanJob* jobs, int n, SpanBatch& s,
+template <class Arch, class Needs, class Batch, class Classify>
+SPANSHADE_INLINE bool setup_batch(const Prepared& p, const SpanJob* jobs, int n, Batch& s,
                                   Classify&& classify) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;

@@ -156,7 +156,7 @@ inline constexpr float kFitExactMaxPixels = float(kSegmentMinPixels - 1);  // lo
 inline constexpr float kFitLargestSquare = 1e30f;
 template <class Arch, Variant V>
 inline void triangle_fit_batch(const Prepared& p, const TriangleState& t, const TriangleSpan* spans, int n,
-                               SpanBatch& s) noexcept {
+                               AdaptiveBatch& s) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;
@@ -266,7 +266,7 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
     fallback.flush();
     return;
   }
-  SpanBatch batch;
+  BatchOf<M> batch;
   const bool flat = M == Method::adaptive && t.tier == 0;
   for (std::int32_t first = 0; first < n; first += kBatch) {
     const int in_batch = n - first < kBatch ? static_cast<int>(n - first) : kBatch;
@@ -287,7 +287,7 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
         const TriangleSpan& ts = part[k];
         if (ts.count <= 0) continue;
         const SpanArgs args{ts.count, nullptr, nullptr, ts.intensity, ts.rgba};
-        const SpanSetup s{batch, k, ts.count, ts.count - 1};
+        const AdaptiveSpan s{{batch, k, ts.count, ts.count - 1}};
         if (batch.state[k] == kSpanOk) {
           fitted_loop<Arch, V>(sh, args, s);
         } else if (batch.state[k] == kSpanExact) {
