@@ -27,13 +27,16 @@ endif()
 
 # Warnings for this project's own targets (never forced on a parent project). -Wconversion flags every
 # implicit narrowing (double to float, 64- to 32-bit integers), so that a float32 kernel never rounds where
-# nobody meant it to; the sources compile without a conversion warning (gcc 12). It is an option, off for now,
-# only because switching a warning flag recompiles every object and every branch in flight must still pass
-# -Werror: it is to be switched on (and made the default) with the tree-wide reformat.
-option(SPANSHADE_WCONVERSION "Add -Wconversion to the project's warnings" OFF)
+# nobody meant it to: every target compiles without one (gcc 12, every ISA unit including NEON; clang 14 for the
+# fuzz build). Clang's -Wconversion also holds -Wsign-conversion, which gcc's C++ one does not: 56 int/size_t
+# sign changes in raster/, tools/ and fuzz/ (none in the kernel), none a narrowing, so it stays off there.
+# The option is for a compiler whose -Wconversion flags more than these two.
+option(SPANSHADE_WCONVERSION "Add -Wconversion to the project's warnings" ON)
 add_library(spanshade_warnings INTERFACE)
 target_compile_options(spanshade_warnings INTERFACE -Wall -Wextra -Wshadow
-                       $<$<BOOL:${SPANSHADE_WCONVERSION}>:-Wconversion> $<$<BOOL:${SPANSHADE_WERROR}>:-Werror>)
+                       $<$<BOOL:${SPANSHADE_WCONVERSION}>:-Wconversion>
+                       $<$<AND:$<BOOL:${SPANSHADE_WCONVERSION}>,$<CXX_COMPILER_ID:Clang>>:-Wno-sign-conversion>
+                       $<$<BOOL:${SPANSHADE_WERROR}>:-Werror>)
 
 if(SPANSHADE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

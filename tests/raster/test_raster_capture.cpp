@@ -40,7 +40,7 @@ void expect_equal(const Frame& a, const Frame& b) {
 TEST(RasterCapture, RoundTrip) {
   const Frame f = small_frame();
   ASSERT_GT(f.spans.size(), 10u);
-  EXPECT_NEAR(f.mean_span_length(), static_cast<double>(f.span_pixels()) / f.spans.size(), 1e-12);
+  EXPECT_NEAR(f.mean_span_length(), static_cast<double>(f.span_pixels()) / static_cast<double>(f.spans.size()), 1e-12);
   TempDir dir;
   raster::write_capture(dir.file("f.cap"), {f, f});
   const std::vector<Frame> back = raster::read_capture(dir.file("f.cap"));
