@@ -1,5 +1,5 @@
-// Inputs fuzz/fuzz_span.cpp found, replayed as ordinary tests (values copied exactly, as %a, from the
-// harness's failure report). Each one pins down the behaviour the fuzz oracle relies on.
+// Inputs of fuzz/fuzz_span.cpp's kind at the edges the kernels guard, replayed as ordinary tests (values exact,
+// as %a). Each one pins down a behaviour the fuzz oracle relies on.
 #include <gtest/gtest.h>
 #include <reference.hpp>
 #include <spanshade/spanshade.h>
@@ -45,10 +45,10 @@ spanshade::reference::Lighting lighting_of(const spanshade::ShadingSetup& setup,
   return lit;
 }
 
-// Found as: n0 = (0, 0, 0x1.f3f3f2p-96), dn = -0.05 per component, 474 pixels: pixel 0 has a perfectly good
-// direction (+z) but is 2^-100 below the span's largest normal, and the kernels shaded it as a zero normal
-// (ambient only; the rescale of docs/MATH.md §5.1 is one power of two per span). Pixels 2^-30 below the largest normal
-// must still be shaded exactly; the fuzz oracle checks accuracy only above 1e-6 (about 2^-20) of it.
+// A pixel far below its span's largest normal: pixel 0 has a perfectly good direction (+z) at 2^-30.5 of the far
+// end. The rescale of docs/MATH.md §5.1 is one power of two per span, so such a pixel must not be shaded as a
+// zero normal (ambient only): pixels down to 2^-30 of the largest normal are shaded exactly, tighter than the
+// fuzz oracle, which checks accuracy only above 1e-6 (about 2^-20) of it.
 TEST(FuzzRegressions, SmallNormalInsideALargeSpanIsLit) {
   spanshade::ShadingSetup setup;
   setup.lights[0].direction[0] = setup.lights[0].direction[1] = setup.lights[0].direction[2] = 1.0f;
@@ -68,7 +68,7 @@ TEST(FuzzRegressions, SmallNormalInsideALargeSpanIsLit) {
   }
 }
 
-// The one-pixel span of the two regressions below: n0 tiny, dn ordinary.
+// The one-pixel span of the two tests below: n0 tiny, dn ordinary.
 spanshade::Span one_pixel_span_with_tiny_n0() {
   spanshade::Span span;
   span.count = 1;
@@ -81,9 +81,9 @@ spanshade::Span one_pixel_span_with_tiny_n0() {
   return span;
 }
 
-// Found as: a one-pixel span with n0 = (0, -0x1.1312a4p-108, 0x1p-77) and dn ~ 0.05 per component. The span
-// never uses dn, but the rescale took dn's magnitude for the span's reach, did not scale n0 up, and its |n0|^2
-// underflowed: adaptive (and exact) shaded it ambient only (0.309 against 1.0 in float64).
+// A one-pixel span with n0 = (0, -0x1.1312a4p-108, 0x1p-77) and dn ~ 0.05 per component. The span never uses
+// dn, so the rescale must not take dn's magnitude for the span's reach: n0 would stay unscaled, its |n0|^2
+// would underflow, and the pixel would shade ambient only (0.309 against 1.0 in float64).
 TEST(FuzzRegressions, OnePixelSpanIgnoresItsStep) {
   spanshade::ShadingSetup setup;
   setup.material.ambient = 0x1.3c1818p-2f;
@@ -108,9 +108,9 @@ TEST(FuzzRegressions, OnePixelSpanIgnoresItsStep) {
   }
 }
 
-// The same span, diffuse only, three lights: scaled up with n0 by 2^77, the unused step overflowed |dn|^2 to
-// inf, and i * inf at i = 0 is NaN, so exact-ieee shaded 1 instead of 0.550 (fuzz_span, CI). The rescale now
-// drops a one-pixel span's step.
+// The same span, diffuse only, three lights: scaled up with n0 by 2^77, the unused step would overflow |dn|^2
+// to inf, and i * inf at i = 0 is NaN (exact-ieee would shade 1 instead of 0.550), so the rescale drops a
+// one-pixel span's step.
 TEST(FuzzRegressions, OnePixelSpanStepCannotOverflowWhenScaled) {
   spanshade::ShadingSetup setup;
   setup.material.ambient = 0x1.55532ap-2f;
@@ -142,7 +142,7 @@ TEST(FuzzRegressions, OnePixelSpanStepCannotOverflowWhenScaled) {
   }
 }
 
-// Found as an exact-ieee accuracy failure: light 2 points along +y, the viewer along -y (both given with
+// Light 2 points along +y, the viewer along -y (both given with
 // denormal side components), so L + V is almost zero and the half vector is ill-conditioned. prepare()
 // rounds L + V to float before normalizing, so its H differs from a float64 H (by up to 6e-4 in intensity
 // at exponent 58). The kernels must still be finite, in [0, 1], bit-identical across ISAs for exact-ieee,
@@ -220,10 +220,10 @@ void expect_positional_span_matches_reference(const spanshade::ShadingSetup& set
   }
 }
 
-// Found as: a point light, exponent 0 with specular 1, a 19-pixel span whose step is 2^99: pixel 0 (a unit
-// normal) is 2^-103 of the span's largest end component, so spanshade.h makes it a zero normal, ambient only.
-// The positional vector form normalized it instead, and 0^0 = 1 lit it fully (1 against 2^-8). Every pixel is
-// checked against float64 Phong, which applies the same rule.
+// A point light, exponent 0 with specular 1, a 19-pixel span whose step is 2^99: pixel 0 (a unit normal) is
+// 2^-103 of the span's largest end component, so spanshade.h makes it a zero normal, ambient only; normalized
+// instead, 0^0 = 1 would light it fully (1 against 2^-8). Every pixel is checked against float64 Phong, which
+// applies the same rule.
 TEST(FuzzRegressions, PositionalTinyPixelOfAHugeSpanIsAZeroNormal) {
   spanshade::ShadingSetup setup;
   setup.material.ambient = 0x1p-8f;
@@ -260,9 +260,9 @@ TEST(FuzzRegressions, PositionalZeroNormalAtExponentZeroIsAmbient) {
   expect_positional_span_matches_reference(setup, span, 2);
 }
 
-// Found as: a positional scene, a 2016-pixel span whose step is -FLT_MAX: its far end overflows float, which
-// spanshade.h accepts (the span is rescaled by a power of two). The positional setup counted the overflowed
-// end as a non-finite input and shaded the whole span ambient only (0.12 against float64's 0.41 at pixel 1).
+// A positional scene, a 2016-pixel span whose step is -FLT_MAX: its far end overflows float, which spanshade.h
+// accepts (the span is rescaled by a power of two), so the positional setup must not count the overflowed end
+// as a non-finite input (the whole span would shade ambient only: 0.12 against float64's 0.41 at pixel 1).
 TEST(FuzzRegressions, PositionalSpanWhoseEndOverflowsIsShaded) {
   spanshade::ShadingSetup setup;
   setup.material.specular = 0.3f;

@@ -1,7 +1,7 @@
-// Mesh files fuzz_mesh found that made Debian's assimp 5.2.5 kill the whole process: abort() in its
-// triangulation step (a PLY with a NaN coordinate; an ASCII PLY with a garbage face line; the loader now fans
-// polygons itself), or an out-of-bounds read (the import now runs in a child process). Each must come back as
-// a clear raster::Error naming the file, never a crash.
+// Mesh files on which Debian's assimp 5.2.5 kills the whole process: abort() in its triangulation step (a PLY
+// with a NaN coordinate; an ASCII PLY with a garbage face line: the loader fans polygons itself), or an
+// out-of-bounds read (the import runs in a child process). Each must come back as a clear raster::Error naming
+// the file, never a crash.
 #include <gtest/gtest.h>
 #include <spanshade_raster/error.hpp>
 #include <spanshade_raster/mesh.hpp>
