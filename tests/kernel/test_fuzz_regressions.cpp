@@ -282,9 +282,9 @@ TEST(FuzzRegressions, PositionalSpanWhoseEndOverflowsIsShaded) {
 }  // namespace
 
 // Gouraud on a span whose first normal has a denormal component and lies 2^-132 below the span's largest one
-// (light (0, 0, 2^-126), exponent 0): its end was normalized from float inputs that the caller's DAZ reads
-// as zero, so FTZ/DAZ turned the end's direction and every interpolated pixel moved (0.03 at pixel 0). Such a
-// pixel is a zero normal for exact (docs/MATH.md: the careful path's zero rule), and now for gouraud's ends too.
+// (light (0, 0, 2^-126), exponent 0). That end is a zero normal by the careful path's rule, as for exact
+// (ambient only), with or without the caller's FTZ/DAZ: normalized from its float inputs, DAZ would read the
+// denormal component as zero and turn its direction, moving every interpolated pixel (0.03 at pixel 0).
 TEST(FuzzRegressions, GouraudEndFarBelowItsSpanIsTheSameUnderFtzDaz) {
   spanshade::ShadingSetup setup;
   setup.material.diffuse = 0x1.ccccccp-1f;
