@@ -30,7 +30,10 @@ endif()
 # nobody meant it to: every target compiles without one (gcc 12, every ISA unit including NEON; clang 14 for the
 # fuzz build). Clang's -Wconversion also holds -Wsign-conversion, which gcc's C++ one does not: 56 int/size_t
 # sign changes in raster/, tools/ and fuzz/ (none in the kernel), none a narrowing, so it stays off there.
-# The option is for a compiler whose -Wconversion flags more than these two.
+# The option is for a compiler whose -Wconversion flags more than these two. The SIMD ISA units leave it out
+# (kernel/CMakeLists.txt): it cost 10 % of a unit's compile time (isa_scalar.cpp 38.0 s against 34.4 s user,
+# gcc 12, Zen 5), which every CI job pays per unit, and the kernel templates they instantiate are the scalar
+# unit's, which keeps it.
 option(SPANSHADE_WCONVERSION "Add -Wconversion to the project's warnings" ON)
 add_library(spanshade_warnings INTERFACE)
 target_compile_options(spanshade_warnings INTERFACE -Wall -Wextra -Wshadow

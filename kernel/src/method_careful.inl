@@ -27,6 +27,8 @@ inline constexpr float kCarefulMinLength2 = 0x1p-60f;  // scaled |P|^2 below thi
 inline float flushed(double x) noexcept { return std::fabs(x) < 0x1p-126 ? 0.0f : static_cast<float>(x); }
 
 // x as a double, exactly, on its bits: the caller's DAZ would read a float denormal as zero in a conversion.
+// (triangle_state.cpp has its own copy: an inline function shared with code outside the ISA units would be one
+// COMDAT, compiled with whichever unit's flags the linker keeps.)
 inline double exact_double(float x) noexcept {
   const std::uint32_t b = float_bits(x);
   if ((b & 0x7F800000u) != 0) return double(x);
