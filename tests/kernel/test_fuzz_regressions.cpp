@@ -284,7 +284,7 @@ TEST(FuzzRegressions, PositionalSpanWhoseEndOverflowsIsShaded) {
 // Gouraud on a span whose first normal has a denormal component and lies 2^-132 below the span's largest one
 // (light (0, 0, 2^-126), exponent 0). That end is a zero normal by the careful path's rule, as for exact
 // (ambient only), with or without the caller's FTZ/DAZ: normalized from its float inputs, DAZ would read the
-// denormal component as zero and turn its direction, moving every interpolated pixel (0.03 at pixel 0).
+// denormal component as zero and turn its direction, moving the interpolated pixels.
 TEST(FuzzRegressions, GouraudEndFarBelowItsSpanIsTheSameUnderFtzDaz) {
   spanshade::ShadingSetup setup;
   setup.material.diffuse = 0x1.ccccccp-1f;
