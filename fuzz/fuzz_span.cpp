@@ -235,6 +235,8 @@ void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& s
   // The kernels are judged with prepare()'s unit vectors: when L is nearly -V the half vector is ill-conditioned
   // and prepare() (float sum) and the reference (double sum) legitimately pick different ones.
   spanshade::reference::Lighting lit = spanshade::reference::lighting_from(s);
+  // prepare()'s exponent too: a denormal one is 0 there (spanshade.h), where max(N.H, 0)^0 = 1 lights every pixel.
+  if (prepared.specular) lit.exponent = prepared.exponent;
   for (int l = 0; l < lit.light_count; ++l) {
     const spanshade::detail::PreparedLight& pl = prepared.lights[l];
     lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
