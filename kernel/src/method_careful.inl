@@ -36,16 +36,22 @@ inline double exact_double(float x) noexcept {
   return (b >> 31) != 0 ? -mag : mag;
 }
 
-inline Recentred recentre(const SpanSetup& s) noexcept {
+// The power of two that brings a span's longest end component `big` into [2^60, 2^61) (1 for a zero span).
+inline double careful_scale(double big) noexcept {
+  return big > 0.0 ? std::ldexp(1.0, kCarefulTopExponent - std::ilogb(big)) : 1.0;
+}
+
+// n0, dn: the span's first normal and step; m: its intervals (count - 1).
+inline Recentred recentre(const float* n0_in, const float* dn_in, std::int32_t m) noexcept {
   double n0[3], dn[3], nm[3];
   for (int k = 0; k < 3; ++k) {
-    n0[k] = exact_double(s.n0(k));
-    dn[k] = s.m > 0 ? exact_double(s.dn(k)) : 0.0;
-    nm[k] = n0[k] + double(s.m) * dn[k];
+    n0[k] = exact_double(n0_in[k]);
+    dn[k] = m > 0 ? exact_double(dn_in[k]) : 0.0;
+    nm[k] = n0[k] + double(m) * dn[k];
   }
   const double dd = dn[0] * dn[0] + dn[1] * dn[1] + dn[2] * dn[2];
   const double t = dd > 0.0 ? -(n0[0] * dn[0] + n0[1] * dn[1] + n0[2] * dn[2]) / dd : 0.0;
-  const double c = std::floor(std::fmin(std::fmax(t, 0.0), double(s.m)) + 0.5);
+  const double c = std::floor(std::fmin(std::fmax(t, 0.0), double(m)) + 0.5);
   double big = 0.0, nc[3];
   for (int k = 0; k < 3; ++k) {
     nc[k] = n0[k] + c * dn[k];  // c dn is exact in double (c < 2^21, dn has 24 bits); one rounding
@@ -55,12 +61,21 @@ inline Recentred recentre(const SpanSetup& s) noexcept {
   r.c = static_cast<float>(c);
   // x + y == 0 in IEEE arithmetic only if x == -y: the test is exact.
   r.zero_at_c = nc[0] == 0.0 && nc[1] == 0.0 && nc[2] == 0.0;
-  const int shift = big > 0.0 ? kCarefulTopExponent - std::ilogb(big) : 0;
+  const double scale = careful_scale(big);  // a power of two: the products are exact
   for (int k = 0; k < 3; ++k) {
-    r.nc[k] = flushed(std::ldexp(nc[k], shift));
-    r.dn[k] = flushed(std::ldexp(dn[k], shift));
+    r.nc[k] = flushed(nc[k] * scale);
+    r.dn[k] = flushed(dn[k] * scale);
   }
   return r;
+}
+
+inline Recentred recentre(const SpanSetup& s) noexcept {
+  float n0[3], dn[3];
+  for (int k = 0; k < 3; ++k) {
+    n0[k] = s.n0(k);
+    dn[k] = s.dn(k);
+  }
+  return recentre(n0, dn, s.m);
 }
 
 template <class Arch, Variant V>

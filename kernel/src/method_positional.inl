@@ -384,15 +384,66 @@ SPANSHADE_INLINE void pos_dot_loop(const Prepared& p, const SpanArgs& args, cons
   });
 }
 
-// exact-naive, and exact's careful path: per pixel P, Q, R from their components, each normalized with one
-// sqrt and three divisions, H = L^ + V^ likewise; pixels whose 1/w is not > 0 get ambient only. IEEE
-// operations only (no FMA), so exact-ieee's careful spans stay bit-identical across ISAs.
-template <class Arch, Variant V, bool Local, bool Factors>
+// A vector towards pos (a point light or the eye) along lane k, recentred on its shortest pixel c as the
+// careful path recentres the normal: A(i) = A(c) + (i - c) dA with A(c) and dA rounded once from double, so a
+// light or eye close to the surface keeps its direction where pos (1/w) - xyz cancels.
+struct RecentredTowards {
+  float a[3], da[3];
+  float c;
+};
+__attribute__((noinline)) inline RecentredTowards recentre_towards(const float* pos, const PosBatch& b, int k) noexcept {
+  double a0[3], da[3];
+  for (int c = 0; c < 3; ++c) {
+    a0[c] = exact_double(pos[c]) * exact_double(b.p0[3][k]) - exact_double(b.p0[c][k]);
+    da[c] = exact_double(pos[c]) * exact_double(b.dp[3][k]) - exact_double(b.dp[c][k]);
+  }
+  const double dd = da[0] * da[0] + da[1] * da[1] + da[2] * da[2];
+  const double t = dd > 0.0 ? -(a0[0] * da[0] + a0[1] * da[1] + a0[2] * da[2]) / dd : 0.0;
+  const double c = std::floor(std::fmin(std::fmax(t, 0.0), double(b.mf[k])) + 0.5);
+  RecentredTowards r;
+  r.c = static_cast<float>(c);
+  for (int k3 = 0; k3 < 3; ++k3) {
+    r.a[k3] = static_cast<float>(a0[k3] + c * da[k3]);
+    r.da[k3] = static_cast<float>(da[k3]);
+  }
+  return r;
+}
+
+// exact-naive, and every method's careful path: per pixel P, Q, R from their components, each normalized with
+// one sqrt and three divisions, H = L^ + V^ likewise; pixels whose 1/w is not > 0 get ambient only. IEEE
+// operations only (no FMA), so exact-ieee's careful spans stay bit-identical across ISAs. Careful (spans not in
+// dot-form state) recentres every vector on its shortest pixel; exact-naive's other spans (no vector below 1/4
+// of its longer end) cannot cancel and skip it: its per-span search and per-pixel shift would cost exact-naive,
+// the paper's baseline, about 10 % on the bench's short point-light spans (avx2, Zen 5).
+template <class Arch, Variant V, bool Local, bool Factors, bool Careful>
 SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, const PosBatch& b, int k) noexcept {
   using F = typename Lanes<Arch>::F;
   const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f);
-  const auto affine = [&](const float(*a)[kBatch], const float(*da)[kBatch], F i, F* out) SPANSHADE_LAMBDA_INLINE {
-    for (int c = 0; c < 3; ++c) out[c] = broadcast<F>(a[c][k]) + i * broadcast<F>(da[c][k]);
+  // Q per light and R at pixel i: on a careful span recentred where they come from positions; otherwise as
+  // the setup rounded them (a directional light's Q and an infinite viewer's R are constant).
+  RecentredTowards r_form{}, q_form[kMaxLights];
+  if constexpr (Careful) {
+    for (int c = 0; c < 3; ++c) r_form.a[c] = b.r0[c][k];  // R = V (infinite viewer)
+    if (Local) r_form = recentre_towards(p.eye, b, k);
+    for (int l = 0; l < p.light_count; ++l) {
+      RecentredTowards& q = q_form[l];
+      if (p.lights[l].positional) {
+        q = recentre_towards(p.lights[l].pos, b, k);
+      } else {
+        q = RecentredTowards{};
+        for (int c = 0; c < 3; ++c) q.a[c] = b.q0[l][c][k];
+      }
+    }
+  }
+  const auto affine = [&](const RecentredTowards& form, const float(*a)[kBatch], const float(*da)[kBatch], F i,
+                          F* out) SPANSHADE_LAMBDA_INLINE {
+    if constexpr (Careful) {
+      const F j = i - broadcast<F>(form.c);  // exact: small integers
+      for (int c = 0; c < 3; ++c) out[c] = broadcast<F>(form.a[c]) + j * broadcast<F>(form.da[c]);
+    } else {
+      (void)form;
+      for (int c = 0; c < 3; ++c) out[c] = broadcast<F>(a[c][k]) + i * broadcast<F>(da[c][k]);
+    }
   };
   // Unit vector of a (zero where a has zero length) and |a|.
   const auto unit = [&](const F* a, F* out) SPANSHADE_LAMBDA_INLINE {
@@ -404,30 +455,39 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
   };
   const auto dot = [](const F* x, const F* y)
                        SPANSHADE_LAMBDA_INLINE { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-  // The normal as the careful path takes it (method_careful.inl): scaled by a power of two so that the longest
-  // end component is in [2^60, 2^61) (exact: n0 s + i (dn s) = s (n0 + i dn)), every |P|^2 that counts is a
-  // normal float, and a pixel shorter than 2^-90 of that component shades as a zero normal (spanshade.h, Span).
-  float n0s[3], dns[3];
+  // The normal: on a careful span as the careful path takes it (method_careful.inl), recentred on its shortest
+  // pixel c, P(i) = nc + (i - c) dn, so that cancellation in n0 + i dn cannot turn an ill-conditioned pixel's
+  // direction. Every span is scaled so that each |P|^2 that counts is a normal float; a pixel shorter than 2^-90
+  // of the span's longest end component shades as a zero normal (spanshade.h, Span).
+  Recentred rc;
   {
-    const double m = b.mf[k];
+    float n0[3], dn[3];
     double big = 0.0;
     for (int c = 0; c < 3; ++c) {
-      const double end = double(b.n0[c][k]) + m * double(b.dn[c][k]);
-      big = std::fmax(big, std::fmax(std::fabs(double(b.n0[c][k])), std::fabs(end)));
+      n0[c] = b.n0[c][k];
+      dn[c] = b.dn[c][k];
+      const double end = double(n0[c]) + double(b.mf[k]) * double(dn[c]);
+      big = std::fmax(big, std::fmax(std::fabs(double(n0[c])), std::fabs(end)));
     }
-    const double scale = big > 0.0 ? std::ldexp(1.0, kCarefulTopExponent - std::ilogb(big)) : 1.0;
-    for (int c = 0; c < 3; ++c) {
-      n0s[c] = flushed(double(b.n0[c][k]) * scale);
-      dns[c] = flushed(double(b.dn[c][k]) * scale);
+    if constexpr (Careful) {
+      rc = recentre(n0, dn, static_cast<std::int32_t>(b.mf[k]));
+    } else {
+      const double scale = careful_scale(big);
+      rc.c = 0.0f;
+      for (int c = 0; c < 3; ++c) {
+        rc.nc[c] = flushed(double(n0[c]) * scale);
+        rc.dn[c] = flushed(double(dn[c]) * scale);
+      }
     }
   }
   const F min_length = broadcast<F>(std::sqrt(kCarefulMinLength2));
   const int lights = p.light_count;
   for_each_vector<Arch>(p, args, [&](F i) SPANSHADE_LAMBDA_INLINE {
     F P[3], N[3], R[3], Vu[3];
-    for (int c = 0; c < 3; ++c) P[c] = broadcast<F>(n0s[c]) + i * broadcast<F>(dns[c]);
+    const F j = Careful ? i - broadcast<F>(rc.c) : i;
+    for (int c = 0; c < 3; ++c) P[c] = broadcast<F>(rc.nc[c]) + j * broadcast<F>(rc.dn[c]);
     const auto long_enough = unit(P, N) >= min_length;
-    affine(b.r0, b.dr, i, R);
+    affine(r_form, b.r0, b.dr, i, R);
     if constexpr (Local) {
       unit(R, Vu);
     } else {
@@ -438,7 +498,7 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
     for (int l = 0; l < lights; ++l) {
       const detail::PreparedLight& L = p.lights[l];
       F Q[3], Lu[3];
-      affine(b.q0[l], b.dq[l], i, Q);
+      affine(q_form[l], b.q0[l], b.dq[l], i, Q);
       const F q_len = unit(Q, Lu);
       F term = broadcast<F>(L.kd) * vmax(dot(N, Lu), zero);
       if constexpr (kSpecular<V>) {
@@ -462,6 +522,13 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
     sum = vselect(lit, vmax(sum, zero), zero);
     return vmin(broadcast<F>(p.ambient) + sum, one);
   });
+}
+
+// The careful path out of line: rare on meshes, and one copy serves every method.
+template <class Arch, Variant V, bool Local, bool Factors>
+__attribute__((noinline)) void pos_careful_loop(const Prepared& p, const SpanArgs& args, const PosBatch& b,
+                                                int k) noexcept {
+  pos_vector_loop<Arch, V, Local, Factors, true>(p, args, b, k);
 }
 
 // 1 for lanes whose setup state is not kSpanOk, else 0.
@@ -509,8 +576,10 @@ void positional_span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t
         for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(p, c, idx); });
       } else if constexpr (M == Method::floor) {
         pos_dot_loop<Arch, V, Local, Factors, PosMode::floor>(p, args, batch, k);
-      } else if (M == Method::exact_naive || batch.state[k] != kSpanOk) {
-        pos_vector_loop<Arch, V, Local, Factors>(p, args, batch, k);
+      } else if (batch.state[k] != kSpanOk) {
+        pos_careful_loop<Arch, V, Local, Factors>(p, args, batch, k);
+      } else if constexpr (M == Method::exact_naive) {
+        pos_vector_loop<Arch, V, Local, Factors, false>(p, args, batch, k);
       } else if constexpr (M == Method::exact_ieee) {
         pos_dot_loop<Arch, V, Local, Factors, PosMode::ieee>(p, args, batch, k);
       } else if constexpr (M == Method::adaptive) {

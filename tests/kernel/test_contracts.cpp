@@ -328,24 +328,64 @@ TEST(Contracts, HugeCoefficientsRefusedOrShadedRight) {
 }
 
 // Ill-conditioned pixels (|P_i| << |n0| + i |dn|, kappa 2e6 at pixel 3): the exact bound holds at any
-// conditioning, for every exact method and adaptive (the careful path recentres the span).
+// conditioning, for every exact method and adaptive (the careful paths recentre the span), in directional and
+// positional scenes alike. The point light sees the surface (at the origin) from the directional light's
+// direction, so both scenes have the same Phong; fuzz_span found the positional careful path without recentring
+// (pixel 3 about 4 LSB off).
 TEST(Contracts, IllConditionedPixelsAreExact) {
-  ShadingSetup setup;
-  setup.lights[0].direction[0] = -1.0f;
-  setup.lights[0].direction[1] = 1.0f;
-  setup.lights[0].direction[2] = 0.0f;
+  ShadingSetup directional;
+  directional.lights[0].direction[0] = -1.0f;
+  directional.lights[0].direction[1] = 1.0f;
+  directional.lights[0].direction[2] = 0.0f;
+  ShadingSetup point = directional;
+  point.lights[0].kind = LightKind::point;
+  point.lights[0].position[0] = -0x1p20f;
+  point.lights[0].position[1] = 0x1p20f;
   const Span span = span_of(4, {1.0f, 1e-6f, 0.0f}, {-0x1.555556p-2f, 0.0f, 0.0f});
+  EXPECT_GT(kappa(span, 3), 1e6);
+  for (const ShadingSetup& setup : {directional, point}) {
+    const bool positional = setup.lights[0].kind == LightKind::point;
+    const reference::Lighting lit = lighting_of(setup);
+    const Terms t = terms_of(lit);
+    EXPECT_NEAR(reference::phong_pixel(lit, span, 3), 0.755071, 1e-6);
+    for (Isa isa : supported_isas()) {
+      for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive, Method::lyon}) {
+        if (positional && m == Method::lyon) continue;  // lyon shades directional scenes only
+        const Shaded out = shade_with(setup, m, isa, span);
+        for (int i = 0; i < span.count; ++i) {
+          EXPECT_NEAR(out.intensity[std::size_t(i)], reference::phong_pixel(lit, span, i),
+                      exact_bound(Method::exact_naive, t, span, i))
+              << label_of(isa, m, std::string(positional ? "point light" : "directional") + ", pixel " +
+                                      std::to_string(i) + ", kappa " + std::to_string(kappa(span, i)));
+        }
+      }
+    }
+  }
+}
+
+// The same cancellation in the light and view vectors: a point light and a local eye at the origin, a surface
+// passing within 1e-6 of them, so that pos (1/w) - xyz = -xyz at pixel 3 is (-3e-8, -1e-6, 0) from ends of
+// length ~1. The vector form recentres Q and R as it recentres the normal.
+TEST(Contracts, IllConditionedLightAndViewVectorsAreExact) {
+  ShadingSetup setup;
+  setup.lights[0].kind = LightKind::point;
+  setup.lights[0].position[2] = 0.0f;
+  setup.viewer.kind = ViewerKind::local;
+  Span span = span_of(4, {1.0f, -1.0f, 0.0f}, {0.0f, 0.0f, 0.0f});
+  const float p0[4] = {1.0f, 1e-6f, 0.0f, 1.0f}, dp[4] = {-0x1.555556p-2f, 0.0f, 0.0f, 0.0f};
+  for (int c = 0; c < 4; ++c) {
+    span.p0[c] = p0[c];
+    span.dp[c] = dp[c];
+  }
   const reference::Lighting lit = lighting_of(setup);
   const Terms t = terms_of(lit);
-  EXPECT_NEAR(reference::phong_pixel(lit, span, 3), 0.755071, 1e-6);
-  EXPECT_GT(kappa(span, 3), 1e6);
   for (Isa isa : supported_isas()) {
-    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive, Method::lyon}) {
+    for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
       const Shaded out = shade_with(setup, m, isa, span);
       for (int i = 0; i < span.count; ++i) {
         EXPECT_NEAR(out.intensity[std::size_t(i)], reference::phong_pixel(lit, span, i),
                     exact_bound(Method::exact_naive, t, span, i))
-            << label_of(isa, m, "pixel " + std::to_string(i) + ", kappa " + std::to_string(kappa(span, i)));
+            << label_of(isa, m, "pixel " + std::to_string(i));
       }
     }
   }
