@@ -188,21 +188,22 @@ void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcep
 
 #include "triangle_kernel.inl"
 
-template <class Arch, Method M>
+// Method M's row of the table, shaded by method K's kernels.
+template <class Arch, Method M, Method K = M>
 constexpr void fill_row(detail::KernelTable& t) noexcept {
   const int m = static_cast<int>(M);
-  t.fns[m][0] = &span_kernel<Arch, M, Variant::diffuse>;
-  t.fns[m][1] = &span_kernel<Arch, M, Variant::specular_int>;
-  t.fns[m][2] = &span_kernel<Arch, M, Variant::specular_general>;
-  t.fns[m][3] = &span_kernel<Arch, M, Variant::diffuse_one_light>;
-  t.fns[m][4] = &span_kernel<Arch, M, Variant::specular_int_one_light>;
-  t.fns[m][5] = &span_kernel<Arch, M, Variant::specular_general_one_light>;
-  t.triangle_fns[m][0] = &triangle_kernel<Arch, M, Variant::diffuse>;
-  t.triangle_fns[m][1] = &triangle_kernel<Arch, M, Variant::specular_int>;
-  t.triangle_fns[m][2] = &triangle_kernel<Arch, M, Variant::specular_general>;
-  t.triangle_fns[m][3] = &triangle_kernel<Arch, M, Variant::diffuse_one_light>;
-  t.triangle_fns[m][4] = &triangle_kernel<Arch, M, Variant::specular_int_one_light>;
-  t.triangle_fns[m][5] = &triangle_kernel<Arch, M, Variant::specular_general_one_light>;
+  t.fns[m][0] = &span_kernel<Arch, K, Variant::diffuse>;
+  t.fns[m][1] = &span_kernel<Arch, K, Variant::specular_int>;
+  t.fns[m][2] = &span_kernel<Arch, K, Variant::specular_general>;
+  t.fns[m][3] = &span_kernel<Arch, K, Variant::diffuse_one_light>;
+  t.fns[m][4] = &span_kernel<Arch, K, Variant::specular_int_one_light>;
+  t.fns[m][5] = &span_kernel<Arch, K, Variant::specular_general_one_light>;
+  t.triangle_fns[m][0] = &triangle_kernel<Arch, K, Variant::diffuse>;
+  t.triangle_fns[m][1] = &triangle_kernel<Arch, K, Variant::specular_int>;
+  t.triangle_fns[m][2] = &triangle_kernel<Arch, K, Variant::specular_general>;
+  t.triangle_fns[m][3] = &triangle_kernel<Arch, K, Variant::diffuse_one_light>;
+  t.triangle_fns[m][4] = &triangle_kernel<Arch, K, Variant::specular_int_one_light>;
+  t.triangle_fns[m][5] = &triangle_kernel<Arch, K, Variant::specular_general_one_light>;
 }
 
 // The positional kernels of one method row (kernel_table.hpp), for each material and scene.
@@ -241,7 +242,16 @@ constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
   fill_row<Arch, Method::lyon>(t);
   fill_row<Arch, Method::angular>(t);
   fill_row<Arch, Method::bisection>(t);
+  // Directional scenes on the x86 SIMD ISAs: adaptive's decisions cost more than they save (measured on Zen 5,
+  // docs/EXPERIMENTS.md 18: single calls 0.16-0.82x exact at 2-512 px on avx2; frame geometric means 0.64-0.94x
+  // exact through both entries on sse41, avx2 and avx512), so adaptive shades with exact's kernels there: never
+  // slower than exact, and exact's output bit for bit. Scalar, NEON (no hardware here to measure on) and every
+  // positional scene, where adaptive pays, keep its own.
+#if SPANSHADE_ISA_SIMD && !defined(__aarch64__)
+  fill_row<Arch, Method::adaptive, Method::exact>(t);
+#else
   fill_row<Arch, Method::adaptive>(t);
+#endif
   fill_row<Arch, Method::floor>(t);
   fill_positional_row<Arch, Method::floor>(t);
   fill_positional_row<Arch, Method::exact_naive>(t);

@@ -197,6 +197,18 @@ inline void pos_vectors(const Prepared& p, PosBatch& s, int k) noexcept {
   }
 }
 
+// Lane `to` of Q and R (and their steps) set to lane `from`'s.
+inline void copy_pos_vectors(const Prepared& p, PosBatch& s, int from, int to) noexcept {
+  const auto copy = [&](float(*a)[kBatch], float(*da)[kBatch]) {
+    for (int c = 0; c < 3; ++c) {
+      a[c][to] = a[c][from];
+      da[c][to] = da[c][from];
+    }
+  };
+  if (p.local_viewer) copy(s.r0, s.dr);
+  for (int l = 0; l < p.light_count; ++l) copy(s.q0[l], s.dq[l]);
+}
+
 // Loads spans [0, n) of jobs (n <= kBatch) into the batch and computes their coefficients (setup_batch's
 // structure: unused lanes get a harmless unit normal at w = 1 and m = 0).
 template <class Arch, bool Local>
@@ -227,7 +239,10 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
     }
     s.mf[k] = static_cast<float>(sp.count - 1);
   }
-  for (int k = 0; k < lanes; ++k) pos_vectors(p, s, k);
+  // The unused lanes all hold the same harmless span: computed once, copied (a single span in 8 or 16 lanes
+  // would otherwise pay for 8 or 16).
+  for (int k = 0; k < (n < lanes ? n + 1 : n); ++k) pos_vectors(p, s, k);
+  for (int k = n + 1; k < lanes; ++k) copy_pos_vectors(p, s, n, k);
   bool rescale = false;
   for (int v = 0; v < lanes; v += W) {
     const auto needs = pos_setup_lanes<Arch, Local>(p, s, v);

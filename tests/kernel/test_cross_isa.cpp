@@ -9,6 +9,9 @@
 //     (1.04e-5 for lyon at n = 128, psi 1 deg), and spans near 180 deg amplify float rounding by kappa^2
 //     (bounds.hpp; 1.5e-5 for exact at n = 32, psi 166 deg). The 1e-5 check is asserted for n <= 32 and
 //     well-conditioned spans (kappa <= 4, psi up to ~150 deg); the 1-LSB rgba check everywhere.
+//   * adaptive: its documented cross-ISA contract, 2 tolerance_lsb + 1 LSB in rgba and 2 tolerance on the
+//     intensity: each ISA is within the tolerance of Phong, and the ISAs may choose different paths (on the
+//     8- and 16-lane ISAs directional scenes take exact's kernels, kernel_select.cpp).
 #include "bounds.hpp"
 #include "support.hpp"
 
@@ -41,17 +44,19 @@ TEST_P(CrossIsa, AgreesWithScalar) {
               label_of(isa(), m,
                        "exponent " + std::to_string(n) + ", count " + std::to_string(c.span.count) + ", psi " +
                            std::to_string(c.psi_deg) + ", pixel " + std::to_string(i));
-          if (tight) worst = std::max(worst, double(std::fabs(a - b)));
+          if (tight) worst = std::max(worst, double(std::fabs(a - b)));  // adaptive: its paths' difference
           if (bitwise) {
             if (std::memcmp(&a, &b, sizeof a) != 0 || base.rgba[i] != got.rgba[i]) {
               if (failures++ < 3) ADD_FAILURE() << where << ": " << b << " vs scalar " << a << " (not bit-identical)";
             }
             continue;
           }
-          bool ok = !tight || std::fabs(a - b) <= 1e-5f;
+          const bool adaptive = m == Method::adaptive;
+          const double tol = setup.tolerance_lsb;
+          bool ok = !tight || std::fabs(a - b) <= (adaptive ? 2.0 * tol / 255.0 + 1e-5 : 1e-5);
           for (int ch = 0; ch < 3; ++ch) {
             const int ca = int((base.rgba[i] >> (8 * ch)) & 0xFFu), cb = int((got.rgba[i] >> (8 * ch)) & 0xFFu);
-            ok = ok && std::abs(ca - cb) <= 1;
+            ok = ok && std::abs(ca - cb) <= (adaptive ? int(2.0 * tol) + 1 : 1);
           }
           if (!ok && failures++ < 3) {
             ADD_FAILURE() << where << ": " << b << " vs scalar " << a << " (|diff| " << std::fabs(a - b) << "), rgba "

@@ -97,6 +97,8 @@ enum class Method : std::uint8_t {
               //           everything else exact per pixel.
               //   Max error <= tolerance_lsb against standard Phong on every pixel. Only tier-2 bisected spans
               //   follow slerp (so the paper's d bound against slerp applies to them alone).
+              //   Directional scenes on sse41, avx2 and avx512 shade with exact's kernels (exact's output bit
+              //   for bit): there the decisions cost more than they save (measured, docs/EXPERIMENTS.md 18).
   floor,      // "floor": no normalization at all (linear unnormalized normal). Not a shading method: the
               //   speed floor the benchmarks time beside the others. Its error is unbounded.
 };
