@@ -406,7 +406,8 @@ struct RecentredTowards {
   float a[3], da[3];
   float c;
 };
-__attribute__((noinline)) inline RecentredTowards recentre_towards(const float* pos, const PosBatch& b, int k) noexcept {
+__attribute__((noinline)) inline RecentredTowards recentre_towards(const float* pos, const PosBatch& b,
+                                                                   int k) noexcept {
   double a0[3], da[3];
   for (int c = 0; c < 3; ++c) {
     a0[c] = exact_double(pos[c]) * exact_double(b.p0[3][k]) - exact_double(b.p0[c][k]);
@@ -450,16 +451,17 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
       }
     }
   }
-  const auto affine = [&](const RecentredTowards& form, const float(*a)[kBatch], const float(*da)[kBatch], F i,
-                          F* out) SPANSHADE_LAMBDA_INLINE {
-    if constexpr (Careful) {
-      const F j = i - broadcast<F>(form.c);  // exact: small integers
-      for (int c = 0; c < 3; ++c) out[c] = broadcast<F>(form.a[c]) + j * broadcast<F>(form.da[c]);
-    } else {
-      (void)form;
-      for (int c = 0; c < 3; ++c) out[c] = broadcast<F>(a[c][k]) + i * broadcast<F>(da[c][k]);
-    }
-  };
+  const auto affine = [&](const RecentredTowards& form, const float(*a)[kBatch], const float(*da)[kBatch], F i, F* out)
+                          SPANSHADE_LAMBDA_INLINE {
+                            if constexpr (Careful) {
+                              const F j = i - broadcast<F>(form.c);  // exact: small integers
+                              for (int c = 0; c < 3; ++c)
+                                out[c] = broadcast<F>(form.a[c]) + j * broadcast<F>(form.da[c]);
+                            } else {
+                              (void)form;
+                              for (int c = 0; c < 3; ++c) out[c] = broadcast<F>(a[c][k]) + i * broadcast<F>(da[c][k]);
+                            }
+                          };
   // Unit vector of a (zero where a has zero length) and |a|.
   const auto unit = [&](const F* a, F* out) SPANSHADE_LAMBDA_INLINE {
     const F len = vsqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);

@@ -355,8 +355,9 @@ TEST(Contracts, IllConditionedPixelsAreExact) {
         for (int i = 0; i < span.count; ++i) {
           EXPECT_NEAR(out.intensity[std::size_t(i)], reference::phong_pixel(lit, span, i),
                       exact_bound(Method::exact_naive, t, span, i))
-              << label_of(isa, m, std::string(positional ? "point light" : "directional") + ", pixel " +
-                                      std::to_string(i) + ", kappa " + std::to_string(kappa(span, i)));
+              << label_of(isa, m,
+                          std::string(positional ? "point light" : "directional") + ", pixel " + std::to_string(i) +
+                              ", kappa " + std::to_string(kappa(span, i)));
         }
       }
     }
