@@ -41,6 +41,13 @@ inline double careful_scale(double big) noexcept {
   return big > 0.0 ? std::ldexp(1.0, kCarefulTopExponent - std::ilogb(big)) : 1.0;
 }
 
+// The pixel in [0, m] nearest the vertex of |a0 + t da|^2: where an affine vector is shortest.
+inline double shortest_pixel(const double* a0, const double* da, double m) noexcept {
+  const double dd = da[0] * da[0] + da[1] * da[1] + da[2] * da[2];
+  const double t = dd > 0.0 ? -(a0[0] * da[0] + a0[1] * da[1] + a0[2] * da[2]) / dd : 0.0;
+  return std::floor(std::fmin(std::fmax(t, 0.0), m) + 0.5);
+}
+
 // n0, dn: the span's first normal and step; m: its intervals (count - 1).
 inline Recentred recentre(const float* n0_in, const float* dn_in, std::int32_t m) noexcept {
   double n0[3], dn[3], nm[3];
@@ -49,9 +56,7 @@ inline Recentred recentre(const float* n0_in, const float* dn_in, std::int32_t m
     dn[k] = m > 0 ? exact_double(dn_in[k]) : 0.0;
     nm[k] = n0[k] + double(m) * dn[k];
   }
-  const double dd = dn[0] * dn[0] + dn[1] * dn[1] + dn[2] * dn[2];
-  const double t = dd > 0.0 ? -(n0[0] * dn[0] + n0[1] * dn[1] + n0[2] * dn[2]) / dd : 0.0;
-  const double c = std::floor(std::fmin(std::fmax(t, 0.0), double(m)) + 0.5);
+  const double c = shortest_pixel(n0, dn, double(m));
   double big = 0.0, nc[3];
   for (int k = 0; k < 3; ++k) {
     nc[k] = n0[k] + c * dn[k];  // c dn is exact in double (c < 2^21, dn has 24 bits); one rounding

@@ -413,9 +413,7 @@ __attribute__((noinline)) inline RecentredTowards recentre_towards(const float* 
     a0[c] = exact_double(pos[c]) * exact_double(b.p0[3][k]) - exact_double(b.p0[c][k]);
     da[c] = exact_double(pos[c]) * exact_double(b.dp[3][k]) - exact_double(b.dp[c][k]);
   }
-  const double dd = da[0] * da[0] + da[1] * da[1] + da[2] * da[2];
-  const double t = dd > 0.0 ? -(a0[0] * da[0] + a0[1] * da[1] + a0[2] * da[2]) / dd : 0.0;
-  const double c = std::floor(std::fmin(std::fmax(t, 0.0), double(b.mf[k])) + 0.5);
+  const double c = shortest_pixel(a0, da, double(b.mf[k]));
   RecentredTowards r;
   r.c = static_cast<float>(c);
   for (int k3 = 0; k3 < 3; ++k3) {
@@ -479,16 +477,18 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
   Recentred rc;
   {
     float n0[3], dn[3];
-    double big = 0.0;
     for (int c = 0; c < 3; ++c) {
       n0[c] = b.n0[c][k];
       dn[c] = b.dn[c][k];
-      const double end = double(n0[c]) + double(b.mf[k]) * double(dn[c]);
-      big = std::fmax(big, std::fmax(std::fabs(double(n0[c])), std::fabs(end)));
     }
     if constexpr (Careful) {
       rc = recentre(n0, dn, static_cast<std::int32_t>(b.mf[k]));
     } else {
+      double big = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        const double end = double(n0[c]) + double(b.mf[k]) * double(dn[c]);
+        big = std::fmax(big, std::fmax(std::fabs(double(n0[c])), std::fabs(end)));
+      }
       const double scale = careful_scale(big);
       rc.c = 0.0f;
       for (int c = 0; c < 3; ++c) {
