@@ -10,7 +10,8 @@
 //                                                 code has fixed addresses)
 //
 // The contract (spanshade.h): exact-ieee gives the same bytes (intensity and rgba) on every ISA and CPU for
-// diffuse and integer exponents; every method stays within 1 LSB per rgba channel. The spans come from an
+// diffuse and integer exponents; every method stays within 1 LSB per rgba channel, adaptive within 2 tolerance
+// + 1 LSB (each ISA within the tolerance of Phong; the ISAs may take different paths). The spans come from an
 // integer generator (splitmix64) and exact float operations only, so both architectures shade the same inputs:
 // random spans from nearly parallel ends to nearly opposite ones (the careful path), lengths 1 to 1100 (the
 // partial vectors, the batch setup, bisection and segments), normals scaled by 2^k from denormal to 2^120 (the
@@ -412,7 +413,8 @@ int compare_mode(const char* path_a, const char* path_b) {
         ++t.pixels;
         t.differing += same ? 0 : 1;
         t.worst = std::max(t.worst, d);
-        const bool bad = c.bitwise ? !same : d > 1;
+        const int allowed = c.method == Method::adaptive ? int(2.0f * c.tolerance) + 1 : 1;
+        const bool bad = c.bitwise ? !same : d > allowed;
         if (bad) {
           ++violations;
           if (reported++ < 3) {
@@ -421,7 +423,7 @@ int compare_mode(const char* path_a, const char* path_b) {
             std::memcpy(&fy, &y.intensity_bits[i], sizeof fy);
             std::printf("VIOLATION %s: %s %.9g %08x vs %s %.9g %08x at pixel %zu (%s)\n", y.config.c_str(),
                         y.isa.c_str(), double(fy), unsigned(y.rgba[i]), x->isa.c_str(), double(fx),
-                        unsigned(x->rgba[i]), i, c.bitwise ? "must be the same bytes" : "more than 1 LSB apart");
+                        unsigned(x->rgba[i]), i, c.bitwise ? "must be the same bytes" : "beyond the cross-ISA bound");
           }
         }
       }
