@@ -1,6 +1,6 @@
 # The cross-ISA output contract on this machine's ISAs: spanshade_crossarch's span set written once and compared
-# with itself, every ISA against every other (exact-ieee the same bytes, adaptive within 2 tolerance + 1 LSB,
-# every other method 1 LSB). CI's AArch64 job compares the same file across architectures; this catches an x86
+# with itself, every ISA against every other (exact-ieee the same bytes, every other method 1 LSB, adaptive at
+# tolerance 2 within 2 tolerance + 1 LSB). CI's AArch64 job compares the same file across architectures; this catches an x86
 # ISA leaving the contract before that. Release builds only (under ASan it is slow, and a cross build runs the
 # AArch64 side in that job).
 if(TARGET spanshade_crossarch AND NOT SPANSHADE_SANITIZE AND NOT CMAKE_CROSSCOMPILING)

@@ -9,8 +9,8 @@
 //     (1.04e-5 for lyon at n = 128, psi 1 deg), and spans near 180 deg amplify float rounding by kappa^2
 //     (bounds.hpp; 1.5e-5 for exact at n = 32, psi 166 deg). The 1e-5 check is asserted for n <= 32 and
 //     well-conditioned spans (kappa <= 4, psi up to ~150 deg); the 1-LSB rgba check everywhere.
-//   * adaptive: its documented cross-ISA contract, 2 tolerance_lsb + 1 LSB in rgba and 2 tolerance on the
-//     intensity: each ISA is within the tolerance of Phong, and the ISAs may choose different paths (on the
+//   * adaptive: its documented cross-ISA contract, 2 tolerance on the intensity and 1 LSB in rgba (at the
+//     default tolerance, 0.5 LSB; 2 tolerance_lsb + 1 LSB above it): each ISA is within the tolerance of Phong, and the ISAs may choose different paths (on the
 //     8- and 16-lane ISAs directional scenes take exact's kernels, kernel_select.cpp).
 #include "bounds.hpp"
 #include "support.hpp"
@@ -56,7 +56,7 @@ TEST_P(CrossIsa, AgreesWithScalar) {
           bool ok = !tight || std::fabs(a - b) <= (adaptive ? 2.0 * tol / 255.0 + 1e-5 : 1e-5);
           for (int ch = 0; ch < 3; ++ch) {
             const int ca = int((base.rgba[i] >> (8 * ch)) & 0xFFu), cb = int((got.rgba[i] >> (8 * ch)) & 0xFFu);
-            ok = ok && std::abs(ca - cb) <= (adaptive ? int(2.0 * tol) + 1 : 1);
+            ok = ok && std::abs(ca - cb) <= (adaptive && tol > 0.5 ? int(2.0 * tol) + 1 : 1);
           }
           if (!ok && failures++ < 3) {
             ADD_FAILURE() << where << ": " << b << " vs scalar " << a << " (|diff| " << std::fabs(a - b) << "), rgba "

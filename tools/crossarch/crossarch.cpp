@@ -10,8 +10,9 @@
 //                                                 code has fixed addresses)
 //
 // The contract (spanshade.h): exact-ieee gives the same bytes (intensity and rgba) on every ISA and CPU for
-// diffuse and integer exponents; every method stays within 1 LSB per rgba channel, adaptive within 2 tolerance
-// + 1 LSB (each ISA within the tolerance of Phong; the ISAs may take different paths). The spans come from an
+// diffuse and integer exponents; every method stays within 1 LSB per rgba channel, adaptive too at tolerances up
+// to 0.5 LSB (the default) and within 2 tolerance + 1 LSB above (each ISA within the tolerance of Phong; the ISAs
+// may take different paths). The spans come from an
 // integer generator (splitmix64) and exact float operations only, so both architectures shade the same inputs:
 // random spans from nearly parallel ends to nearly opposite ones (the careful path), lengths 1 to 1100 (the
 // partial vectors, the batch setup, bisection and segments), normals scaled by 2^k from denormal to 2^120 (the
@@ -413,7 +414,7 @@ int compare_mode(const char* path_a, const char* path_b) {
         ++t.pixels;
         t.differing += same ? 0 : 1;
         t.worst = std::max(t.worst, d);
-        const int allowed = c.method == Method::adaptive ? int(2.0f * c.tolerance) + 1 : 1;
+        const int allowed = c.method == Method::adaptive && c.tolerance > 0.5f ? int(2.0f * c.tolerance) + 1 : 1;
         const bool bad = c.bitwise ? !same : d > allowed;
         if (bad) {
           ++violations;

@@ -303,8 +303,9 @@ SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const flo
 //   smaller, are in `spanshade stability`'s tables by magnitude and by conditioning); exact-ieee bit-identical
 //   on all ISAs for diffuse and integer exponents (non-integer exponents use each ISA's exp/log: 1 ulp apart);
 //   adaptive: <= tolerance_lsb, at every exponent up to kMaxExponent; tolerance 0 runs exact's kernels (bit
-//   for bit exact); between ISAs within 2 tolerance_lsb + 1 LSB in rgba (each ISA within the tolerance of
-//   Phong; their tier choices may differ);
+//   for bit exact); between ISAs within 1 LSB in rgba at tolerance_lsb <= 0.5 (the default: each ISA within
+//   0.98 tolerance of Phong, so the two lie less than 1 LSB apart before rounding) and within 2 tolerance_lsb
+//   + 1 LSB at any tolerance (each ISA within the tolerance of Phong; their tier choices may differ);
 //   positional scenes (point/spot lights, local viewer): exact-naive, exact, exact-ieee within float32 rounding
 //   of the inputs (measured <= 2.3e-5 absolute, n = 32, on `spanshade accuracy`'s adversarial spans) except that
 //   the half vector's rounding grows as 1/|L + V|^2 near L = -V, and pixels within float rounding of a spot
