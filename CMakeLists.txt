@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.21...3.25)
-project(spanshade VERSION 0.1.0 LANGUAGES C CXX
+project(spanshade VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "SIMD Phong shading of raster spans with adaptive normalization")
 
 set(CMAKE_CXX_STANDARD 17)

@@ -18,6 +18,7 @@ add_library(spanshade
   src/setup_checks.cpp
   src/prepare_lights.cpp
   src/adaptive_budget.cpp
+  src/prepare_passes.cpp
   src/isa_resolution.cpp
   src/kernel_select.cpp
   src/entry_points.cpp

@@ -49,6 +49,19 @@ Lighting lighting_from(const ShadingSetup& setup) {
   return lit;
 }
 
+Lighting channel_lighting(const ShadingSetup& setup, int c) {
+  Lighting lit = lighting_from(setup);
+  const Material& m = setup.material;
+  const bool ambient_is_diffuse = m.ambient_colour[0] < 0.0f && m.ambient_colour[1] < 0.0f && m.ambient_colour[2] < 0.0f;
+  lit.ambient *= ambient_is_diffuse ? m.colour[c] : m.ambient_colour[c];
+  for (int l = 0; l < setup.light_count; ++l) {
+    lit.kd[l] *= double(m.colour[c]) * setup.lights[l].colour[c];
+    lit.ks[l] *= double(m.specular_colour[c]) * setup.lights[l].colour[c];
+  }
+  lit.colour = glm::dvec3(1.0);
+  return lit;
+}
+
 double shade_unit(const Lighting& lit, const glm::dvec3& n) {
   return std::clamp(shade_unit_unclamped(lit, n), 0.0, 1.0);
 }

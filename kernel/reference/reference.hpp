@@ -30,6 +30,9 @@ struct Lighting {
   double spot_exponent[kMaxLights] = {};
 };
 Lighting lighting_from(const ShadingSetup& setup);
+// Colour channel c (0 r, 1 g, 2 b) of spanshade.h's colour model as a grey Lighting: ambient A_c, and per light
+// kd D_c C_l,c and ks S_c C_l,c; its unclamped intensity is I_c, and the channel to_lsb(I_c, 1).
+Lighting channel_lighting(const ShadingSetup& setup, int c);
 
 // Intensity of a unit normal (zero vector: ambient only), clamped to [0, 1]; and before the clamp (the I of
 // spanshade.h's rgba formula).

@@ -49,6 +49,9 @@ static_assert(SPANSHADE_STATUS_OK == int(Status::ok) && SPANSHADE_STATUS_BAD_MET
               SPANSHADE_STATUS_BAD_FORMAT == int(Status::bad_format));
 static_assert(SPANSHADE_FORMAT_RGBA8 == int(PixelFormat::rgba8) && SPANSHADE_FORMAT_BGRA8 == int(PixelFormat::bgra8) &&
               SPANSHADE_FORMAT_COUNT == kPixelFormatCount);
+static_assert(SPANSHADE_FLOAT_INTENSITY == int(FloatFormat::intensity) &&
+              SPANSHADE_FLOAT_TWO_TERMS == int(FloatFormat::two_terms) &&
+              SPANSHADE_FLOAT_FORMAT_COUNT == kFloatFormatCount);
 static_assert(SPANSHADE_LIGHT_DIRECTIONAL == int(LightKind::directional) &&
               SPANSHADE_LIGHT_POINT == int(LightKind::point) && SPANSHADE_LIGHT_SPOT == int(LightKind::spot));
 static_assert(SPANSHADE_VIEWER_INFINITE == int(ViewerKind::infinite) &&
@@ -59,7 +62,8 @@ static_assert(std::is_same_v<std::underlying_type_t<Method>, std::uint8_t> &&
               std::is_same_v<std::underlying_type_t<Isa>, std::uint8_t> &&
               std::is_same_v<std::underlying_type_t<LightKind>, std::uint8_t> &&
               std::is_same_v<std::underlying_type_t<ViewerKind>, std::uint8_t> &&
-              std::is_same_v<std::underlying_type_t<PixelFormat>, std::uint8_t>);
+              std::is_same_v<std::underlying_type_t<PixelFormat>, std::uint8_t> &&
+              std::is_same_v<std::underlying_type_t<FloatFormat>, std::uint8_t>);
 
 #define SPANSHADE_SAME_FIELD(C, Cxx, field) static_assert(offsetof(C, field) == offsetof(Cxx, field), #field)
 static_assert(sizeof(spanshade_material) == sizeof(Material));
@@ -68,6 +72,8 @@ SPANSHADE_SAME_FIELD(spanshade_material, Material, diffuse);
 SPANSHADE_SAME_FIELD(spanshade_material, Material, specular);
 SPANSHADE_SAME_FIELD(spanshade_material, Material, exponent);
 SPANSHADE_SAME_FIELD(spanshade_material, Material, colour);
+SPANSHADE_SAME_FIELD(spanshade_material, Material, specular_colour);
+SPANSHADE_SAME_FIELD(spanshade_material, Material, ambient_colour);
 static_assert(sizeof(spanshade_light) == sizeof(Light));
 SPANSHADE_SAME_FIELD(spanshade_light, Light, kind);
 SPANSHADE_SAME_FIELD(spanshade_light, Light, direction);
@@ -77,6 +83,7 @@ SPANSHADE_SAME_FIELD(spanshade_light, Light, attenuation);
 SPANSHADE_SAME_FIELD(spanshade_light, Light, spot_axis);
 SPANSHADE_SAME_FIELD(spanshade_light, Light, spot_cutoff_deg);
 SPANSHADE_SAME_FIELD(spanshade_light, Light, spot_exponent);
+SPANSHADE_SAME_FIELD(spanshade_light, Light, colour);
 static_assert(sizeof(spanshade_viewer) == sizeof(Viewer));
 SPANSHADE_SAME_FIELD(spanshade_viewer, Viewer, kind);
 SPANSHADE_SAME_FIELD(spanshade_viewer, Viewer, direction);
@@ -91,6 +98,7 @@ SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, method);
 SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, tolerance_lsb);
 SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, isa);
 SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, format);
+SPANSHADE_SAME_FIELD(spanshade_setup, ShadingSetup, float_format);
 static_assert(sizeof(spanshade_span) == sizeof(Span));
 SPANSHADE_SAME_FIELD(spanshade_span, Span, count);
 SPANSHADE_SAME_FIELD(spanshade_span, Span, n0);
@@ -264,6 +272,9 @@ int spanshade_method_uses_tolerance(int method) {
 
 const char* spanshade_pixel_format_name(int format) {
   return is_u8(format) ? pixel_format_name(static_cast<PixelFormat>(format)) : "unknown";
+}
+const char* spanshade_float_format_name(int float_format) {
+  return is_u8(float_format) ? float_format_name(static_cast<FloatFormat>(float_format)) : "unknown";
 }
 
 const char* spanshade_isa_name(int isa) { return is_u8(isa) ? isa_name(static_cast<Isa>(isa)) : "unknown"; }

@@ -5,8 +5,7 @@
 
 namespace spanshade::detail {
 
-void select_kernels(Method method, ShaderState& state) noexcept {
-  const Prepared& p = state.prepared;
+void select_kernels(Method method, const Prepared& p, SpanFn* fn, TriangleFn* triangle_fn) noexcept {
   const bool integral = p.int_exponent >= 0;
   const Variant material = !p.specular ? Variant::diffuse
                            : integral  ? Variant::specular_int
@@ -22,11 +21,11 @@ void select_kernels(Method method, ShaderState& state) noexcept {
     for (int l = 0; l < p.light_count; ++l) factors = factors || p.lights[l].attenuated || p.lights[l].spot;
     const int row = positional_row(kernel);
     const int scene = positional_scene(p.local_viewer, factors);
-    state.fn = table->positional_fns[row][static_cast<int>(material)][scene];
-    state.triangle_fn = table->positional_triangle_fns[row][static_cast<int>(material)][scene];
+    *fn = table->positional_fns[row][static_cast<int>(material)][scene];
+    *triangle_fn = table->positional_triangle_fns[row][static_cast<int>(material)][scene];
   } else {
-    state.fn = table->fns[static_cast<int>(kernel)][static_cast<int>(variant)];
-    state.triangle_fn = table->triangle_fns[static_cast<int>(kernel)][static_cast<int>(variant)];
+    *fn = table->fns[static_cast<int>(kernel)][static_cast<int>(variant)];
+    *triangle_fn = table->triangle_fns[static_cast<int>(kernel)][static_cast<int>(variant)];
   }
 }
 

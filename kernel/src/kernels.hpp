@@ -180,6 +180,13 @@ __attribute__((noinline)) void shade_batches(const Prepared& p, const SpanJob* j
 // here: each path keeps its own stack frame and registers.
 template <class Arch, Method M, Variant V>
 void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
+  if (__builtin_expect(p.generic_output, 0)) {  // a pass of the colour model: the careful path's loops (emit)
+    BatchOf<M> batch;
+    for (std::int32_t first = 0; first < n; first += kBatch) {
+      shade_batch_careful<Arch, M, V>(p, jobs + first, n - first < kBatch ? int(n - first) : kBatch, batch);
+    }
+    return;
+  }
   if constexpr (M != Method::adaptive) {
     if (n == 1) return shade_single<Arch, M, V>(p, jobs[0]);
   }

@@ -395,7 +395,7 @@ SPANSHADE_INLINE void pos_dot_loop(const Prepared& p, const SpanArgs& args, cons
       }
       sum = sum + term;
     }
-    return vmin(sum, broadcast<F>(1.0f));
+    return sum;  // unclamped: the output stage clamps, rgba after the colour
   });
 }
 
@@ -537,7 +537,7 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
     const auto in_front = inv_w > zero;
     const auto lit = in_front & long_enough;
     sum = vselect(lit, vmax(sum, zero), zero);
-    return vmin(broadcast<F>(p.ambient) + sum, one);
+    return broadcast<F>(p.ambient) + sum;  // unclamped: the output stage clamps, rgba after the colour
   });
 }
 

@@ -36,6 +36,14 @@ const char* pixel_format_name(PixelFormat f) noexcept {
   return "unknown";
 }
 
+const char* float_format_name(FloatFormat f) noexcept {
+  switch (f) {
+    case FloatFormat::intensity: return "intensity";
+    case FloatFormat::two_terms: return "two-terms";
+  }
+  return "unknown";
+}
+
 const char* isa_name(Isa isa) noexcept {
   if (isa == Isa::best) return "best";
   const auto i = static_cast<unsigned>(isa);
@@ -70,7 +78,8 @@ const char* status_message(Status s) noexcept {
     case Status::bad_tolerance: return "tolerance_lsb must be finite and >= 0";
     case Status::bad_exponent: return "exponent must be 0 or a finite number in [1, 4096]";
     case Status::bad_coefficient:
-      return "ambient, diffuse, specular and light intensity must be finite and >= 0, colour in [0, 1], and ambient, "
+      return "ambient, diffuse, specular and light intensity must be finite and >= 0, every colour channel in [0, 1] "
+             "(ambient_colour: or all three negative), and ambient, "
              "diffuse * intensity and specular * intensity at most kMaxCoefficient (2^64)";
     case Status::bad_light_count: return "light_count must be in [1, kMaxLights]";
     case Status::bad_light_direction: return "light, view and half vectors must be finite and non-zero";
@@ -87,7 +96,7 @@ const char* status_message(Status s) noexcept {
     case Status::unsupported_method:
       return "this method does not shade point or spot lights or a local viewer (use exact, exact-ieee, exact-naive, "
              "adaptive or floor)";
-    case Status::bad_format: return "pixel format out of range (rgba8 or bgra8)";
+    case Status::bad_format: return "format out of range (rgba8 or bgra8) or float_format (intensity or two-terms)";
   }
   return "unknown status";
 }

@@ -49,6 +49,15 @@ SPANSHADE_INLINE void put_first(const OutputLanes<Arch>& o, const SpanArgs& args
   if constexpr (O != Out::intensity) store_first<Arch>(args.rgba + at, rgba_of<Arch, Fused>(o, intensity), valid);
 }
 
+// A colour channel pass (ShaderState::passes) merging its bytes into the words the earlier passes wrote: the
+// packed vector through a stack buffer, each word's kept bits from memory.
+template <class Arch, class U>
+__attribute__((noinline)) void merge_rgba(std::uint32_t* out, U words, int valid, std::uint32_t keep) noexcept {
+  alignas(64) std::uint32_t fresh[Lanes<Arch>::kWidth];
+  vstore_u32(fresh, words);
+  for (int j = 0; j < valid; ++j) out[j] = (out[j] & keep) | (fresh[j] & ~keep);
+}
+
 // The pixel loop: pixel(idx) for each vector of the span (idx: the lanes' pixel indices as floats, exact up
 // to 2^24), full vectors stored whole, the last partial one masked. No branch per pixel but the loop's own.
 template <class Arch, Out O, bool Fused, class PixelFn>
@@ -68,23 +77,28 @@ SPANSHADE_INLINE void span_loop(const OutputLanes<Arch>& o, const SpanArgs& args
 }
 
 // Writes lanes [0, valid) of one vector at pixel `at`, for the methods that produce pixels in their own order
-// (segments, staged chunks): the outputs tested per call.
+// (segments, staged chunks) and the rare paths: the outputs tested per call. The only store that serves the
+// passes of the colour model (Prepared::generic_output): the float clamp at `top`, rgba merged under `keep`.
 template <class Arch, bool Fused>
 SPANSHADE_INLINE void emit(const OutputLanes<Arch>& o, const SpanArgs& args, std::int32_t at, std::int32_t valid,
                            typename Lanes<Arch>::F intensity) noexcept {
   constexpr int W = Lanes<Arch>::kWidth;
   if (args.intensity) {
+    const auto clamped = vmin(intensity, o.top);
     if (valid == W) {
-      put<Arch, Out::intensity, Fused>(o, args, at, intensity);
+      vstore(args.intensity + at, clamped);
     } else {
-      put_first<Arch, Out::intensity, Fused>(o, args, at, valid, intensity);
+      store_first<Arch>(args.intensity + at, clamped, valid);
     }
   }
   if (args.rgba) {
-    if (valid == W) {
-      put<Arch, Out::rgba, Fused>(o, args, at, intensity);
+    const auto words = rgba_of<Arch, Fused>(o, intensity);
+    if (o.keep != 0) {
+      merge_rgba<Arch>(args.rgba + at, words, valid, o.keep);
+    } else if (valid == W) {
+      vstore_u32(args.rgba + at, words);
     } else {
-      put_first<Arch, Out::rgba, Fused>(o, args, at, valid, intensity);
+      store_first<Arch>(args.rgba + at, words, valid);
     }
   }
 }

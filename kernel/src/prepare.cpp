@@ -43,9 +43,9 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
       mat.ambient > kMaxCoefficient) {
     return Status::bad_coefficient;
   }
-  for (float c : mat.colour) {
-    if (!finite_nonneg(c) || c > 1.0f) return Status::bad_coefficient;
-  }
+  if (!detail::colour_ok(mat.colour) || !detail::colour_ok(mat.specular_colour)) return Status::bad_coefficient;
+  if (!detail::ambient_is_diffuse(mat) && !detail::colour_ok(mat.ambient_colour)) return Status::bad_coefficient;
+  if (static_cast<int>(setup.float_format) >= kFloatFormatCount) return Status::bad_format;
   if (setup.light_count < 1 || setup.light_count > kMaxLights) return Status::bad_light_count;
   const ViewerKind viewer = setup.viewer.kind;
   if (viewer != ViewerKind::infinite && viewer != ViewerKind::half_vector && viewer != ViewerKind::local) {
@@ -83,9 +83,6 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   if (positional && !positional_method(setup.method)) return Status::unsupported_method;
   for (int l = setup.light_count; l < kMaxLights; ++l) p.lights[l] = detail::PreparedLight{};
   p.ambient = flush_tiny(mat.ambient);
-  // The kernels pack colour[c] into bits 8c; BGRA is RGBA with the R and B colours swapped, nothing else.
-  const bool bgra = setup.format == PixelFormat::bgra8;
-  for (int k = 0; k < 3; ++k) p.colour[k] = flush_tiny(mat.colour[bgra ? 2 - k : k]);
   p.exponent = mat.exponent;
   const bool integral = std::floor(mat.exponent) == mat.exponent;
   p.int_exponent = integral ? static_cast<std::int32_t>(mat.exponent) : -1;
@@ -93,7 +90,8 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   p.method = setup.method;
   p.isa = isa;
   detail::prepare_adaptive(setup.method, p);
-  detail::select_kernels(setup.method, state);
+  detail::select_kernels(setup.method, p, &state.fn, &state.triangle_fn);
+  detail::prepare_passes(setup, state);
   state.magic = detail::kShaderMagic;
   return Status::ok;
 }

@@ -42,7 +42,7 @@ Status prepare_positional_light(const Light& light, PreparedLight& pl) noexcept 
 Status prepare_light(const ShadingSetup& setup, int l, const double view[3], PreparedLight& pl) noexcept {
   const Light& light = setup.lights[l];
   const ViewerKind viewer = setup.viewer.kind;
-  if (!finite_nonneg(light.intensity)) return Status::bad_coefficient;
+  if (!finite_nonneg(light.intensity) || !colour_ok(light.colour)) return Status::bad_coefficient;
   pl = PreparedLight{};
   double L[3] = {0, 0, 0}, H[3] = {0, 0, 0};
   if (light.kind == LightKind::directional) {

@@ -1,5 +1,5 @@
 // The steps of prepare() (prepare.cpp), one file each: which ISA, each light's constants, adaptive's budget,
-// and the kernels for the prepared setup.
+// the kernels for the prepared setup, and the passes of the colour model.
 #pragma once
 
 #include "shader_state.hpp"
@@ -17,7 +17,11 @@ Status prepare_light(const ShadingSetup& setup, int l, const double view[3], Pre
 // adaptive) (adaptive_budget.cpp).
 void prepare_adaptive(Method method, Prepared& p) noexcept;
 
-// The span and triangle kernels of a prepared setup into state (kernel_select.cpp).
-void select_kernels(Method method, ShaderState& state) noexcept;
+// The span and triangle kernels for the constants p (kernel_select.cpp).
+void select_kernels(Method method, const Prepared& p, SpanFn* fn, TriangleFn* triangle_fn) noexcept;
+
+// The colour factors of state.prepared, or the passes a setup needs that one kernel call cannot shade: colour
+// channels that are not proportional, two_terms (prepare_passes.cpp). Last: it copies the prepared constants.
+void prepare_passes(const ShadingSetup& setup, ShaderState& state) noexcept;
 
 }  // namespace spanshade::detail

@@ -33,6 +33,13 @@ struct Prepared {
   std::int32_t light_count;
   float ambient;
   float colour[3];  // in the output's byte order (PixelFormat): colour[c] goes to bits 8c
+  float top;        // the float output's clamp: 1 (intensity), FLT_MAX (two_terms' unclamped factors)
+  // The rgba bits a shading pass keeps from the word already there (a channel pass merging its bytes into
+  // the earlier passes' words, ShaderState::passes); 0: a plain store.
+  std::uint32_t rgba_keep;
+  // A pass with top != 1 or rgba_keep != 0: shaded through the loops that test the outputs per vector (the
+  // careful path, emit()), so that the common loops pay nothing for either.
+  bool generic_output;
   float exponent;
   std::int32_t int_exponent;  // exponent when it is an integer, else -1
   float tolerance_lsb;        // adaptive's tolerance (denormals flushed to 0 by prepare())
@@ -64,12 +71,26 @@ using TriangleFn = void (*)(const Prepared&, const Triangle& tri, const Triangle
 
 inline constexpr std::uint32_t kShaderMagic = 0x5350534Eu;  // "SPSN": set only by a successful prepare()
 
+// One shading of the spans with its own constants, for setups one kernel call cannot shade (spanshade.h, the
+// cost of colours): a colour channel of the rgba output, or one of the two_terms factors.
+struct ShadingPass {
+  Prepared prepared;
+  SpanFn fn;
+  TriangleFn triangle_fn;
+  std::int8_t float_plane;  // which count floats of the float output it writes: -1 none, 0 the first, 1 the next
+  bool writes_rgba;
+};
+inline constexpr int kMaxPasses = 5;  // two_terms' two factors and three colour channels
+
 // The contents of a Shader's storage.
 struct ShaderState {
   Prepared prepared;
   SpanFn fn;
   TriangleFn triangle_fn;
   std::uint32_t magic;  // kShaderMagic once prepare() succeeded; a zeroed Shader is unprepared
+  // 0: one kernel call shades everything (prepared, fn). Else these passes do, in order (entry_points.cpp).
+  std::int32_t pass_count;
+  ShadingPass passes[kMaxPasses];
 };
 static_assert(sizeof(ShaderState) <= sizeof(Shader::storage), "grow kShaderSize (an ABI break)");
 static_assert(alignof(ShaderState) <= alignof(Shader), "Shader's alignment must cover ShaderState");

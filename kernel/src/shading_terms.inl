@@ -87,6 +87,8 @@ struct OutputLanes {
   F red, green, blue;
   F round, round_alpha;            // 2^23, and 2^23 + 0xFF00 for blue (its bits 8-15 become alpha)
   F full, round_full, full_alpha;  // 255, the top of a channel, and 2^23 + 255, 2^23 + 0xFF00 + 255 (fused)
+  F top;                           // the float output's clamp (Prepared::top)
+  std::uint32_t keep;              // Prepared::rgba_keep
   explicit OutputLanes(const Prepared& p) noexcept
       : zero(broadcast<F>(0.0f)),
         one(broadcast<F>(1.0f)),
@@ -97,7 +99,9 @@ struct OutputLanes {
         round_alpha(broadcast<F>(8388608.0f + 65280.0f)),
         full(broadcast<F>(255.0f)),
         round_full(broadcast<F>(8388608.0f + 255.0f)),
-        full_alpha(broadcast<F>(8388608.0f + 65280.0f + 255.0f)) {}
+        full_alpha(broadcast<F>(8388608.0f + 65280.0f + 255.0f)),
+        top(broadcast<F>(p.top)),
+        keep(p.rgba_keep) {}
 };
 
 // What the pixel loops read of Prepared, as lanes, set once per kernel call: read from Prepared inside a loop,

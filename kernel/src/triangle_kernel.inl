@@ -259,7 +259,7 @@ void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan*
   TriangleState t;
   detail::triangle_state(p, tri, &t);
   SpanFallback<Arch, M, V> fallback{p};
-  if (!kRunsOnPlanes<M> || t.path == TrianglePath::per_span) {
+  if (!kRunsOnPlanes<M> || t.path == TrianglePath::per_span || p.generic_output) {
     for (std::int32_t k = 0; k < n; ++k) {
       if (spans[k].count > 0) fallback.add(span_job_of(t, spans[k]));
     }

@@ -7,7 +7,7 @@ project(spanshade_consumer LANGUAGES C CXX)
 
 set(SPANSHADE_CONSUMER_MODE package CACHE STRING "package or subdir")
 if(SPANSHADE_CONSUMER_MODE STREQUAL "package")
-  find_package(spanshade 0.1 CONFIG REQUIRED)
+  find_package(spanshade 0.2 CONFIG REQUIRED)
   message(STATUS "spanshade ${spanshade_VERSION} from ${spanshade_DIR}")
 elseif(SPANSHADE_CONSUMER_MODE STREQUAL "subdir")
   if(NOT IS_DIRECTORY "${SPANSHADE_SOURCE}")

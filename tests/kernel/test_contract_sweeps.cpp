@@ -124,7 +124,7 @@ TEST_P(ContractSweeps, CoefficientsFromZeroToTheMaximum) {
   // Colours: [0, 1] accepted (denormals flushed), above 1 refused.
   for (float v : {0.0f, 0x1p-140f, 0.5f, 1.0f}) {
     ShadingSetup setup = random_setup(rng, c.span, 8.0, Method::exact, isa());
-    setup.material.colour[1] = v;
+    setup.material.colour[1] = setup.material.specular_colour[1] = v;  // one colour for every term
     check(setup, c.span, "colour " + std::to_string(v));
   }
   ShadingSetup over;

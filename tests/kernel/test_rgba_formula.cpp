@@ -14,7 +14,8 @@ std::uint32_t channel(std::uint32_t px, int c) { return (px >> (8 * c)) & 0xFFu;
 
 class RgbaFormula : public IsaTest {};
 
-// A highlight: ambient 0.1, diffuse 0.7, specular 0.5, n = 32, colour (1, 0.5, 0.25), light and viewer +z,
+// A highlight: ambient 0.1, diffuse 0.7, specular 0.5, n = 32, colour (1, 0.5, 0.25) for every term (the
+// specular colour too; test_colour_model.cpp has the white one), light and viewer +z,
 // N = +z: I = 1.3, so R = 255, G = round(255 * 0.65) = 166, B = round(255 * 0.325) = 83 (clamping I first
 // would give 128, 64).
 TEST_P(RgbaFormula, HighlightsWhitenOnAColouredMaterial) {
@@ -26,6 +27,7 @@ TEST_P(RgbaFormula, HighlightsWhitenOnAColouredMaterial) {
   setup.material.colour[0] = 1.0f;
   setup.material.colour[1] = 0.5f;
   setup.material.colour[2] = 0.25f;
+  for (int c = 0; c < 3; ++c) setup.material.specular_colour[c] = setup.material.colour[c];  // one colour
   setup.isa = isa();
   Span span;
   span.count = 37;  // N = +z everywhere
@@ -65,7 +67,7 @@ TEST_P(RgbaFormula, ChannelsFollowTheFormulaAgainstFloat64) {
   for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee, Method::adaptive}) {
     for (int k = 0; k < scaled(64); ++k) {
       const SpanCase c = random_span(rng, 256);
-      ShadingSetup setup = random_setup(rng, c.span, k % 2 ? 16.0 : -1.0, m, isa());
+      ShadingSetup setup = random_setup(rng, c.span, k % 2 ? 16.0 : -1.0, m, isa());  // one colour
       setup.material.diffuse *= 1.8f;
       setup.material.specular *= 1.8f;
       setup.tolerance_lsb = 0.25f;

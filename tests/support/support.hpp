@@ -162,6 +162,9 @@ inline ShadingSetup random_setup(std::mt19937& rng, const Span& span, double exp
     s.material.exponent = float(exponent);
   }
   for (float& c : s.material.colour) c = float(0.5 + 0.5 * u01(rng));
+  // One colour for every term: rgba = round(255 clamp(I c, 0, 1)), which outputs_sane() checks (the colour
+  // model's passes have their own tests, test_colour_model.cpp).
+  for (int c = 0; c < 3; ++c) s.material.specular_colour[c] = s.material.colour[c];
   const glm::dvec3 mid = to_d(span.n0) + 0.5 * double(span.count > 0 ? span.count - 1 : 0) * to_d(span.dn);
   const glm::dvec3 centre = glm::length(mid) > 0.0 ? glm::normalize(mid) : glm::dvec3(0, 0, 1);
   s.viewer.kind = ViewerKind::half_vector;
@@ -253,7 +256,8 @@ inline std::string label_of(Isa isa, Method m, const std::string& extra = "") {
   return std::string("isa ") + isa_name(isa) + ", method " + method_name(m) + (extra.empty() ? "" : ", ") + extra;
 }
 
-// Every output pixel is finite, in [0, 1], with alpha 255 and channels that round 255 * colour * intensity.
+// Every output pixel is finite, in [0, 1], with alpha 255 and channels that round 255 * colour * intensity (a
+// setup with one colour for every term and white lights).
 inline ::testing::AssertionResult outputs_sane(const Shaded& out, const ShadingSetup& setup) {
   for (std::size_t i = 0; i < out.intensity.size(); ++i) {
     const float v = out.intensity[i];

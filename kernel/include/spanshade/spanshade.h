@@ -13,11 +13,21 @@
 //
 // Shading model (Blinn-Phong), per pixel with unit normal N, unit direction to the viewer V, and per light l the
 // unit direction to the light L_l, the half vector H_l = normalize(L_l + V) and a light factor g_l:
-//   I = ambient + sum_l g_l intensity_l * (diffuse * max(N.L_l, 0) + specular * max(N.H_l, 0)^exponent)
-//   intensity output = clamp(I, 0, 1);  rgba8 = round(255 * clamp(I * colour_c, 0, 1)) per channel, alpha 255,
+// per colour channel c (r, g, b), with the material's ambient, diffuse and specular colours A, D, S and light
+// l's colour C_l (the classic fixed-function model; every colour white by default but A, which is D's):
+//   I_c = ambient A_c + sum_l g_l intensity_l C_l,c (diffuse D_c max(N.L_l, 0) + specular S_c max(N.H_l, 0)^n)
+//   rgba8 channel c = round(255 * clamp(I_c, 0, 1)), alpha 255: the clamp after the colours (highlights whiten),
 //   packed as r | g << 8 | b << 16 | a << 24 (bytes R, G, B, A in memory on little-endian machines), or with
 //   ShadingSetup::format = PixelFormat::bgra8 as b | g << 8 | r << 16 | a << 24 (the 32-bit 0xAARRGGBB word);
 //   round is to nearest, ties to even, in the default floating-point rounding mode.
+//   The float output (ShadingSetup::float_format) has no colour: I is I_c with every colour 1, and
+//   FloatFormat::intensity writes clamp(I, 0, 1), FloatFormat::two_terms the two unclamped factors
+//   T_d = ambient + sum_l g_l intensity_l diffuse max(N.L_l, 0) and T_s = sum_l g_l intensity_l specular
+//   max(N.H_l, 0)^n, for hosts that compute clamp(texel T_d + T_s) themselves.
+//   Cost: the kernels compute one intensity per pixel and scale it by a colour per channel, so a setup whose
+//   channels are proportional (A = D = S times a light colour common to all lights; every diffuse-only material
+//   with white lights) costs what a grey one does. Any other setup shades once per distinct channel (at most
+//   three times) and merges the channels into the packed words; two_terms shades twice (docs/EXPERIMENTS.md 19).
 //   Specular is not gated by N.L (pure Phong term); 0^0 = 1.
 //
 // Failures: every entry point validates all of its arguments before it writes anything. A call that
@@ -147,8 +157,9 @@ enum class Status : std::uint8_t {
   env_isa_not_supported,  // SPANSHADE_ISA names an ISA this CPU or OS lacks
   bad_tolerance,          // tolerance_lsb NaN, negative or infinite
   bad_exponent,           // exponent NaN, negative, in (0, 1), infinite or > kMaxExponent
-  bad_coefficient,        // ambient/diffuse/specular/colour/light intensity NaN, infinite or negative; a colour
-                          //   channel above 1; ambient, diffuse * intensity or specular * intensity above
+  bad_coefficient,        // ambient/diffuse/specular/light intensity NaN, infinite or negative; a colour
+                          //   channel (material or light) NaN or outside [0, 1] (ambient_colour: or all three
+                          //   negative); ambient, diffuse * intensity or specular * intensity above
                           //   kMaxCoefficient
   bad_light_count,        // light_count < 1 or > kMaxLights
   bad_light_direction,    // a light or view direction is zero, NaN or infinite
@@ -162,7 +173,7 @@ enum class Status : std::uint8_t {
   bad_spot,               // spot axis zero or non-finite, cut-off outside [0, 90] (and not 180), or exponent
                           //   NaN, negative or > kMaxExponent
   unsupported_method,     // the method does not shade this kind of scene (see Method)
-  bad_format,             // ShadingSetup::format value out of range
+  bad_format,             // ShadingSetup::format or float_format value out of range
 };
 SPANSHADE_API const char* status_message(Status s) noexcept;
 
@@ -193,6 +204,7 @@ struct Light {
   float spot_axis[3] = {0.0f, 0.0f, -1.0f};
   float spot_cutoff_deg = 45.0f;
   float spot_exponent = 0.0f;
+  float colour[3] = {1.0f, 1.0f, 1.0f};  // r, g, b in [0, 1]: scales this light's terms per rgba channel
 };
 
 enum class ViewerKind : std::uint8_t {
@@ -212,7 +224,10 @@ struct Material {
   float specular = 0.0f;   // 0 selects the diffuse-only kernels (the specular term is left out entirely)
   float exponent = 32.0f;  // Blinn-Phong exponent n: 0 or [1, kMaxExponent]; integers use repeated squaring.
                            //   (0 < n < 1 is refused: cos^n has an infinite slope at N.H = 0, no error bound.)
-  float colour[3] = {1.0f, 1.0f, 1.0f};  // r, g, b in [0, 1] (above 1: bad_coefficient); scales the rgba output only
+  // The colours, r, g, b each in [0, 1] (outside: bad_coefficient); they scale the rgba output only.
+  float colour[3] = {1.0f, 1.0f, 1.0f};           // the diffuse colour D
+  float specular_colour[3] = {1.0f, 1.0f, 1.0f};  // S: white, so highlights take the light's colour
+  float ambient_colour[3] = {-1.0f, -1.0f, -1.0f};  // A; all three negative (the default): A = D
 };
 
 // How the packed 8-bit output (the uint32_t rgba pointers) is laid out. Both cost the same: prepare() only
@@ -224,6 +239,14 @@ enum class PixelFormat : std::uint8_t {
 };
 inline constexpr int kPixelFormatCount = 2;
 SPANSHADE_API const char* pixel_format_name(PixelFormat f) noexcept;  // "rgba8", "bgra8"
+
+// What the float output (the float* intensity pointers) receives.
+enum class FloatFormat : std::uint8_t {
+  intensity,  // count floats: clamp(I, 0, 1)
+  two_terms,  // 2 count floats: T_d of pixels 0 .. count-1, then T_s of the same pixels (unclamped, >= 0)
+};
+inline constexpr int kFloatFormatCount = 2;
+SPANSHADE_API const char* float_format_name(FloatFormat f) noexcept;  // "intensity", "two-terms"
 
 struct ShadingSetup {
   Material material;
@@ -237,6 +260,7 @@ struct ShadingSetup {
   // Isa::best: the process default (see default_isa()); any other value forces that ISA or fails.
   Isa isa = Isa::best;
   PixelFormat format = PixelFormat::rgba8;  // the packed output's byte order
+  FloatFormat float_format = FloatFormat::intensity;
 };
 
 struct SpanJob;
@@ -248,7 +272,7 @@ struct TriangleSpan;
 // ABI: kShaderSize and the 8-byte alignment are part of the ABI (a change to either is an ABI break, and
 // bumps the minor version while the version is 0.x); what the library keeps inside may change in any version,
 // so never read or write the bytes. The C API's spanshade_shader has the same size and alignment.
-inline constexpr int kShaderSize = 1024;
+inline constexpr int kShaderSize = 4096;
 struct Shader {
   alignas(8) unsigned char storage[kShaderSize] = {};  // zero: unprepared
 };
@@ -292,8 +316,8 @@ struct Span {
 // one rounding; if it is beyond float range, both normals are halved: the same directions).
 SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const float nb[3]) noexcept;
 
-// Shades one span. intensity (count floats) and rgba (count uint32) are caller-owned; either may be null.
-// Writes exactly `count` entries of each non-null output and nothing else. count == 0 writes nothing.
+// Shades one span. intensity (count floats; two_terms: 2 count) and rgba (count uint32) are caller-owned; either
+// may be null. Writes exactly those entries of each non-null output and nothing else. count == 0 writes nothing.
 // Returns bad_count for count < 0 or > kMaxSpanPixels, bad_shader for an unprepared Shader (nothing written).
 // Numerical contract, per method, against float64 normalize(n0 + i*dn) (standard Phong):
 //   exact-naive, exact, exact-ieee: float32 rounding on every pixel of every span, whatever its conditioning
@@ -317,7 +341,7 @@ SPANSHADE_API Status shade_span(const Shader& shader, const Span& span, float* i
 // A span and where its pixels go, for shade_spans().
 struct SpanJob {
   Span span;
-  float* intensity = nullptr;     // span.count floats, or null
+  float* intensity = nullptr;     // span.count floats (two_terms: 2 span.count), or null
   std::uint32_t* rgba = nullptr;  // span.count packed pixels, or null
 };
 
@@ -351,7 +375,7 @@ struct TriangleSpan {
   std::int32_t x = 0;
   std::int32_t y = 0;
   std::int32_t count = 0;
-  float* intensity = nullptr;     // count floats, or null
+  float* intensity = nullptr;     // count floats (two_terms: 2 count), or null
   std::uint32_t* rgba = nullptr;  // count packed pixels, or null
 };
 

@@ -101,6 +101,11 @@ enum {
 };
 #define SPANSHADE_FORMAT_COUNT 2
 SPANSHADE_API const char* spanshade_pixel_format_name(int format);
+/* What the float output receives (spanshade::FloatFormat): count floats clamp(I, 0, 1), or 2 count floats, the
+ * unclamped factors T_d of every pixel then T_s (spanshade.h). */
+enum { SPANSHADE_FLOAT_INTENSITY = 0, SPANSHADE_FLOAT_TWO_TERMS = 1 };
+#define SPANSHADE_FLOAT_FORMAT_COUNT 2
+SPANSHADE_API const char* spanshade_float_format_name(int float_format);
 
 enum { SPANSHADE_LIGHT_DIRECTIONAL = 0, SPANSHADE_LIGHT_POINT = 1, SPANSHADE_LIGHT_SPOT = 2 };
 enum { SPANSHADE_VIEWER_INFINITE = 0, SPANSHADE_VIEWER_HALF_VECTOR = 1, SPANSHADE_VIEWER_LOCAL = 2 };
@@ -111,7 +116,9 @@ typedef struct spanshade_material {
   float diffuse;
   float specular;  /* 0 selects the diffuse-only kernels */
   float exponent;  /* Blinn-Phong exponent in [0, SPANSHADE_MAX_EXPONENT] */
-  float colour[3]; /* r, g, b in [0, 1] */
+  float colour[3]; /* r, g, b in [0, 1]: the diffuse colour D */
+  float specular_colour[3]; /* S, in [0, 1]; white by default */
+  float ambient_colour[3];  /* A, in [0, 1]; all three negative (the default): A = D */
 } spanshade_material;
 
 typedef struct spanshade_light {
@@ -124,6 +131,7 @@ typedef struct spanshade_light {
   float spot_axis[3];    /* spot: the cone's axis from the light outwards */
   float spot_cutoff_deg; /* spot: half-angle in [0, 90], or 180 (no cone) */
   float spot_exponent;   /* spot: falloff exponent on -L.S, in [0, SPANSHADE_MAX_EXPONENT] */
+  float colour[3];       /* r, g, b in [0, 1]: scales this light's terms per rgba channel; white by default */
 } spanshade_light;
 
 typedef struct spanshade_viewer {
@@ -142,6 +150,7 @@ typedef struct spanshade_setup {
   float tolerance_lsb;                         /* adaptive's error budget in 8-bit LSB; 0 means exact */
   uint8_t isa;                                 /* SPANSHADE_ISA_*; BEST or a forced ISA */
   uint8_t format;                              /* SPANSHADE_FORMAT_*: the packed output's byte order */
+  uint8_t float_format;                        /* SPANSHADE_FLOAT_*: what the float output receives */
 } spanshade_setup;
 
 /* Fills *setup with the defaults of the C++ ShadingSetup{} (ambient 0.1, diffuse 0.9, one light along +z,
@@ -150,7 +159,7 @@ SPANSHADE_API void spanshade_setup_init(spanshade_setup* setup);
 
 /* ---- prepared shader: opaque, fixed size, caller-owned (stack, struct member or array element) ---- */
 /* Size and alignment are ABI (the C++ spanshade::Shader's, kShaderSize); the contents are private. */
-#define SPANSHADE_SHADER_SIZE 1024
+#define SPANSHADE_SHADER_SIZE 4096
 typedef struct spanshade_shader {
   union {
     uint64_t align_; /* 8-byte alignment, as the C++ Shader it holds */
