@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "bench_lean.hpp"
+#include "bench_outputs.hpp"
 #include "bench_support.hpp"
 #include "common.hpp"
 #include "reference.hpp"
@@ -324,6 +325,7 @@ int main(int argc, char** argv) {
 
   sb::register_all();
   sb::register_lean();
+  sb::register_outputs();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -28,6 +28,7 @@ ShadingSetup comparison_setup(bool specular, int lights) {
   s.material.colour[0] = 0.85f;
   s.material.colour[1] = 0.75f;
   s.material.colour[2] = 0.55f;
+  for (int c = 0; c < 3; ++c) s.material.specular_colour[c] = s.material.colour[c];  // as the CLI's material
   s.light_count = lights;
   s.viewer.kind = ViewerKind::half_vector;
   for (int l = 0; l < lights; ++l) {

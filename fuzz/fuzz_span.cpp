@@ -17,6 +17,7 @@
 #include <xmmintrin.h>
 #include <shader_state.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -51,6 +52,9 @@ void print_case() {
                  spanshade::method_name(s.method), spanshade::isa_name(s.isa), s.tolerance_lsb, m.ambient, m.diffuse,
                  m.specular, m.exponent);
     print_vec("colour", m.colour);
+    print_vec("specular_colour", m.specular_colour);
+    print_vec("ambient_colour", m.ambient_colour);
+    std::fprintf(stderr, " float_format %d\n", static_cast<int>(s.float_format));
     std::fprintf(stderr, "\n  viewer kind %d", static_cast<int>(s.viewer.kind));
     print_vec("direction", s.viewer.direction);
     print_vec("position", s.viewer.position);
@@ -63,6 +67,7 @@ void print_case() {
       print_vec("position", s.lights[l].position);
       print_vec("attenuation", s.lights[l].attenuation);
       print_vec("spot_axis", s.lights[l].spot_axis);
+      print_vec("colour", s.lights[l].colour);
       std::fprintf(stderr, " spot_cutoff_deg %a spot_exponent %a\n", s.lights[l].spot_cutoff_deg,
                    s.lights[l].spot_exponent);
     }
@@ -152,7 +157,41 @@ spanshade::ShadingSetup fuzz_setup(FuzzedDataProvider& fdp, const std::vector<Is
   fuzz_vec(fdp, s.viewer.direction);
   for (auto& h : s.half_vectors) fuzz_vec(fdp, h);
   s.tolerance_lsb = plain ? fdp.ConsumeFloatingPointInRange<float>(0.0f, 8.0f) : fuzz_float(fdp);
+  // The colour model (last, so the corpus still decodes the fields above as before): one colour for every term
+  // and white lights (one kernel call, rgba = I c), plain colours (the passes), or hostile ones; now and then a
+  // float format one past the range.
+  const int colours = fdp.ConsumeIntegralInRange<int>(0, 2);
+  const auto colour = [&](float* rgb) {
+    for (int c = 0; c < 3; ++c) {
+      rgb[c] = colours == 1 ? fdp.ConsumeFloatingPointInRange<float>(0.0f, 1.0f) : fuzz_float(fdp);
+    }
+  };
+  if (colours == 0) {
+    for (int c = 0; c < 3; ++c) s.material.specular_colour[c] = s.material.colour[c];
+  } else {
+    colour(s.material.specular_colour);
+    if (fdp.ConsumeBool()) colour(s.material.ambient_colour);
+    for (spanshade::Light& l : s.lights) colour(l.colour);
+  }
+  if (fdp.ConsumeIntegralInRange<int>(0, 15) == 0) s.float_format = static_cast<spanshade::FloatFormat>(2);
   return s;
+}
+
+// ambient_colour all three negative: the ambient term takes the diffuse colour (spanshade.h).
+bool ambient_follows_diffuse(const spanshade::Material& m) {
+  return m.ambient_colour[0] < 0.0f && m.ambient_colour[1] < 0.0f && m.ambient_colour[2] < 0.0f;
+}
+
+// One colour for every term and white lights: rgba = round(255 clamp(I c, 0, 1)) of the intensity output's I.
+bool one_colour(const spanshade::ShadingSetup& s) {
+  const spanshade::Material& m = s.material;
+  for (int c = 0; c < 3; ++c) {
+    if (m.specular_colour[c] != m.colour[c] || !ambient_follows_diffuse(m)) return false;
+    for (int l = 0; l < s.light_count; ++l) {
+      if (s.lights[l].colour[c] != 1.0f) return false;
+    }
+  }
+  return true;
 }
 
 // spanshade.h: prepare() flushes inputs below 2^-126 to 0 on their bits, so a negative denormal is an accepted 0.
@@ -167,9 +206,18 @@ void check_accepted(const spanshade::ShadingSetup& s) {
     fail("accepted", "coefficient");
   if (!finite_nonneg(m.exponent) || m.exponent > spanshade::kMaxExponent) fail("accepted", "exponent");
   if (!finite_nonneg(s.tolerance_lsb)) fail("accepted", "tolerance");
-  for (float c : m.colour) {
-    if (!finite_nonneg(c) || c > 1.0f) fail("accepted", "colour");
+  const auto colour_ok = [](const float* rgb) {
+    for (int c = 0; c < 3; ++c) {
+      if (!finite_nonneg(rgb[c]) || rgb[c] > 1.0f) return false;
+    }
+    return true;
+  };
+  if (!colour_ok(m.colour) || !colour_ok(m.specular_colour)) fail("accepted", "colour");
+  if (!ambient_follows_diffuse(m) && !colour_ok(m.ambient_colour)) fail("accepted", "ambient colour");
+  for (int l = 0; l < s.light_count; ++l) {
+    if (!colour_ok(s.lights[l].colour)) fail("accepted", "light colour");
   }
+  if (static_cast<int>(s.float_format) >= spanshade::kFloatFormatCount) fail("accepted", "float format");
   if (s.light_count < 1 || s.light_count > spanshade::kMaxLights) fail("accepted", "light_count");
   if (static_cast<int>(s.method) >= spanshade::kMethodCount) fail("accepted", "method");
 }
@@ -206,6 +254,7 @@ void check_pixels(const spanshade::ShadingSetup& s, const float* intensity, cons
     const float v = intensity[i];
     if (!(v >= 0.0f && v <= 1.0f)) fail("intensity in [0, 1]", std::isnan(v) ? "NaN" : "out of range");
     if ((rgba[i] >> 24) != 0xFFu) fail("rgba", "alpha is not 255");
+    if (!one_colour(s)) continue;  // the channels are checked against float64 per channel (check_accuracy)
     for (int c = 0; c < 3; ++c) {
       // round(255 clamp(I c, 0, 1)) of the unclamped I: exactly known from v = min(I, 1) where v < 1; at v = 1
       // (I >= 1) the channel is at least that of I = 1.
@@ -219,7 +268,7 @@ void check_pixels(const spanshade::ShadingSetup& s, const float* intensity, cons
 }
 
 void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& shader, const spanshade::Span& span,
-                    const float* intensity) {
+                    const float* intensity, const std::uint32_t* rgba) {
   const bool exact_family =
       s.method == Method::exact || s.method == Method::exact_ieee || s.method == Method::exact_naive;
   if (!(exact_family || s.method == Method::adaptive)) return;
@@ -234,17 +283,21 @@ void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& s
   const double bound = (kd + n * ks) * 4e-5 + 1e-6 + (s.method == Method::adaptive ? s.tolerance_lsb / 255.0 : 0.0);
   // The kernels are judged with prepare()'s unit vectors: when L is nearly -V the half vector is ill-conditioned
   // and prepare() (float sum) and the reference (double sum) legitimately pick different ones.
-  spanshade::reference::Lighting lit = spanshade::reference::lighting_from(s);
-  // prepare()'s exponent too: a denormal one is 0 there (spanshade.h), where max(N.H, 0)^0 = 1 lights every pixel.
-  if (prepared.specular) lit.exponent = prepared.exponent;
-  for (int l = 0; l < lit.light_count; ++l) {
-    const spanshade::detail::PreparedLight& pl = prepared.lights[l];
-    lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
-    lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
-  }
-  // Positional scenes form H per pixel from L and the view direction: prepare()'s unit view too (a denormal
-  // component that prepare() flushes decides H where L is -V).
-  if (lit.positional && !lit.local_viewer) lit.view = glm::dvec3(prepared.view[0], prepared.view[1], prepared.view[2]);
+  const auto with_prepared_vectors = [&](spanshade::reference::Lighting lit) {
+    // prepare()'s exponent too: a denormal one is 0 there (spanshade.h), where max(N.H, 0)^0 = 1 lights every
+    // pixel.
+    if (prepared.specular) lit.exponent = prepared.exponent;
+    for (int l = 0; l < lit.light_count; ++l) {
+      const spanshade::detail::PreparedLight& pl = prepared.lights[l];
+      lit.l[l] = glm::dvec3(pl.l[0], pl.l[1], pl.l[2]);
+      lit.h[l] = glm::dvec3(pl.h[0], pl.h[1], pl.h[2]);
+    }
+    // Positional scenes form H per pixel from L and the view direction: prepare()'s unit view too (a denormal
+    // component that prepare() flushes decides H where L is -V).
+    if (lit.positional && !lit.local_viewer) lit.view = glm::dvec3(prepared.view[0], prepared.view[1], prepared.view[2]);
+    return lit;
+  };
+  const spanshade::reference::Lighting lit = with_prepared_vectors(spanshade::reference::lighting_from(s));
   // A directional light opposite the infinite viewer (L + V shorter than 1e-3) in a positional scene: the kernels
   // form H per pixel from float L and V, whose sum has no direction left to round (spanshade.h: that light's
   // specular term is not bounded there). Directional scenes take prepare()'s H, computed once in double.
@@ -262,6 +315,20 @@ void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& s
       std::snprintf(detail, sizeof detail, "%s pixel %d of %d: %.9g vs float64 %.9g (bound %.3g)",
                     spanshade::method_name(s.method), i, span.count, intensity[i], ref, bound);
       fail("accuracy", detail);
+    }
+  }
+  // Each rgba channel against float64's I_c (spanshade.h's colour model): within half an LSB and the bound.
+  for (int c = 0; c < 3; ++c) {
+    const spanshade::reference::Lighting lit_c = with_prepared_vectors(spanshade::reference::channel_lighting(s, c));
+    for (int i = 0; i < span.count; ++i) {
+      const double want = 255.0 * std::clamp(spanshade::reference::phong_pixel_unclamped(lit_c, span, i), 0.0, 1.0);
+      const int got = static_cast<int>((rgba[i] >> (8 * c)) & 0xFFu);
+      if (std::abs(got - want) > 0.5 + 255.0 * bound + 1e-3) {
+        char detail[200];
+        std::snprintf(detail, sizeof detail, "%s pixel %d channel %d: %d vs float64 %.6g (bound %.3g LSB)",
+                      spanshade::method_name(s.method), i, c, got, want, 0.5 + 255.0 * bound);
+        fail("rgba accuracy", detail);
+      }
     }
   }
 }
@@ -323,7 +390,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       b = full;
     }
     check_pixels(setup, b.i_out(), b.rgba_out(), n);
-    check_accuracy(setup, shader, span, b.i_out());
+    check_accuracy(setup, shader, span, b.i_out(), b.rgba_out());
     jobs.push_back(spanshade::SpanJob{span, nullptr, nullptr});
   }
 

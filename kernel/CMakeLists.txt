@@ -22,6 +22,7 @@ add_library(spanshade
   src/isa_resolution.cpp
   src/kernel_select.cpp
   src/entry_points.cpp
+  src/shade_passes.cpp
   src/dispatch.cpp
   src/c_api.cpp
   src/span_queue.cpp

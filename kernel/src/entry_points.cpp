@@ -2,7 +2,7 @@
 // (in one kernel call, or in the passes of the colour model); a bad argument shades nothing. And span_between, which makes the Span they take from its two end normals.
 #include <cmath>
 
-#include "shader_state.hpp"
+#include "shade_passes.hpp"
 
 namespace spanshade {
 
@@ -26,54 +26,6 @@ Span span_between(std::int32_t count, const float na[3], const float nb[3]) noex
   return s;
 }
 
-namespace {
-
-// The passes of a setup one kernel call cannot shade (ShaderState::passes), each over every job in order, on
-// copies of the jobs (kChunk at a time, on the stack) that point each output where that pass writes it. A
-// span's output depends only on that span, so the chunks change no bit.
-constexpr std::int32_t kChunk = 64;
-
-template <class Job>
-Job routed(const Job& job, std::int32_t count, const detail::ShadingPass& pass) noexcept {
-  Job j = job;
-  j.intensity = pass.float_plane < 0 || job.intensity == nullptr ? nullptr : job.intensity + pass.float_plane * count;
-  if (!pass.writes_rgba) j.rgba = nullptr;
-  return j;
-}
-
-void shade_passes(const detail::ShaderState& state, const SpanJob* jobs, std::int32_t n) noexcept {
-  SpanJob chunk[kChunk];
-  for (int k = 0; k < state.pass_count; ++k) {
-    const detail::ShadingPass& pass = state.passes[k];
-    for (std::int32_t first = 0; first < n; first += kChunk) {
-      std::int32_t used = 0;
-      for (std::int32_t i = first; i < n && i < first + kChunk; ++i) {
-        const SpanJob j = routed(jobs[i], jobs[i].span.count, pass);
-        if (j.intensity != nullptr || j.rgba != nullptr) chunk[used++] = j;
-      }
-      if (used > 0) pass.fn(pass.prepared, chunk, used);
-    }
-  }
-}
-
-void shade_passes(const detail::ShaderState& state, const Triangle& tri, const TriangleSpan* spans,
-                  std::int32_t n) noexcept {
-  TriangleSpan chunk[kChunk];
-  for (int k = 0; k < state.pass_count; ++k) {
-    const detail::ShadingPass& pass = state.passes[k];
-    for (std::int32_t first = 0; first < n; first += kChunk) {
-      std::int32_t used = 0;
-      for (std::int32_t i = first; i < n && i < first + kChunk; ++i) {
-        const TriangleSpan s = routed(spans[i], spans[i].count, pass);
-        if (s.intensity != nullptr || s.rgba != nullptr) chunk[used++] = s;
-      }
-      if (used > 0) pass.triangle_fn(pass.prepared, tri, chunk, used);
-    }
-  }
-}
-
-}  // namespace
-
 Status shade_span(const Shader& shader, const Span& span, float* intensity, std::uint32_t* rgba) noexcept {
   if (!detail::is_prepared(shader)) return Status::bad_shader;
   if (span.count < 0 || span.count > kMaxSpanPixels) return Status::bad_count;
@@ -81,7 +33,7 @@ Status shade_span(const Shader& shader, const Span& span, float* intensity, std:
   const SpanJob job{span, intensity, rgba};
   const detail::ShaderState& state = detail::state_of(shader);
   if (__builtin_expect(state.pass_count != 0, 0)) {
-    shade_passes(state, &job, 1);
+    detail::shade_passes(state, &job, 1);
   } else {
     state.fn(state.prepared, &job, 1);
   }
@@ -98,7 +50,7 @@ Status shade_spans(const Shader& shader, const SpanJob* jobs, std::int32_t n) no
   }
   const detail::ShaderState& state = detail::state_of(shader);
   if (__builtin_expect(state.pass_count != 0, 0)) {
-    shade_passes(state, jobs, n);
+    detail::shade_passes(state, jobs, n);
   } else {
     state.fn(state.prepared, jobs, n);
   }
@@ -115,7 +67,7 @@ Status shade_triangle(const Shader& shader, const Triangle& tri, const TriangleS
   }
   const detail::ShaderState& state = detail::state_of(shader);
   if (__builtin_expect(state.pass_count != 0, 0)) {
-    shade_passes(state, tri, spans, n);
+    detail::shade_passes(state, tri, spans, n);
   } else {
     state.triangle_fn(state.prepared, tri, spans, n);
   }

@@ -73,14 +73,17 @@ Prepared with_coefficients(const Prepared& grey, const ChannelCoefficients& k, f
   return p;
 }
 
-void add_pass(ShaderState& state, const Prepared& p, int float_plane, bool writes_rgba) noexcept {
+ShadingPass& add_pass(ShaderState& state, const Prepared& p, int float_plane, bool writes_rgba) noexcept {
   ShadingPass& pass = state.passes[state.pass_count++];
   pass.prepared = p;
-  pass.prepared.generic_output = p.top != 1.0f || p.rgba_keep != 0;
+  pass.prepared.generic_output = p.top != 1.0f;
   prepare_adaptive(p.method, pass.prepared);
   select_kernels(p.method, pass.prepared, &pass.fn, &pass.triangle_fn);
   pass.float_plane = static_cast<std::int8_t>(float_plane);
   pass.writes_rgba = writes_rgba;
+  pass.rgba_plane = -1;
+  pass.merge_keep = 0;
+  return pass;
 }
 
 }  // namespace
@@ -121,20 +124,24 @@ void prepare_passes(const ShadingSetup& setup, ShaderState& state) noexcept {
     add_pass(state, grey, -1, true);
     return;
   }
-  // One pass per distinct channel; the first stores whole words, the later ones merge their bytes.
+  // One pass per distinct channel, packed from their planes (or, for long spans, the first storing whole words
+  // and the later ones merging their bytes).
   bool done[3] = {false, false, false};
+  int planes = 0;
   for (int c = 0; c < 3; ++c) {
+    state.channel_byte[c] = static_cast<std::uint8_t>(byte_of(c));
     if (done[c]) continue;
     std::uint32_t bytes = 0;
     for (int d = c; d < 3; ++d) {
       if (!done[d] && k[d] == k[c]) {
         done[d] = true;
         bytes |= 0xFFu << (8 * byte_of(d));
+        state.channel_plane[d] = static_cast<std::int8_t>(planes);
       }
     }
-    Prepared p = with_coefficients(grey, k[c], 1.0f);
-    p.rgba_keep = c == 0 ? 0u : ~bytes;
-    add_pass(state, p, -1, true);
+    ShadingPass& pass = add_pass(state, with_coefficients(grey, k[c], 1.0f), -1, false);
+    pass.rgba_plane = static_cast<std::int8_t>(planes++);
+    pass.merge_keep = c == 0 ? 0u : ~bytes;
   }
 }
 

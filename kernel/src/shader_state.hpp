@@ -78,7 +78,12 @@ struct ShadingPass {
   SpanFn fn;
   TriangleFn triangle_fn;
   std::int8_t float_plane;  // which count floats of the float output it writes: -1 none, 0 the first, 1 the next
-  bool writes_rgba;
+  bool writes_rgba;         // the packed words themselves (proportional channels: Prepared::colour)
+  // A colour channel: its values (the float output, clamp(I_c, 0, 1)) go to this plane of a stack buffer that
+  // shade_passes.cpp packs into the words; -1 for the other passes. Spans too long for the buffer merge the
+  // channel's bytes into the words instead, with these bits of each word kept (Prepared::rgba_keep).
+  std::int8_t rgba_plane;
+  std::uint32_t merge_keep;
 };
 inline constexpr int kMaxPasses = 5;  // two_terms' two factors and three colour channels
 
@@ -91,6 +96,8 @@ struct ShaderState {
   // 0: one kernel call shades everything (prepared, fn). Else these passes do, in order (entry_points.cpp).
   std::int32_t pass_count;
   ShadingPass passes[kMaxPasses];
+  std::int8_t channel_plane[3];    // colour channels r, g, b: the plane that holds each
+  std::uint8_t channel_byte[3];    // and its byte in the packed word (PixelFormat)
 };
 static_assert(sizeof(ShaderState) <= sizeof(Shader::storage), "grow kShaderSize (an ABI break)");
 static_assert(alignof(ShaderState) <= alignof(Shader), "Shader's alignment must cover ShaderState");

@@ -308,6 +308,46 @@ static void test_pixel_format(void) {
   CHECK(strcmp(spanshade_pixel_format_name(-1), "unknown") == 0, "format -1");
 }
 
+/* The colour model from C: spanshade_setup_init's colours (white, A = D), a white specular colour on a coloured
+ * material (the highlight whitens: G = round(255 (0.1 0.5 + 0.7 0.5 + 0.4)) = 204), a light colour, and two_terms'
+ * unclamped factors T_d then T_s. */
+static void test_colour_model(void) {
+  spanshade_setup setup;
+  spanshade_shader shader;
+  spanshade_span span;
+  uint32_t px[8];
+  float terms[16];
+  int i;
+  spanshade_setup_init(&setup);
+  CHECK(setup.material.specular_colour[1] == 1.0f && setup.material.ambient_colour[0] < 0.0f, "default colours");
+  CHECK(setup.lights[0].colour[2] == 1.0f && setup.float_format == SPANSHADE_FLOAT_INTENSITY, "default light");
+  setup.material.ambient = 0.1f, setup.material.diffuse = 0.7f, setup.material.specular = 0.4f;
+  setup.material.colour[1] = 0.5f, setup.material.colour[2] = 0.25f;
+  memset(&span, 0, sizeof span);
+  span.count = 8;
+  span.n0[2] = 1.0f;
+  span.p0[3] = 1.0f;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "prepare colours");
+  CHECK(spanshade_shade_span(&shader, &span, NULL, px) == SPANSHADE_STATUS_OK, "shade colours");
+  for (i = 0; i < 8; ++i) CHECK(px[i] == 0xFF99CCFFu, "pixel %d: %08x, want ff99ccff", i, (unsigned)px[i]);
+  setup.lights[0].colour[1] = 0.0f;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "prepare light colour");
+  CHECK(spanshade_shade_span(&shader, &span, NULL, px) == SPANSHADE_STATUS_OK, "shade light colour");
+  CHECK(((px[0] >> 8) & 0xFFu) == 13u, "green under a magenta light: ambient 0.05 only, got %u",
+        (unsigned)((px[0] >> 8) & 0xFFu));
+  setup.float_format = SPANSHADE_FLOAT_TWO_TERMS;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_OK, "prepare two_terms");
+  CHECK(spanshade_shade_span(&shader, &span, terms, NULL) == SPANSHADE_STATUS_OK, "shade two_terms");
+  CHECK(fabsf(terms[0] - 0.8f) < 1e-5f && fabsf(terms[8] - 0.4f) < 1e-5f, "T_d %g, T_s %g", (double)terms[0],
+        (double)terms[8]);
+  setup.float_format = SPANSHADE_FLOAT_FORMAT_COUNT;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_FORMAT, "float_format out of range");
+  setup.float_format = SPANSHADE_FLOAT_INTENSITY;
+  setup.lights[0].colour[0] = 1.5f;
+  CHECK(spanshade_prepare(&setup, &shader) == SPANSHADE_STATUS_BAD_COEFFICIENT, "light colour above 1");
+  CHECK(strcmp(spanshade_float_format_name(SPANSHADE_FLOAT_TWO_TERMS), "two-terms") == 0, "two-terms name");
+}
+
 static void test_errors(void) {
   spanshade_setup setup;
   spanshade_shader shader;
@@ -459,6 +499,7 @@ int main(void) {
   test_triangle();
   test_span_queue();
   test_pixel_format();
+  test_colour_model();
   test_errors();
   if (g_failures != 0) {
     fprintf(stderr, "test_c_api: %d check(s) failed\n", g_failures);

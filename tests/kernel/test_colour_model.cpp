@@ -71,7 +71,7 @@ TEST_P(ColourModel, ChannelsMatchFloat64) {
   std::mt19937 rng(19001);
   for (Method m : kColourMethods) {
     for (int k = 0; k < scaled(48); ++k) {
-      const SpanCase c = random_span(rng, k % 3 == 0 ? 600 : 70);
+      const SpanCase c = random_span(rng, k % 3 == 0 ? (k % 2 ? 2500 : 600) : 70);  // beyond 1024: merged
       ShadingSetup setup = random_setup(rng, c.span, k % 2 ? 24.0 : -1.0, m, isa());
       random_colours(rng, setup);
       setup.format = k % 4 == 1 ? PixelFormat::bgra8 : PixelFormat::rgba8;
@@ -158,7 +158,7 @@ TEST_P(ColourModel, PositionalChannelsMatchFloat64) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (Method m : kColourMethods) {
     for (int k = 0; k < scaled(40); ++k) {
-      SpanCase c = random_span(rng, k % 3 == 0 ? 400 : 50);
+      SpanCase c = random_span(rng, k % 3 == 0 ? 1500 : 50);
       const double x0 = u(rng), z = -3.0 + 0.5 * u(rng), step = 2.0 / std::max(1, c.span.count);
       c.span.p0[0] = float(x0), c.span.p0[1] = float(0.3 * u(rng)), c.span.p0[2] = float(z), c.span.p0[3] = 1.0f;
       c.span.dp[0] = float(step), c.span.dp[1] = 0.0f, c.span.dp[2] = float(0.1 * step), c.span.dp[3] = 0.0f;

@@ -128,6 +128,9 @@ ShadingSetup material_setup(bool specular) {
   s.material.colour[0] = 0.85f;
   s.material.colour[1] = 0.75f;
   s.material.colour[2] = 0.55f;
+  // One colour for every term (rgba = I times the colour: one kernel call), the material llvmpipe's shader and
+  // the lean loops shade too; the colour model's passes are timed on their own (bench `colour`).
+  for (int c = 0; c < 3; ++c) s.material.specular_colour[c] = s.material.colour[c];
   // Light from the upper left, in front; viewer along +z (view space).
   s.lights[0].direction[0] = -0.4f;
   s.lights[0].direction[1] = 0.6f;
