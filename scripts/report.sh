@@ -158,6 +158,13 @@ echo "report: spanshade_bench_micro ${micro_args[*]}" >&2
 echo "report: spanshade_bench_micro ${lean_args[*]}" >&2
 "$bin/spanshade_bench_micro" "${lean_args[@]}" > "$out/lean.json"
 lean_md_args=(--lean "$out/lean.json" --command "$bin/spanshade_bench_micro ${lean_args[*]}")
+# What each output format and the colour model's passes cost (bench/bench_outputs.cpp; about a minute).
+outputs_args=("--benchmark_filter=^output/" --benchmark_min_time=0.02 --benchmark_repetitions=$([ "$quick" -eq 1 ] && echo 2 || echo 5)
+              --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+              --benchmark_format=json)
+echo "report: spanshade_bench_micro ${outputs_args[*]}" >&2
+"$bin/spanshade_bench_micro" "${outputs_args[@]}" > "$out/outputs.json"
+lean_md_args+=(--outputs "$out/outputs.json" --outputs-command "$bin/spanshade_bench_micro ${outputs_args[*]}")
 rm -f "$out/loop_instructions.json" "$out/loop_static.json"
 if [ -x "$bin/spanshade_loop_count" ] && command -v valgrind >/dev/null; then
   echo "report: tools/report/loop_instructions.py (callgrind)" >&2

@@ -9,7 +9,7 @@ Every number in the document is computed from the JSON files (or copied from the
 constants are the paper's claim (20-30 %, 300-1500 triangles) and the project's thresholds used to
 classify results, which are stated where they are used. The sections live in summary_section.py,
 claim_sections.py, goal_section.py, frame_section.py, hires_section.py, hosts_section.py, pointlight_section.py,
-stability_section.py, isa_loop_section.py, lean_section.py and micro_table.py; the rest are here.
+stability_section.py, isa_loop_section.py, lean_section.py, outputs_section.py and micro_table.py; the rest are here.
 
 Layout: BENCHMARKS.md opens with the summary table, the error-against-time plots and the verdict, then the
 short sections a reader needs (each a few lines, computed from the same JSON, linking to its appendix), then
@@ -30,6 +30,7 @@ import hosts_section  # noqa: E402
 import pointlight_section  # noqa: E402
 import isa_loop_section  # noqa: E402
 import lean_section  # noqa: E402
+import outputs_section  # noqa: E402
 import micro_table  # noqa: E402
 import stability_section  # noqa: E402
 import summary_section  # noqa: E402
@@ -208,6 +209,8 @@ APPENDICES = [
     ("micro.md", "Micro-benchmarks and cycles per pixel", lambda a, run: section_micro(a.micro)),
     ("lean.md", "Lean kernels against the reference design",
      lambda a, run: lean_section.appendix(a.lean, a.loop_counts, a.loop_static)),
+    ("outputs.md", "Output formats and the colour model",
+     lambda a, run: outputs_section.appendix(a.outputs, a.outputs_command)),
     ("stability.md", "Stability", lambda a, run: stability_section.section(a.stability) if a.stability else []),
 ]
 
@@ -260,6 +263,8 @@ def main():
     ap.add_argument("--isa-loops", help="tools/report/isa_loop_counts.py output: the ARM (NEON) section")
     ap.add_argument("--isa-loops-skipped", help="why there is no --isa-loops file (said in the ARM section)")
     ap.add_argument("--lean", help="spanshade_bench_micro's lean/ and lean-call/ JSON: the lean kernels section")
+    ap.add_argument("--outputs", help="spanshade_bench_micro's output/ JSON: the output formats section")
+    ap.add_argument("--outputs-command", help="the command that wrote --outputs (quoted in its appendix)")
     ap.add_argument("--loop-counts", help="tools/report/loop_instructions.py output (callgrind counts)")
     ap.add_argument("--loop-static", help="tools/report/loop_static_count.py output (disassembly counts)")
     ap.add_argument("--images", default="docs/images")
@@ -291,6 +296,7 @@ def main():
     lines += hosts_section.section(run.host_records, link.get("hooks.md"))
     lines += isa_loop_section.section(a.isa_loops, a.isa_loops_skipped, link.get("arm.md"))
     lines += lean_section.section(a.lean, link.get("lean.md"))
+    lines += outputs_section.section(a.outputs, link.get("outputs.md"))
     lines += section_method(meta, records)
     lines += appendix_list
     lines += section_machine(meta, micro_ctx, a.command)

@@ -45,7 +45,8 @@ class SpanQueue {
   SpanQueue(const SpanQueue&) = delete;
   SpanQueue& operator=(const SpanQueue&) = delete;
 
-  // Queues one span whose pixel i goes to intensity[i] and rgba[i] (either may be null), and shades the
+  // Queues one span whose pixel i goes to intensity[i] (two_terms: and intensity[count + i]) and rgba[i]
+  // (either may be null), and shades the
   // whole queue when it is full. ok, bad_count (count < 0 or > kMaxSpanPixels) or bad_shader; a refused span
   // is not queued. count == 0 queues nothing.
   Status push(const Span& span, float* intensity, std::uint32_t* rgba) noexcept {

@@ -192,7 +192,7 @@ typedef struct spanshade_span {
 /* The span whose first pixel has normal na and whose last pixel (count - 1) has normal nb. */
 SPANSHADE_API spanshade_span spanshade_span_between(int32_t count, const float na[3], const float nb[3]);
 
-/* Shades one span into intensity (count floats) and rgba (count packed r | g<<8 | b<<16 | a<<24), either
+/* Shades one span into intensity (count floats; two_terms: 2 count) and rgba (count packed words), either
  * may be null. Returns OK, BAD_COUNT (count < 0 or > SPANSHADE_MAX_SPAN_PIXELS), BAD_SHADER (not prepared)
  * or NULL_ARGUMENT (shader or span null); nothing is written unless OK. */
 SPANSHADE_API int spanshade_shade_span(const spanshade_shader* shader, const spanshade_span* span, float* intensity,
@@ -201,7 +201,7 @@ SPANSHADE_API int spanshade_shade_span(const spanshade_shader* shader, const spa
 /* A span and where its pixels go (mirrors spanshade::SpanJob). */
 typedef struct spanshade_span_job {
   spanshade_span span;
-  float* intensity; /* span.count floats, or null */
+  float* intensity; /* span.count floats (two_terms: 2 span.count), or null */
   uint32_t* rgba;   /* span.count pixels, or null */
 } spanshade_span_job;
 
@@ -250,7 +250,7 @@ typedef struct spanshade_triangle {
 } spanshade_triangle;
 typedef struct spanshade_triangle_span {
   int32_t x, y, count; /* pixels x .. x + count - 1 of row y */
-  float* intensity;    /* count floats, or null */
+  float* intensity;    /* count floats (two_terms: 2 count), or null */
   uint32_t* rgba;      /* count pixels, or null */
 } spanshade_triangle_span;
 
