@@ -92,6 +92,7 @@ TEST_P(ColourModel, ChannelsMatchFloat64) {
         for (int l = 0; l < setup.light_count; ++l) grey.lights[l].colour[ch] = 1.0f;
       }
       const Shaded plain = shade_checked(must_prepare(grey), c.span, 3, label_of(isa(), m));
+      if (out.intensity.empty()) continue;
       ASSERT_EQ(std::memcmp(plain.intensity.data(), out.intensity.data(), out.intensity.size() * sizeof(float)), 0)
           << label_of(isa(), m, "case " + std::to_string(k) + ": the intensity output depends on the colours");
     }
@@ -117,6 +118,7 @@ TEST_P(ColourModel, BatchesEqualSingleSpans) {
       ASSERT_TRUE(batch[k].intact(&at)) << label_of(isa(), m, "batch wrote outside at " + at);
       const Shaded single = shade_checked(shader, cases[k].span, int(k % 7), label_of(isa(), m));
       const std::size_t n = single.rgba.size();
+      if (n == 0) continue;  // memcmp's pointers must not be null
       ASSERT_EQ(std::memcmp(batch[k].rgba(), single.rgba.data(), n * sizeof(std::uint32_t)), 0)
           << label_of(isa(), m, "span " + std::to_string(k));
       ASSERT_EQ(std::memcmp(batch[k].intensity(), single.intensity.data(), n * sizeof(float)), 0);
