@@ -6,6 +6,7 @@ it is timed), run with repetitions and random interleaving: per ISA and length t
 output and its time over rgba8's (one colour for every term, the setup every other table times) in the same run.
 """
 import json
+import math
 import re
 
 from md_format import fmt
@@ -104,10 +105,14 @@ def section(path, appendix_link):
         base = cells.get((isa, "rgba8", n), {})
         if "ns" in c and base.get("ns"):
             spans.setdefault(o, []).append(c["ns"] / base["ns"])
+    def geomean(v):
+        return math.exp(sum(math.log(x) for x in v) / len(v))
+
     lines = ["## Output formats and the colour model", "",
              "Time of each output over packed `rgba8` with one colour for every term (`exact`, specular, every ISA and "
-             "span length of the `output/` micro-benchmarks, same run), min-max: "
-             + "; ".join(f"`{o}` {fmt(min(spans[o]))}-{fmt(max(spans[o]))}x" for o in OUTPUT_ORDER[1:] if o in spans)
+             "span length of the `output/` micro-benchmarks, same run), geometric mean [min-max] over those cells: "
+             + "; ".join(f"`{o}` {fmt(geomean(spans[o]))}x [{fmt(min(spans[o]))}-{fmt(max(spans[o]))}]"
+                         for o in OUTPUT_ORDER[1:] if o in spans)
              + ". `colours` is a coloured material with the default white specular colour, shaded once per channel "
                "and packed (spanshade.h, the colour model's cost)."
              + (f" Every cell: {appendix_link}." if appendix_link else ""), ""]
