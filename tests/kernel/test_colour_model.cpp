@@ -185,6 +185,36 @@ TEST_P(ColourModel, PositionalChannelsMatchFloat64) {
   }
 }
 
+// Spans that pass within 1e-6 of zero length (the careful path, kappa ~ 1e6) with coloured passes: every channel
+// of the exact methods still within 1 LSB of float64.
+TEST_P(ColourModel, IllConditionedPixels) {
+  std::mt19937 rng(19006);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (Method m : {Method::exact_naive, Method::exact, Method::exact_ieee}) {
+    for (int k = 0; k < scaled(40); ++k) {
+      const int count = 3 + k % 61;
+      const glm::dvec3 a = glm::normalize(glm::dvec3(u(rng), u(rng), 1.0));
+      const glm::dvec3 off = 1e-6 * glm::dvec3(u(rng), u(rng), u(rng));
+      const double zero_at = (count - 1) * (0.2 + 0.6 * (u(rng) + 1.0) / 2.0);  // where the line passes zero
+      Span span;
+      span.count = count;
+      for (int c = 0; c < 3; ++c) {
+        span.n0[c] = float(a[c] + off[c]);
+        span.dn[c] = float(-a[c] / zero_at);
+      }
+      ShadingSetup setup = random_setup(rng, span, k % 2 ? 32.0 : -1.0, m, isa());
+      random_colours(rng, setup);
+      const Shaded out = shade_checked(must_prepare(setup), span, k % 16, label_of(isa(), m, "ill-conditioned"));
+      std::vector<double> want[3];
+      for (int ch = 0; ch < 3; ++ch) {
+        const reference::Lighting lit = reference::channel_lighting(setup, ch);
+        for (int i = 0; i < span.count; ++i) want[ch].push_back(reference::phong_pixel_unclamped(lit, span, i));
+      }
+      expect_channels(setup, out, want, isa(), k);
+    }
+  }
+}
+
 // The example with a white specular colour: ambient 0.1, diffuse 0.7, specular 0.4, n = 32, colour
 // (1, 0.5, 0.25), light and viewer +z, N = +z: I_c = 0.1 D_c + 0.7 D_c + 0.4, so R = 255, G = round(255 * 0.8) =
 // 204, B = round(255 * 0.6) = 153 (one colour for every term would give 153 and 76 or 77).

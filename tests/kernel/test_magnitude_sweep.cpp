@@ -3,7 +3,7 @@
 // scale as at scale 1, on every ISA, with and without the caller's FTZ/DAZ. The shapes have small integer
 // (or few-bit fractional) components, so every scaled copy is exactly representable down to the denormals:
 // nothing but the magnitude changes. Scale 1 is itself checked against float64 Phong. `floor` is left out (it
-// does not normalize: its output scales with the normal).
+// does not normalize: its output scales with the normal). Grey setups and coloured ones (the colour passes).
 
 #include "bounds.hpp"
 #include "fp_control.hpp"
@@ -56,6 +56,15 @@ std::vector<ShadingSetup> setups_for(const Span& span) {
   std::mt19937 rng(7100 + span.count);
   std::vector<ShadingSetup> out;
   for (double n : {-1.0, 32.0, 4096.0}) out.push_back(random_setup(rng, span, n, Method::exact, Isa::scalar));
+  // The colour model's passes too (a coloured material with a white specular colour, a second, reddish light):
+  // each channel is its own shading, packed into the words.
+  for (double n : {32.0, 4096.0}) {
+    ShadingSetup s = random_setup(rng, span, n, Method::exact, Isa::scalar);
+    s.material.colour[1] = 0.6f, s.material.colour[2] = 0.3f;
+    for (float& c : s.material.specular_colour) c = 1.0f;
+    s.lights[s.light_count - 1].colour[2] = 0.25f;
+    out.push_back(s);
+  }
   return out;
 }
 
