@@ -31,8 +31,8 @@ constexpr int kOutputLengths[] = {4, 16, 64, 256};
 constexpr int kPsiDeg = 10;
 
 enum class Output { rgba8, bgra8, intensity, both, colours, two_terms };
-constexpr Output kOutputs[] = {Output::rgba8,   Output::bgra8,   Output::intensity,
-                               Output::both,    Output::colours, Output::two_terms};
+constexpr Output kOutputs[] = {Output::rgba8, Output::bgra8,   Output::intensity,
+                               Output::both,  Output::colours, Output::two_terms};
 const char* output_name(Output o) {
   switch (o) {
     case Output::rgba8: return "rgba8";
@@ -93,9 +93,9 @@ double checked_error(Output o, const ShadingSetup& setup, const std::vector<Span
       if (!b.rgba.empty()) {
         for (int c = 0; c < 3; ++c) {
           const int byte = setup.format == PixelFormat::bgra8 ? 2 - c : c;
-          const double want = 255.0 * std::clamp(
-                                          reference::phong_pixel_unclamped(reference::channel_lighting(setup, c), s, i),
-                                          0.0, 1.0);
+          const double want =
+              255.0 *
+              std::clamp(reference::phong_pixel_unclamped(reference::channel_lighting(setup, c), s, i), 0.0, 1.0);
           worst = std::max(worst, std::fabs(double((b.rgba[at] >> (8 * byte)) & 0xFFu) - want) - 0.5);
         }
       }
@@ -169,11 +169,15 @@ void register_outputs() {
     if (!isa_supported(isa)) continue;
     for (Output o : kOutputs) {
       for (int length : kOutputLengths) {
-        const std::string name = std::string("output/") + isa_name(isa) + "/" + output_name(o) +
-                                 "/len:" + std::to_string(length);
-        benchmark::RegisterBenchmark(name.c_str(), [o, isa, length](benchmark::State& s) { run_output(s, o, isa, length); })
-            ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
-            ->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); });
+        const std::string name =
+            std::string("output/") + isa_name(isa) + "/" + output_name(o) + "/len:" + std::to_string(length);
+        benchmark::RegisterBenchmark(name.c_str(), [o, isa, length](benchmark::State& s) {
+          run_output(s, o, isa, length);
+        })->ComputeStatistics("min", [](const std::vector<double>& v) {
+            return *std::min_element(v.begin(), v.end());
+          })->ComputeStatistics("max", [](const std::vector<double>& v) {
+          return *std::max_element(v.begin(), v.end());
+        });
       }
     }
   }

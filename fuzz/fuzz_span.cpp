@@ -294,7 +294,8 @@ void check_accuracy(const spanshade::ShadingSetup& s, const spanshade::Shader& s
     }
     // Positional scenes form H per pixel from L and the view direction: prepare()'s unit view too (a denormal
     // component that prepare() flushes decides H where L is -V).
-    if (lit.positional && !lit.local_viewer) lit.view = glm::dvec3(prepared.view[0], prepared.view[1], prepared.view[2]);
+    if (lit.positional && !lit.local_viewer)
+      lit.view = glm::dvec3(prepared.view[0], prepared.view[1], prepared.view[2]);
     return lit;
   };
   const spanshade::reference::Lighting lit = with_prepared_vectors(spanshade::reference::lighting_from(s));

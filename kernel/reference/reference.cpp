@@ -52,7 +52,8 @@ Lighting lighting_from(const ShadingSetup& setup) {
 Lighting channel_lighting(const ShadingSetup& setup, int c) {
   Lighting lit = lighting_from(setup);
   const Material& m = setup.material;
-  const bool ambient_is_diffuse = m.ambient_colour[0] < 0.0f && m.ambient_colour[1] < 0.0f && m.ambient_colour[2] < 0.0f;
+  const bool ambient_is_diffuse =
+      m.ambient_colour[0] < 0.0f && m.ambient_colour[1] < 0.0f && m.ambient_colour[2] < 0.0f;
   lit.ambient *= ambient_is_diffuse ? m.colour[c] : m.ambient_colour[c];
   for (int l = 0; l < setup.light_count; ++l) {
     lit.kd[l] *= double(m.colour[c]) * setup.lights[l].colour[c];

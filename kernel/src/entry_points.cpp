@@ -1,5 +1,6 @@
 // The shading entry points, one rule for all (spanshade.h): check the Shader and every count first, then shade
-// (in one kernel call, or in the passes of the colour model); a bad argument shades nothing. And span_between, which makes the Span they take from its two end normals.
+// (in one kernel call, or in the passes of the colour model); a bad argument shades nothing. And span_between, which
+// makes the Span they take from its two end normals.
 #include <cmath>
 
 #include "shade_passes.hpp"

@@ -37,8 +37,8 @@ bool unit3(const float* v, double* out) noexcept {
 }
 
 bool colour_ok(const float* rgb) noexcept {
-  return finite_nonneg(rgb[0]) && finite_nonneg(rgb[1]) && finite_nonneg(rgb[2]) && rgb[0] <= 1.0f &&
-         rgb[1] <= 1.0f && rgb[2] <= 1.0f;
+  return finite_nonneg(rgb[0]) && finite_nonneg(rgb[1]) && finite_nonneg(rgb[2]) && rgb[0] <= 1.0f && rgb[1] <= 1.0f &&
+         rgb[2] <= 1.0f;
 }
 
 bool ambient_is_diffuse(const Material& m) noexcept {

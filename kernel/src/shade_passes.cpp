@@ -122,9 +122,8 @@ void all_passes(const ShaderState& state, const Job* jobs, std::int32_t n, Run&&
 }  // namespace
 
 void shade_passes(const ShaderState& state, const SpanJob* jobs, std::int32_t n) noexcept {
-  all_passes(state, jobs, n, [](const Prepared& p, const ShadingPass& pass, const SpanJob* j, int m) {
-    pass.fn(p, j, m);
-  });
+  all_passes(state, jobs, n,
+             [](const Prepared& p, const ShadingPass& pass, const SpanJob* j, int m) { pass.fn(p, j, m); });
 }
 
 void shade_passes(const ShaderState& state, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept {

@@ -96,8 +96,8 @@ struct ShaderState {
   // 0: one kernel call shades everything (prepared, fn). Else these passes do, in order (entry_points.cpp).
   std::int32_t pass_count;
   ShadingPass passes[kMaxPasses];
-  std::int8_t channel_plane[3];    // colour channels r, g, b: the plane that holds each
-  std::uint8_t channel_byte[3];    // and its byte in the packed word (PixelFormat)
+  std::int8_t channel_plane[3];  // colour channels r, g, b: the plane that holds each
+  std::uint8_t channel_byte[3];  // and its byte in the packed word (PixelFormat)
 };
 static_assert(sizeof(ShaderState) <= sizeof(Shader::storage), "grow kShaderSize (an ABI break)");
 static_assert(alignof(ShaderState) <= alignof(Shader), "Shader's alignment must cover ShaderState");

@@ -111,7 +111,8 @@ TEST_P(ColourModel, BatchesEqualSingleSpans) {
     std::vector<Guarded> batch;
     std::vector<SpanJob> jobs;
     for (const SpanCase& c : cases) batch.emplace_back(c.span.count, 1);
-    for (std::size_t k = 0; k < cases.size(); ++k) jobs.push_back({cases[k].span, batch[k].intensity(), batch[k].rgba()});
+    for (std::size_t k = 0; k < cases.size(); ++k)
+      jobs.push_back({cases[k].span, batch[k].intensity(), batch[k].rgba()});
     ASSERT_EQ(shade_spans(shader, jobs.data(), std::int32_t(jobs.size())), Status::ok);
     for (std::size_t k = 0; k < cases.size(); ++k) {
       std::string at;
@@ -270,7 +271,8 @@ TEST_P(ColourModel, TwoTermsAreTheUnclampedFactors) {
       for (int i = 0; i < n; ++i) {
         const double td = reference::phong_pixel_unclamped(diffuse, c.span, i);
         const double ts = reference::phong_pixel_unclamped(specular, c.span, i);
-        ASSERT_NEAR(g.intensity()[i], td, tol * std::max(1.0, td)) << label_of(isa(), m, "T_d, pixel " + std::to_string(i));
+        ASSERT_NEAR(g.intensity()[i], td, tol * std::max(1.0, td))
+            << label_of(isa(), m, "T_d, pixel " + std::to_string(i));
         ASSERT_NEAR(g.intensity()[n + i], ts, tol * std::max(1.0, ts))
             << label_of(isa(), m, "T_s, pixel " + std::to_string(i));
       }

@@ -10,8 +10,9 @@
 //     (bounds.hpp; 1.5e-5 for exact at n = 32, psi 166 deg). The 1e-5 check is asserted for n <= 32 and
 //     well-conditioned spans (kappa <= 4, psi up to ~150 deg); the 1-LSB rgba check everywhere.
 //   * adaptive: its documented cross-ISA contract, 2 tolerance on the intensity and 1 LSB in rgba (at the
-//     default tolerance, 0.5 LSB; 2 tolerance_lsb + 1 LSB above it): each ISA is within the tolerance of Phong, and the ISAs may choose different paths (on the
-//     8- and 16-lane ISAs directional scenes take exact's kernels, kernel_select.cpp).
+//     default tolerance, 0.5 LSB; 2 tolerance_lsb + 1 LSB above it): each ISA is within the tolerance of Phong, and the
+//     ISAs may choose different paths (on the 8- and 16-lane ISAs directional scenes take exact's kernels,
+//     kernel_select.cpp).
 #include "bounds.hpp"
 #include "support.hpp"
 

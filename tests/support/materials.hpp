@@ -18,7 +18,7 @@ inline ShadingSetup frame_material(bool specular) {
   s.material.colour[1] = 0.75f;
   s.material.colour[2] = 0.55f;
   for (int c = 0; c < 3; ++c) s.material.specular_colour[c] = s.material.colour[c];  // one colour: one pass
-  s.lights[0].direction[0] = -0.4f;  // from the upper left, in front
+  s.lights[0].direction[0] = -0.4f;                                                  // from the upper left, in front
   s.lights[0].direction[1] = 0.6f;
   s.lights[0].direction[2] = 0.7f;
   s.light_count = 1;

@@ -225,8 +225,8 @@ struct Material {
   float exponent = 32.0f;  // Blinn-Phong exponent n: 0 or [1, kMaxExponent]; integers use repeated squaring.
                            //   (0 < n < 1 is refused: cos^n has an infinite slope at N.H = 0, no error bound.)
   // The colours, r, g, b each in [0, 1] (outside: bad_coefficient); they scale the rgba output only.
-  float colour[3] = {1.0f, 1.0f, 1.0f};           // the diffuse colour D
-  float specular_colour[3] = {1.0f, 1.0f, 1.0f};  // S: white, so highlights take the light's colour
+  float colour[3] = {1.0f, 1.0f, 1.0f};             // the diffuse colour D
+  float specular_colour[3] = {1.0f, 1.0f, 1.0f};    // S: white, so highlights take the light's colour
   float ambient_colour[3] = {-1.0f, -1.0f, -1.0f};  // A; all three negative (the default): A = D
 };
 

@@ -114,9 +114,9 @@ enum { SPANSHADE_VIEWER_INFINITE = 0, SPANSHADE_VIEWER_HALF_VECTOR = 1, SPANSHAD
 typedef struct spanshade_material {
   float ambient;
   float diffuse;
-  float specular;  /* 0 selects the diffuse-only kernels */
-  float exponent;  /* Blinn-Phong exponent in [0, SPANSHADE_MAX_EXPONENT] */
-  float colour[3]; /* r, g, b in [0, 1]: the diffuse colour D */
+  float specular;           /* 0 selects the diffuse-only kernels */
+  float exponent;           /* Blinn-Phong exponent in [0, SPANSHADE_MAX_EXPONENT] */
+  float colour[3];          /* r, g, b in [0, 1]: the diffuse colour D */
   float specular_colour[3]; /* S, in [0, 1]; white by default */
   float ambient_colour[3];  /* A, in [0, 1]; all three negative (the default): A = D */
 } spanshade_material;
