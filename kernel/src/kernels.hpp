@@ -194,6 +194,7 @@ void span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcep
 }
 
 #include "triangle_kernel.inl"
+#include "adaptive_by_length.inl"
 
 // Method M's row of the table, shaded by method K's kernels.
 template <class Arch, Method M, Method K = M>
@@ -230,12 +231,50 @@ constexpr void fill_positional_cell(detail::KernelTable& t, int row) noexcept {
   t.positional_triangle_fns[row][v][detail::positional_scene(true, true)] =
       &positional_triangle_kernel<Arch, M, V, true, true>;
 }
-template <class Arch, Method M>
+// Method M's positional row, shaded by method K's kernels.
+template <class Arch, Method M, Method K = M>
 constexpr void fill_positional_row(detail::KernelTable& t) noexcept {
   const int row = detail::positional_row(M);
-  fill_positional_cell<Arch, M, Variant::diffuse>(t, row);
-  fill_positional_cell<Arch, M, Variant::specular_int>(t, row);
-  fill_positional_cell<Arch, M, Variant::specular_general>(t, row);
+  fill_positional_cell<Arch, K, Variant::diffuse>(t, row);
+  fill_positional_cell<Arch, K, Variant::specular_int>(t, row);
+  fill_positional_cell<Arch, K, Variant::specular_general>(t, row);
+}
+
+// adaptive's span entries by length (adaptive_by_length.inl); its triangle entries stay its own.
+template <class Arch, Variant V>
+constexpr void route_adaptive_by_length(detail::KernelTable& t) noexcept {
+  const int v = static_cast<int>(V);
+  t.fns[static_cast<int>(Method::adaptive)][v] =
+      &by_length<&span_kernel<Arch, Method::exact, V>, &span_kernel<Arch, Method::adaptive, V>,
+                 kDirectionalFitMinPixels>;
+}
+template <class Arch, Variant V, bool Local, bool Factors>
+constexpr void route_positional_adaptive_by_length(detail::KernelTable& t) noexcept {
+  t.positional_fns[detail::positional_row(Method::adaptive)][static_cast<int>(V)]
+                  [detail::positional_scene(Local, Factors)] =
+      &by_length<&positional_span_kernel<Arch, Method::exact, V, Local, Factors>,
+                 &positional_span_kernel<Arch, Method::adaptive, V, Local, Factors>, kPositionalFitMinPixels>;
+}
+template <class Arch, Variant V>
+constexpr void route_positional_cell_by_length(detail::KernelTable& t) noexcept {
+  route_positional_adaptive_by_length<Arch, V, false, false>(t);
+  route_positional_adaptive_by_length<Arch, V, true, false>(t);
+  route_positional_adaptive_by_length<Arch, V, false, true>(t);
+  route_positional_adaptive_by_length<Arch, V, true, true>(t);
+}
+template <class Arch>
+constexpr void fill_adaptive_rows_by_length(detail::KernelTable& t) noexcept {
+  fill_row<Arch, Method::adaptive>(t);
+  fill_positional_row<Arch, Method::adaptive>(t);
+  route_adaptive_by_length<Arch, Variant::diffuse>(t);
+  route_adaptive_by_length<Arch, Variant::specular_int>(t);
+  route_adaptive_by_length<Arch, Variant::specular_general>(t);
+  route_adaptive_by_length<Arch, Variant::diffuse_one_light>(t);
+  route_adaptive_by_length<Arch, Variant::specular_int_one_light>(t);
+  route_adaptive_by_length<Arch, Variant::specular_general_one_light>(t);
+  route_positional_cell_by_length<Arch, Variant::diffuse>(t);
+  route_positional_cell_by_length<Arch, Variant::specular_int>(t);
+  route_positional_cell_by_length<Arch, Variant::specular_general>(t);
 }
 
 // The table for one ISA, in Method order.
@@ -249,22 +288,24 @@ constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
   fill_row<Arch, Method::lyon>(t);
   fill_row<Arch, Method::angular>(t);
   fill_row<Arch, Method::bisection>(t);
-  // Directional scenes on the x86 SIMD ISAs: adaptive's decisions cost more than they save (measured on Zen 5,
-  // docs/EXPERIMENTS.md 18: single calls 0.16-0.82x exact at 2-512 px on avx2; frame geometric means 0.64-0.94x
-  // exact through both entries on sse41, avx2 and avx512), so adaptive shades with exact's kernels there: never
-  // slower than exact, and exact's output bit for bit. Scalar, NEON (no hardware here to measure on) and every
-  // positional scene, where adaptive pays, keep its own.
-#if SPANSHADE_ISA_SIMD && !defined(__aarch64__)
-  fill_row<Arch, Method::adaptive, Method::exact>(t);
-#else
-  fill_row<Arch, Method::adaptive>(t);
-#endif
   fill_row<Arch, Method::floor>(t);
   fill_positional_row<Arch, Method::floor>(t);
   fill_positional_row<Arch, Method::exact_naive>(t);
   fill_positional_row<Arch, Method::exact>(t);
   fill_positional_row<Arch, Method::exact_ieee>(t);
-  fill_positional_row<Arch, Method::adaptive>(t);
+  // On the x86 SIMD ISAs adaptive's decisions cost more than they save, so it shades with exact's kernels there:
+  // never slower than exact, and exact's output bit for bit. Directional scenes (Zen 5, docs/EXPERIMENTS.md 18):
+  // single calls 0.16-0.82x exact at 2-512 px on avx2, frame geometric means 0.64-0.94x through both entries.
+  // Positional ones (Zen 4, docs/EXPERIMENTS.md 20): single shade_span() calls 0.36-0.97x exact at 4-2048 px on
+  // avx2 and avx512 (the fit's decision costs a span ~600 instructions there, and shade_spans() must give the
+  // same bits, so a batch cannot decide otherwise), for batch gains of 1.02-1.05x on frames. Scalar and NEON
+  // keep adaptive's own kernels on spans long enough for them to pay (adaptive_by_length.inl).
+#if SPANSHADE_ISA_SIMD && !defined(__aarch64__)
+  fill_row<Arch, Method::adaptive, Method::exact>(t);
+  fill_positional_row<Arch, Method::adaptive, Method::exact>(t);
+#else
+  fill_adaptive_rows_by_length<Arch>(t);
+#endif
   return t;
 }
 

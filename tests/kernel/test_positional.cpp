@@ -221,6 +221,50 @@ TEST_P(PositionalTest, BatchEqualsSingleSpans) {
   }
 }
 
+// adaptive's cost model (adaptive_by_length.inl): a span too short for the fit to pay (under 24 px) is shaded
+// by exact's kernel, with exact's bits through both entries; a long smooth span is fitted on scalar and NEON
+// (it differs from exact somewhere) and shaded with exact's kernels on the x86 SIMD ISAs.
+TEST_P(PositionalTest, AdaptiveFitsOnlyWhereItPays) {
+  const bool fits = isa() == Isa::scalar || isa() == Isa::neon;
+  for (Scene scene : {Scene::point_infinite, Scene::point_local}) {
+    std::mt19937 rng(314);
+    int fitted = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      PositionalCase c = random_positional_span(rng, 100);
+      std::mt19937 light_rng(trial);
+      const ShadingSetup base = scene_setup(light_rng, scene, c, 32.0, Method::exact, isa());
+      ShadingSetup adaptive_setup = base;
+      adaptive_setup.method = Method::adaptive;
+      const Shader exact = must_prepare(base), adaptive = must_prepare(adaptive_setup);
+      for (const int count : {1, 2, 5, 12, 23, 400}) {
+        // The same piece of surface in count pixels.
+        Span sp = c.span;
+        const double scale = c.span.count > 1 ? double(c.span.count - 1) / double(count > 1 ? count - 1 : 1) : 0.0;
+        for (int k = 0; k < 3; ++k) sp.dn[k] = float(double(c.span.dn[k]) * scale);
+        for (int k = 0; k < 4; ++k) sp.dp[k] = float(double(c.span.dp[k]) * scale);
+        sp.count = count;
+        const std::size_t n = static_cast<std::size_t>(count);
+        std::vector<float> want(n), single(n), batch(n);
+        ASSERT_EQ(shade_span(exact, sp, want.data(), nullptr), Status::ok);
+        ASSERT_EQ(shade_span(adaptive, sp, single.data(), nullptr), Status::ok);
+        const SpanJob job{sp, batch.data(), nullptr};
+        ASSERT_EQ(shade_spans(adaptive, &job, 1), Status::ok);
+        const std::string label =
+            label_of(isa(), Method::adaptive, scene_name(scene)) + ", " + std::to_string(count) + " px";
+        EXPECT_EQ(single, batch) << label;
+        if (count < 24 || !fits) {
+          EXPECT_EQ(single, want) << label << ": shaded by exact's kernel";
+        } else {
+          fitted += single != want;
+        }
+      }
+    }
+    if (fits) {
+      EXPECT_GT(fitted, 0) << isa_name(isa()) << ", " << scene_name(scene) << ": no 400-px span was fitted";
+    }
+  }
+}
+
 // exact-ieee: the same bits on every ISA (integer exponents and diffuse).
 TEST(PositionalCrossIsa, ExactIeeeBitIdentical) {
   for (Scene scene : kScenes) {
