@@ -48,8 +48,8 @@ TEST_P(AdaptiveCostModel, ShortSpansShadeExactLongOnesFit) {
       }
       ASSERT_EQ(shade_spans(adaptive, jobs.data(), std::int32_t(jobs.size())), Status::ok);
       for (std::size_t k = 0; k < std::size(counts); ++k) {
-        const std::string label = label_of(isa(), Method::adaptive, (exponent < 0.0 ? "diffuse, " : "n=32, ") +
-                                                                        std::to_string(counts[k]) + " px");
+        const std::string label = label_of(
+            isa(), Method::adaptive, (exponent < 0.0 ? "diffuse, " : "n=32, ") + std::to_string(counts[k]) + " px");
         EXPECT_EQ(single[k], batch[k]) << label;
         if (counts[k] < 48 || !fits) {
           EXPECT_EQ(single[k], want[k]) << label << ": shaded by exact's kernel";
