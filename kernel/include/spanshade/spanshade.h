@@ -107,8 +107,10 @@ enum class Method : std::uint8_t {
               //           everything else exact per pixel.
               //   Max error <= tolerance_lsb against standard Phong on every pixel. Only tier-2 bisected spans
               //   follow slerp (so the paper's d bound against slerp applies to them alone).
-              //   Directional scenes on sse41, avx2 and avx512 shade with exact's kernels (exact's output bit
-              //   for bit): there the decisions cost more than they save (measured, docs/EXPERIMENTS.md 18).
+              //   Where the decisions cost more than they save, adaptive shades with exact's kernels (exact's
+              //   output bit for bit): every scene on sse41, avx2 and avx512, and on scalar and neon the spans
+              //   shorter than the measured break-even (48 px directional, 24 px positional), so that no entry
+              //   is slower than exact's (docs/EXPERIMENTS.md 18, 20).
   floor,      // "floor": no normalization at all (linear unnormalized normal). Not a shading method: the
               //   speed floor the benchmarks time beside the others. Its error is unbounded.
 };
@@ -118,7 +120,8 @@ enum class Method : std::uint8_t {
 // same with IEEE sqrt and division, no FMA (bit-identical across ISAs); adaptive fits kd N.L and N.H of each
 // light per span with the quadratic through their exact values at the ends and the middle, bounded by a
 // third-derivative bound in which N, L and V all turn (docs/MATH.md §11.3), and shades exact the spans that
-// miss the tolerance and every span of a scene with attenuation or spot cones; floor takes every length as 1.
+// miss the tolerance and every span of a scene with attenuation or spot cones (on scalar and neon; on the x86
+// SIMD ISAs it shades with exact's kernels, as above); floor takes every length as 1.
 // gouraud, lyon, angular and bisection are refused by prepare() (Status::unsupported_method).
 inline constexpr int kMethodCount = 9;
 inline constexpr int kShadingMethodCount = 8;  // methods before `floor`
