@@ -240,20 +240,25 @@ constexpr void fill_positional_row(detail::KernelTable& t) noexcept {
   fill_positional_cell<Arch, K, Variant::specular_general>(t, row);
 }
 
-// adaptive's span entries by length (adaptive_by_length.inl); its triangle entries stay its own.
+// adaptive's span entries by length and its triangle entries by width (adaptive_by_length.inl).
 template <class Arch, Variant V>
 constexpr void route_adaptive_by_length(detail::KernelTable& t) noexcept {
-  const int v = static_cast<int>(V);
-  t.fns[static_cast<int>(Method::adaptive)][v] =
-      &by_length<&span_kernel<Arch, Method::exact, V>, &span_kernel<Arch, Method::adaptive, V>,
-                 kDirectionalFitMinPixels>;
+  const int m = static_cast<int>(Method::adaptive), v = static_cast<int>(V);
+  t.fns[m][v] = &by_length<&span_kernel<Arch, Method::exact, V>, &span_kernel<Arch, Method::adaptive, V>,
+                           kDirectionalFitMinPixels>;
+  t.triangle_fns[m][v] = &by_longest_row<&triangle_kernel<Arch, Method::exact, V>,
+                                         &triangle_kernel<Arch, Method::adaptive, V>, kTriangleFitMinRow>;
 }
 template <class Arch, Variant V, bool Local, bool Factors>
 constexpr void route_positional_adaptive_by_length(detail::KernelTable& t) noexcept {
-  t.positional_fns[detail::positional_row(Method::adaptive)][static_cast<int>(V)]
-                  [detail::positional_scene(Local, Factors)] =
+  const int row = detail::positional_row(Method::adaptive), v = static_cast<int>(V);
+  const int scene = detail::positional_scene(Local, Factors);
+  t.positional_fns[row][v][scene] =
       &by_length<&positional_span_kernel<Arch, Method::exact, V, Local, Factors>,
                  &positional_span_kernel<Arch, Method::adaptive, V, Local, Factors>, kPositionalFitMinPixels>;
+  t.positional_triangle_fns[row][v][scene] =
+      &by_longest_row<&positional_triangle_kernel<Arch, Method::exact, V, Local, Factors>,
+                      &positional_triangle_kernel<Arch, Method::adaptive, V, Local, Factors>, kTriangleFitMinRow>;
 }
 template <class Arch, Variant V>
 constexpr void route_positional_cell_by_length(detail::KernelTable& t) noexcept {

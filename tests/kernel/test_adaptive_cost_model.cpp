@@ -64,6 +64,48 @@ TEST_P(AdaptiveCostModel, ShortSpansShadeExactLongOnesFit) {
   }
 }
 
+// shade_triangle() decides by the triangle's longest row (2 area / height): under 48 px it is exact's triangle
+// kernel, bit for bit, on every ISA; a large smooth triangle is fitted on scalar and NEON.
+TEST_P(AdaptiveCostModel, SmallTrianglesShadeExactLargeOnesFit) {
+  const bool fits = isa() == Isa::scalar || isa() == Isa::neon;
+  for (const double exponent : {-1.0, 32.0}) {
+    for (const float size : {6.0f, 40.0f, 400.0f}) {
+      // A right triangle of legs `size` (longest row = size), vertex normals 2 deg apart around +z.
+      Triangle tri;
+      tri.x[0] = 10.0f, tri.y[0] = 10.0f;
+      tri.x[1] = 10.0f + size, tri.y[1] = 10.0f;
+      tri.x[2] = 10.0f, tri.y[2] = 10.0f + size;
+      const float tilt = 0.035f;
+      const float normals[3][3] = {{0.0f, 0.0f, 1.0f}, {tilt, 0.0f, 1.0f}, {0.0f, tilt, 1.0f}};
+      for (int v = 0; v < 3; ++v) {
+        for (int c = 0; c < 3; ++c) tri.normal[v][c] = normals[v][c];
+      }
+      std::mt19937 rng(99);
+      const SpanCase c = make_span(rng, 2, 2.0, 1.0, 1.0);
+      ShadingSetup base = random_setup(rng, c.span, exponent, Method::exact, isa());
+      base.lights[0].direction[0] = 0.2f, base.lights[0].direction[1] = 0.1f, base.lights[0].direction[2] = 1.0f;
+      ShadingSetup adaptive_setup = base;
+      adaptive_setup.method = Method::adaptive;
+      const Shader exact = must_prepare(base), adaptive = must_prepare(adaptive_setup);
+      // The row through the middle of the triangle, inside it.
+      const int row = static_cast<int>(10.0f + 0.5f * size);
+      const int count = static_cast<int>(0.5f * size) - 1;
+      std::vector<float> want(static_cast<std::size_t>(count)), got(want.size());
+      TriangleSpan span;
+      span.x = 10, span.y = row, span.count = count, span.intensity = want.data();
+      ASSERT_EQ(shade_triangle(exact, tri, &span, 1), Status::ok);
+      span.intensity = got.data();
+      ASSERT_EQ(shade_triangle(adaptive, tri, &span, 1), Status::ok);
+      const std::string label = label_of(isa(), Method::adaptive, "triangle of " + std::to_string(int(size)) + " px");
+      if (size < 48.0f || !fits) {
+        EXPECT_EQ(got, want) << label << ": shaded by exact's triangle kernel";
+      } else {
+        EXPECT_NE(got, want) << label << ": a large smooth triangle should be fitted";
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllIsas, AdaptiveCostModel, ::testing::ValuesIn(kAllIsas), IsaParamName{});
 
 }  // namespace
