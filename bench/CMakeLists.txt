@@ -24,7 +24,7 @@ endforeach()
 
 # The tools' support library: pinning, the TSC and order statistics (bench_support.hpp) and the CLI's
 # materials (common.hpp), so the micro-benchmarks time the same materials as `spanshade bench`.
-add_executable(spanshade_bench_micro bench_span.cpp bench_lean.cpp bench_outputs.cpp)
+add_executable(spanshade_bench_micro bench_span.cpp bench_lean.cpp bench_outputs.cpp bench_single.cpp)
 target_include_directories(spanshade_bench_micro PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spanshade_bench_micro PRIVATE
   spanshade spanshade_lean_loop spanshade_tool_support spanshade_reference benchmark::benchmark spanshade_warnings)

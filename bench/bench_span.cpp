@@ -32,6 +32,7 @@
 
 #include "bench_lean.hpp"
 #include "bench_outputs.hpp"
+#include "bench_single.hpp"
 #include "bench_support.hpp"
 #include "common.hpp"
 #include "reference.hpp"
@@ -326,6 +327,7 @@ int main(int argc, char** argv) {
   sb::register_all();
   sb::register_lean();
   sb::register_outputs();
+  sb::register_single();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -18,7 +18,7 @@
 #   --extra-meshes DIR            add every mesh file in DIR to the default mesh set (configures build/
 #                                 with SPANSHADE_EXTRA_MESH_DIR=DIR; without it the set is the bundled meshes/
 #                                 and the procedural ones, whatever an earlier run configured)
-# Raw JSON goes to build/report/ (bench.json, bench_hires_<isa>.json, micro.json, lean.json, loop_instructions.json,
+# Raw JSON goes to build/report/ (bench.json, bench_hires_<isa>.json, micro.json, lean.json, single.json, loop_instructions.json,
 # loop_static.json, stability.json, isa_loops.json).
 # The ARM section (NEON instructions per pixel beside SSE4.1's and AVX2's, counted under qemu) needs the AArch64
 # probe build-aarch64/bin/spanshade_crossarch: built here when the cross compiler is installed (as
@@ -165,6 +165,13 @@ outputs_args=("--benchmark_filter=^output/" --benchmark_min_time=0.02 --benchmar
 echo "report: spanshade_bench_micro ${outputs_args[*]}" >&2
 "$bin/spanshade_bench_micro" "${outputs_args[@]}" > "$out/outputs.json"
 lean_md_args+=(--outputs "$out/outputs.json" --outputs-command "$bin/spanshade_bench_micro ${outputs_args[*]}")
+# adaptive against exact through single shade_span() calls at 1-64 px (bench/bench_single.cpp; under a minute).
+single_args=("--benchmark_filter=^single/" --benchmark_min_time=0.02 --benchmark_repetitions=$([ "$quick" -eq 1 ] && echo 2 || echo 5)
+             --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+             --benchmark_format=json)
+echo "report: spanshade_bench_micro ${single_args[*]}" >&2
+"$bin/spanshade_bench_micro" "${single_args[@]}" > "$out/single.json"
+lean_md_args+=(--single "$out/single.json" --single-command "$bin/spanshade_bench_micro ${single_args[*]}")
 rm -f "$out/loop_instructions.json" "$out/loop_static.json"
 if [ -x "$bin/spanshade_loop_count" ] && command -v valgrind >/dev/null; then
   echo "report: tools/report/loop_instructions.py (callgrind)" >&2

@@ -8,7 +8,7 @@
 // ISAs shade adaptive with exact's kernels altogether (kernels.hpp).
 // Included inside namespace spanshade::SPANSHADE_ISA_NS by kernels.hpp.
 
-// Break-even lengths on scalar, Zen 4 (docs/EXPERIMENTS.md 20: single calls and batches of smooth spans,
+// Break-even lengths on scalar, Zen 5 (docs/EXPERIMENTS.md 20: single calls and batches of smooth spans,
 // psi 10 deg): directional tiers from about 48 px, the positional fit from about 16-32 px. NEON, with no
 // hardware here to time it on, takes the same.
 inline constexpr std::int32_t kDirectionalFitMinPixels = 48;

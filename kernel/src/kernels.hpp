@@ -301,7 +301,7 @@ constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
   // On the x86 SIMD ISAs adaptive's decisions cost more than they save, so it shades with exact's kernels there:
   // never slower than exact, and exact's output bit for bit. Directional scenes (Zen 5, docs/EXPERIMENTS.md 18):
   // single calls 0.16-0.82x exact at 2-512 px on avx2, frame geometric means 0.64-0.94x through both entries.
-  // Positional ones (Zen 4, docs/EXPERIMENTS.md 20): single shade_span() calls 0.36-0.97x exact at 4-2048 px on
+  // Positional ones (Zen 5, docs/EXPERIMENTS.md 20): single shade_span() calls 0.36-0.97x exact at 4-2048 px on
   // avx2 and avx512 (the fit's decision costs a span ~600 instructions there, and shade_spans() must give the
   // same bits, so a batch cannot decide otherwise), for batch gains of 1.02-1.05x on frames. Scalar and NEON
   // keep adaptive's own kernels on spans long enough for them to pay (adaptive_by_length.inl).

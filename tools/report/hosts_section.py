@@ -103,7 +103,9 @@ def appendix(records):
         lines.append("")
     lines += ["`adaptive` against `exact` through each entry, the same entry on both sides: time of `exact` / time "
               "of `adaptive` per frame, geometric mean [min-max] (frames); below 1.0x `adaptive` costs more than "
-              "`exact` there.", ""]
+              "`exact` there. On sse41, avx2 and avx512 `adaptive` shades with `exact`'s kernels (the same code: "
+              "kernels.hpp's cost model), so those rows measure this comparison's noise, and their spread is what "
+              "\"beyond noise\" means for the scalar rows.", ""]
     entries = bd.ENTRIES + bd.HOST_ENTRIES
     for tol in tols:
         lines.append(f"**adaptive@{tol:g}**\n")

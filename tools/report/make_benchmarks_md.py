@@ -31,6 +31,7 @@ import pointlight_section  # noqa: E402
 import isa_loop_section  # noqa: E402
 import lean_section  # noqa: E402
 import outputs_section  # noqa: E402
+import single_section  # noqa: E402
 import micro_table  # noqa: E402
 import stability_section  # noqa: E402
 import summary_section  # noqa: E402
@@ -204,7 +205,8 @@ APPENDICES = [
     ("point-lights.md", "Point lights and a local viewer, every cell",
      lambda a, run: pointlight_section.appendix(run.all_records)),
     ("directions.md", "Directions tried for `adaptive`", lambda a, run: section_directions()),
-    ("hooks.md", "Per-span hooks", lambda a, run: hosts_section.appendix(run.host_records)),
+    ("hooks.md", "Per-span hooks",
+     lambda a, run: hosts_section.appendix(run.host_records) + single_section.lines(a.single, a.single_command)),
     ("arm.md", "ARM (AArch64 NEON) instructions per pixel", lambda a, run: isa_loop_section.appendix(a.isa_loops)),
     ("micro.md", "Micro-benchmarks and cycles per pixel", lambda a, run: section_micro(a.micro)),
     ("lean.md", "Lean kernels against the reference design",
@@ -263,6 +265,8 @@ def main():
     ap.add_argument("--isa-loops", help="tools/report/isa_loop_counts.py output: the ARM (NEON) section")
     ap.add_argument("--isa-loops-skipped", help="why there is no --isa-loops file (said in the ARM section)")
     ap.add_argument("--lean", help="spanshade_bench_micro's lean/ and lean-call/ JSON: the lean kernels section")
+    ap.add_argument("--single", help="spanshade_bench_micro's single/ JSON: single shade_span() calls")
+    ap.add_argument("--single-command", help="the command that wrote --single (quoted in the hooks appendix)")
     ap.add_argument("--outputs", help="spanshade_bench_micro's output/ JSON: the output formats section")
     ap.add_argument("--outputs-command", help="the command that wrote --outputs (quoted in its appendix)")
     ap.add_argument("--loop-counts", help="tools/report/loop_instructions.py output (callgrind counts)")
@@ -293,7 +297,10 @@ def main():
     lines += hires_section.section(a.hires, link.get("high-resolution.md"))
     lines += pointlight_section.section(run.all_records, link.get("point-lights.md"))
     lines += section_directions_link(link["directions.md"])
-    lines += hosts_section.section(run.host_records, link.get("hooks.md"))
+    hosts = hosts_section.section(run.host_records, link.get("hooks.md"))
+    if hosts and a.single:
+        hosts[2] = hosts[2] + single_section.summary(a.single)
+    lines += hosts
     lines += isa_loop_section.section(a.isa_loops, a.isa_loops_skipped, link.get("arm.md"))
     lines += lean_section.section(a.lean, link.get("lean.md"))
     lines += outputs_section.section(a.outputs, link.get("outputs.md"))
