@@ -240,7 +240,7 @@ constexpr void fill_positional_row(detail::KernelTable& t) noexcept {
   fill_positional_cell<Arch, K, Variant::specular_general>(t, row);
 }
 
-// adaptive's span entries by length and its triangle entries by width (adaptive_by_length.inl).
+// adaptive's span entries by length and its triangle entries by longest row (adaptive_by_length.inl).
 template <class Arch, Variant V>
 constexpr void route_adaptive_by_length(detail::KernelTable& t) noexcept {
   const int m = static_cast<int>(Method::adaptive), v = static_cast<int>(V);
