@@ -36,7 +36,8 @@ Status shade_span(const Shader& shader, const Span& span, float* intensity, std:
   if (__builtin_expect(state.pass_count != 0, 0)) {
     detail::shade_passes(state, &job, 1);
   } else {
-    state.fn(state.prepared, &job, 1);
+    // adaptive's short spans straight to exact's kernel, which the row's kernel would route them to anyway.
+    (span.count < state.short_below ? state.short_fn : state.fn)(state.prepared, &job, 1);
   }
   return Status::ok;
 }

@@ -29,4 +29,13 @@ void select_kernels(Method method, const Prepared& p, SpanFn* fn, TriangleFn* tr
   }
 }
 
+void select_short_span_kernel(Method method, const Prepared& p, SpanFn* fn, std::int32_t* below) noexcept {
+  *fn = nullptr;
+  *below = 0;
+  if (method != Method::adaptive || !(p.budget > 0.0f)) return;
+  TriangleFn unused;
+  select_kernels(Method::exact, p, fn, &unused);
+  *below = table_for(p.isa)->adaptive_exact_below[p.positional ? 1 : 0];
+}
+
 }  // namespace spanshade::detail

@@ -53,6 +53,10 @@ struct KernelTable {
   TriangleFn triangle_fns[kMethodCount][kVariantCount];
   SpanFn positional_fns[kPositionalRows][kOneLightVariants][kPositionalScenes];
   TriangleFn positional_triangle_fns[kPositionalRows][kOneLightVariants][kPositionalScenes];
+  // adaptive's cost model (adaptive_by_length.inl): spans shorter than these go to exact's kernel, in directional
+  // and positional scenes; 0 where adaptive's row holds exact's kernels anyway. shade_span() reads them to call
+  // exact's kernel straight away (the batch entries route inside the row's kernel).
+  std::int32_t adaptive_exact_below[2];
 };
 
 // Defined in isa_<name>.cpp; only the ones in SPANSHADE_ISAS are built (SPANSHADE_HAVE_<NAME> says which).

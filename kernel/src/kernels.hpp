@@ -285,7 +285,7 @@ constexpr void fill_adaptive_rows_by_length(detail::KernelTable& t) noexcept {
 // The table for one ISA, in Method order.
 template <class Arch>
 constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
-  detail::KernelTable t{isa, name, {}, {}, {}, {}};
+  detail::KernelTable t{isa, name, {}, {}, {}, {}, {0, 0}};
   fill_row<Arch, Method::exact_naive>(t);
   fill_row<Arch, Method::exact>(t);
   fill_row<Arch, Method::exact_ieee>(t);
@@ -310,6 +310,8 @@ constexpr detail::KernelTable make_table(Isa isa, const char* name) noexcept {
   fill_positional_row<Arch, Method::adaptive, Method::exact>(t);
 #else
   fill_adaptive_rows_by_length<Arch>(t);
+  t.adaptive_exact_below[0] = kDirectionalFitMinPixels;
+  t.adaptive_exact_below[1] = kPositionalFitMinPixels;
 #endif
   return t;
 }

@@ -91,6 +91,7 @@ Status prepare(const ShadingSetup& setup, Shader* out) noexcept {
   p.isa = isa;
   detail::prepare_adaptive(setup.method, p);
   detail::select_kernels(setup.method, p, &state.fn, &state.triangle_fn);
+  detail::select_short_span_kernel(setup.method, p, &state.short_fn, &state.short_below);
   detail::prepare_passes(setup, state);
   state.magic = detail::kShaderMagic;
   return Status::ok;

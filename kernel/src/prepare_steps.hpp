@@ -19,6 +19,9 @@ void prepare_adaptive(Method method, Prepared& p) noexcept;
 
 // The span and triangle kernels for the constants p (kernel_select.cpp).
 void select_kernels(Method method, const Prepared& p, SpanFn* fn, TriangleFn* triangle_fn) noexcept;
+// Where adaptive sends short spans to exact's kernel (adaptive_by_length.inl): that kernel and the length below
+// which it does, for shade_span() to call directly; *below = 0 for every other setup.
+void select_short_span_kernel(Method method, const Prepared& p, SpanFn* fn, std::int32_t* below) noexcept;
 
 // The colour factors of state.prepared, or the passes a setup needs that one kernel call cannot shade: colour
 // channels that are not proportional, two_terms (prepare_passes.cpp). Last: it copies the prepared constants.

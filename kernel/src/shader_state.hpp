@@ -92,6 +92,9 @@ struct ShaderState {
   Prepared prepared;
   SpanFn fn;
   TriangleFn triangle_fn;
+  // shade_span() of a span shorter than short_below: short_fn (adaptive's spans that exact shades; 0 otherwise).
+  SpanFn short_fn;
+  std::int32_t short_below;
   std::uint32_t magic;  // kShaderMagic once prepare() succeeded; a zeroed Shader is unprepared
   // 0: one kernel call shades everything (prepared, fn). Else these passes do, in order (entry_points.cpp).
   std::int32_t pass_count;

@@ -31,7 +31,7 @@ TEST_P(AdaptiveCostModel, ShortSpansShadeExactLongOnesFit) {
       const Shader exact = must_prepare(base), adaptive = must_prepare(adaptive_setup);
       float nb[3];
       for (int k = 0; k < 3; ++k) nb[k] = c.span.n0[k] + c.span.dn[k];
-      const int counts[] = {1, 300, 2, 5, 47, 300, 7};
+      const int counts[] = {1, 300, 2, 5, 47, 48, 300, 7};
       std::vector<std::vector<float>> want, single, batch;
       std::vector<SpanJob> jobs;
       for (const int count : counts) {
