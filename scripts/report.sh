@@ -165,9 +165,9 @@ outputs_args=("--benchmark_filter=^output/" --benchmark_min_time=0.02 --benchmar
 echo "report: spanshade_bench_micro ${outputs_args[*]}" >&2
 "$bin/spanshade_bench_micro" "${outputs_args[@]}" > "$out/outputs.json"
 lean_md_args+=(--outputs "$out/outputs.json" --outputs-command "$bin/spanshade_bench_micro ${outputs_args[*]}")
-# adaptive against exact through single shade_span() calls at 1-64 px (bench/bench_single.cpp; under a minute).
-single_args=("--benchmark_filter=^single/" --benchmark_min_time=0.02 --benchmark_repetitions=$([ "$quick" -eq 1 ] && echo 2 || echo 5)
-             --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+# adaptive against exact through single shade_span() calls at 1-64 px (bench/bench_single.cpp; about two minutes).
+# Each benchmark times exact and adaptive in pairs of passes and reports the median ratio itself.
+single_args=("--benchmark_filter=^single/" --benchmark_min_time=$([ "$quick" -eq 1 ] && echo 0.05 || echo 0.3)
              --benchmark_format=json)
 echo "report: spanshade_bench_micro ${single_args[*]}" >&2
 "$bin/spanshade_bench_micro" "${single_args[@]}" > "$out/single.json"
