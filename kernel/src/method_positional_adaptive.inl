@@ -75,6 +75,22 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   };
   const Quad pp = quad(s.pp), pr = quad(s.pr);
   const F kn = rate(pp);
+  const F m3 = mf * mf * mf * broadcast<F>(kQuadraticRemainder);
+  const F margin = broadcast<F>(kPosFitMargin);
+  // The fit's error bound, diffuse terms first: they need only the turning rates, not the nodes, so a span whose
+  // normal or light turns too far is tier 2 before the nodes are computed (at 0.5 LSB, kd 0.6-0.9 and a still
+  // light: psi over about 26-30 deg across the span, at any length). The specular terms (>= 0) are added below.
+  // NaN lanes go on, and fail the full test.
+  F kl_of[kMaxLights];
+  F diffuse_error = zero;
+  for (int l = 0; l < p.light_count; ++l) {
+    kl_of[l] = p.lights[l].positional ? rate(quad(s.qq[l])) : zero;
+    diffuse_error = diffuse_error + broadcast<F>(p.lights[l].kd) * (m3 * product_rates(kn, kl_of[l]).p3 + margin);
+  }
+  if (__builtin_expect(!any_lane(vselect(diffuse_error > broadcast<F>(p.budget), zero, one) > zero), 0)) {
+    store_codes<Arch>(&s.tier[v], two);
+    return;
+  }
   F rp[3], rv[3], nv[3];
   F kv = zero;
   const Quad rr = Local ? quad(s.rr) : Quad{one, zero, zero};
@@ -84,10 +100,8 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
     rv[j] = Local ? vrsqrt_nr(vmax(at(rr, ts[j]), broadcast<F>(kSquareFloor))) : one;
     nv[j] = at(pr, ts[j]) * rp[j] * rv[j];
   }
-  const F m3 = mf * mf * mf * broadcast<F>(kQuadraticRemainder);
   const F inv_m = vselect(mf > zero, vrcp_nr(vmax(mf, one)), zero);
-  const F margin = broadcast<F>(kPosFitMargin);
-  F error = zero;
+  F error = diffuse_error;
   auto fits = mf == mf;  // all true
   // The quadratic v0 + i (c1 + i c2) through the nodes' v0, vh, vm: c2 = 2 (v0 + vm - 2 vh) / m^2, c1 = (vm - v0) / m -
   // c2 m.
@@ -100,17 +114,16 @@ inline void pos_classify_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   for (int l = 0; l < p.light_count; ++l) {
     const detail::PreparedLight& L = p.lights[l];
     const Quad qq = quad(s.qq[l]), pq = quad(s.pq[l]), qr = quad(s.qr[l]);
-    const F kl = L.positional ? rate(qq) : zero;
     F rq[3], nl[3], d[3];
     for (int j = 0; j < 3; ++j) {
       rq[j] = vrsqrt_nr(vmax(at(qq, ts[j]), broadcast<F>(kSquareFloor)));
       nl[j] = at(pq, ts[j]) * rp[j] * rq[j];
       d[j] = broadcast<F>(L.kd) * nl[j];
     }
-    const ProductRates<F> nlr = product_rates(kn, kl);
-    error = error + broadcast<F>(L.kd) * (m3 * nlr.p3 + margin);
     store_fit(s.fd[l], d);
     if constexpr (kSpecular<V>) {
+      const F kl = kl_of[l];
+      const ProductRates<F> nlr = product_rates(kn, kl);
       F nh[3], lv[3];
       for (int j = 0; j < 3; ++j) {
         lv[j] = at(qr, ts[j]) * rq[j] * rv[j];
