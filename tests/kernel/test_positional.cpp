@@ -14,6 +14,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "fp_control.hpp"
 #include "reference.hpp"
 #include "support.hpp"
 
@@ -366,6 +367,66 @@ TEST_P(PositionalTest, HostileGeometry) {
       }
     }
   }
+}
+
+// Positional exact and adaptive at every power-of-two scale of the scene (surface, light and eye together:
+// the directions do not change), with and without FTZ/DAZ, diffuse to the largest exponent, on smooth spans
+// and on spans whose normal turns 45 deg (adaptive's classification rejects those early:
+// method_positional_adaptive.inl).
+TEST_P(PositionalTest, EveryScaleFtzAndExponentWithinContract) {
+  std::mt19937 rng(8086);
+  long checked = 0;
+  for (int trial = 0; trial < scaled(4); ++trial) {
+    PositionalCase c = random_positional_span(rng, 64);
+    if (trial % 2) {
+      // The end normal a unit perpendicular of n0 away: a 45 deg turn across the span.
+      const glm::dvec3 n0(c.span.n0[0], c.span.n0[1], c.span.n0[2]);
+      const glm::dvec3 side = glm::normalize(glm::cross(n0, glm::dvec3(0.3, 0.8, 0.5))) * glm::length(n0);
+      for (int k = 0; k < 3; ++k) c.span.dn[k] = float(side[k] / std::max(1, c.span.count - 1));
+    }
+    for (const double exponent : {0.0, 1.0, 32.0, double(kMaxExponent)}) {
+      std::mt19937 light_rng(trial);
+      const ShadingSetup unscaled = scene_setup(light_rng, Scene::point_local, c, exponent, Method::exact, isa());
+      for (int e = -60; e <= 60; ++e) {
+        ShadingSetup base = unscaled;
+        Span span = c.span;
+        for (int k = 0; k < 3; ++k) {
+          span.p0[k] = std::ldexp(span.p0[k], e);
+          span.dp[k] = std::ldexp(span.dp[k], e);
+          base.viewer.position[k] = std::ldexp(base.viewer.position[k], e);
+        }
+        for (int l = 0; l < base.light_count; ++l) {
+          for (int k = 0; k < 3; ++k) base.lights[l].position[k] = std::ldexp(base.lights[l].position[k], e);
+          base.lights[l].attenuation[1] = 0.0f;  // d changes with the scale: keep the attenuation at 1
+          base.lights[l].attenuation[2] = 0.0f;
+        }
+        const reference::Lighting lit = reference::lighting_from(base);
+        for (const Method m : {Method::exact, Method::adaptive}) {
+          ShadingSetup setup = base;
+          setup.method = m;
+          const Shader shader = must_prepare(setup);
+          const double bound = m == Method::adaptive ? setup.tolerance_lsb / 255.0 : 4e-6 + 4e-7 * exponent;
+          for (const bool ftz : {false, true}) {
+            const std::string label = label_of(isa(), m,
+                                               "scale 2^" + std::to_string(e) + ", n " + std::to_string(exponent) +
+                                                   (ftz ? ", FTZ/DAZ" : "") + " (trial " + std::to_string(trial) + ")");
+            const std::uint64_t saved = test::fp_control();
+            if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
+            const Shaded out = shade_checked(shader, span, trial % 16, label);
+            test::set_fp_control(saved);
+            ASSERT_TRUE(outputs_sane(out, setup)) << label;
+            for (int i = 0; i < span.count; ++i) {
+              if (ill_conditioned(lit, span, i)) continue;
+              const double want = reference::phong_pixel(lit, span, i);
+              ASSERT_NEAR(out.intensity[std::size_t(i)], want, bound) << label << ", pixel " << i;
+              ++checked;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 0);
 }
 
 // shade_triangle() with positions: each span as the Span of the triangle's planes, against float64.
