@@ -69,6 +69,9 @@ inline F vabs(F x) noexcept {
 // else the estimate + Newton step, on x86 from |P|^2 stored times 4 (vrsqrt_nr_quad: kQuadQ).
 template <class Arch>
 inline constexpr bool kSqrtBeatsRsqrt = false;
+// Scalar code (one lane): sqrtss and divss beat rsqrtss and its Newton step (docs/EXPERIMENTS.md 20).
+template <>
+inline constexpr bool kSqrtBeatsRsqrt<ScalarArch> = true;
 
 // What a method's per-span setup computes and keeps. Arch is the kernel's (the lanes of a setup may be
 // narrower: a single span is set up in one scalar lane).
