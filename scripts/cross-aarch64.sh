@@ -87,11 +87,12 @@ fi
 
 # ---- the tests under emulation (each suite runs for scalar and for neon) ----
 if [ "$mode" = quick ]; then
-  # The kernel suites (accuracy, extremes, cross-ISA, triangles, buffers, dispatch, threads), the C API and the
-  # stability check, and the exact-ieee no-FMA scan of the AArch64 machine code; the rasterizer's and mesh
-  # loader's tests are the same code as on x86 and stay native.
-  SPANSHADE_TEST_QUICK=1 ctest --test-dir build-aarch64 --output-on-failure -j"$(nproc)" \
-    -R '^(AllIsas/|Dispatch|Names\.|FuzzRegressions\.|Threads\.|c_api$|stability_cli_json$|exact_ieee_no_fma$)'
+  # Every kernel suite (accuracy, contracts, extremes, cross-ISA, positional, triangles, buffers, formats, the
+  # queue, dispatch, threads), the C API and the stability check, and the exact-ieee no-FMA scan of the AArch64
+  # machine code; the rasterizer's, mesh loader's and CLI tools' tests are the same code as on x86 and stay
+  # native. --no-tests=error: a filter that has drifted from the test names fails instead of passing empty.
+  SPANSHADE_TEST_QUICK=1 ctest --test-dir build-aarch64 --output-on-failure --no-tests=error -j"$(nproc)" \
+    -R '^(AllIsas/|Contracts\.|PixelFormat\.|Positional[A-Za-z]*\.|SpanQueue\.|Dispatch|Names\.|FuzzRegressions\.|Threads\.|c_api$|stability_cli_json$|exact_ieee_no_fma$)'
 else
   ctest --test-dir build-aarch64 --output-on-failure -j"$(nproc)"
 fi
@@ -105,4 +106,4 @@ out=build-aarch64/crossarch
 mkdir -p "$out"
 build/bin/spanshade_crossarch write "$out/x86_64.bin"
 "${qemu[@]}" build-aarch64/bin/spanshade_crossarch write "$out/aarch64.bin"
-build/bin/spanshade_crossarch compare "$out/x86_64.bin" "$out/aarch64.bin"
+build/bin/spanshade_crossarch compare "$out/x86_64.bin" "$out/aarch64.bin" --require-isas scalar,neon

@@ -2,7 +2,10 @@
 //
 //   spanshade_crossarch write FILE [--isa I]...   shades a fixed span set with every method, material and light
 //                                                 count on each supported ISA (or the ones named), writes FILE
-//   spanshade_crossarch compare A B               every ISA of B against every ISA of A; exit 1 on a violation
+//   spanshade_crossarch compare A B [--require-isas I,J]
+//                                                 every ISA of B against every ISA of A; exit 1 on a violation,
+//                                                 on a configuration missing for an ISA of either file, or on an
+//                                                 ISA named by --require-isas that B does not hold
 //   spanshade_crossarch probe --isa I --method M --material diffuse|specular --count N
 //                                                 shades one span of N pixels, 5 degrees between its ends (the
 //                                                 instruction counts of tools/report/isa_loop_counts.py, which
@@ -32,6 +35,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -370,7 +374,31 @@ int channel_diff(std::uint32_t a, std::uint32_t b) {
   return worst;
 }
 
-int compare_mode(const char* path_a, const char* path_b) {
+// Every configuration on every ISA a file holds (a file cut short or written for part of the set compares
+// less than it seems to), and the ISAs the caller requires. Returns false after printing what is missing.
+bool complete(const char* path, const std::vector<Block>& blocks, const std::vector<Config>& all,
+              const std::vector<std::string>& required_isas) {
+  std::map<std::string, std::set<std::string>> configs_by_isa;
+  for (const Block& x : blocks) configs_by_isa[x.isa].insert(x.config);
+  bool ok = true;
+  for (const std::string& isa : required_isas) {
+    if (configs_by_isa.count(isa) == 0) {
+      std::fprintf(stderr, "spanshade_crossarch: %s holds no %s blocks\n", path, isa.c_str());
+      ok = false;
+    }
+  }
+  for (const auto& [isa, names] : configs_by_isa) {
+    for (const Config& c : all) {
+      if (names.count(c.name) == 0) {
+        std::fprintf(stderr, "spanshade_crossarch: %s: %s has no %s block\n", path, isa.c_str(), c.name.c_str());
+        ok = false;
+      }
+    }
+  }
+  return ok;
+}
+
+int compare_mode(const char* path_a, const char* path_b, const std::vector<std::string>& required_isas) {
   std::vector<Block> a, b;
   std::string error;
   if (!read_file(path_a, &a, &error) || !read_file(path_b, &b, &error)) {
@@ -379,6 +407,7 @@ int compare_mode(const char* path_a, const char* path_b) {
   }
   std::map<std::string, const Config*> by_name;
   const std::vector<Config> all = configs();
+  if (!complete(path_a, a, all, {}) || !complete(path_b, b, all, required_isas)) return 1;
   for (const Config& c : all) by_name[c.name] = &c;
   std::map<std::string, std::vector<const Block*>> a_by_config;
   for (const Block& x : a) a_by_config[x.config].push_back(&x);
@@ -456,7 +485,18 @@ int main(int argc, char** argv) {
     }
     return write_mode(argv[2], isas);
   }
-  if (mode == "compare" && argc == 4) return compare_mode(argv[2], argv[3]);
+  if (mode == "compare" && (argc == 4 || (argc == 6 && std::strcmp(argv[4], "--require-isas") == 0))) {
+    std::vector<std::string> required;
+    if (argc == 6) {
+      std::string list = argv[5];
+      for (std::size_t at = 0; at <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        if (comma > at) required.push_back(list.substr(at, comma - at));
+        at = comma + 1;
+      }
+    }
+    return compare_mode(argv[2], argv[3], required);
+  }
   if (mode == "probe" && argc == 10) {
     std::map<std::string, std::string> opt;
     for (int i = 2; i + 1 < argc; i += 2) opt[argv[i]] = argv[i + 1];
@@ -466,7 +506,7 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr,
                "usage: spanshade_crossarch write FILE [--isa I]...\n"
-               "       spanshade_crossarch compare A B   (every ISA of B against every ISA of A)\n"
+               "       spanshade_crossarch compare A B [--require-isas I,J]   (every ISA of B against every ISA of A)\n"
                "       spanshade_crossarch probe --isa I --method M --material diffuse|specular --count N\n");
   return 2;
 }
