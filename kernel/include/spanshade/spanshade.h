@@ -79,7 +79,7 @@ enum class Method : std::uint8_t {
   exact_naive,  // "exact-naive": per pixel P = n0 + i dn, one sqrt, three divisions (the paper's baseline). <= 1e-6
                 // relative.
   exact,        // "exact": N.L, N.H linear in i, |P|^2 quadratic, one inverse square root per pixel (rsqrt +
-                //   Newton step on SSE4.1/AVX2; IEEE sqrt + division on AVX-512, measured faster there on Zen 4),
+                //   Newton step on SSE4.1/AVX2/AVX-512, two on NEON; IEEE sqrt + division on scalar, faster there),
                 //   per-span setup vectorized across spans. The fastest exact kernel: every speedup is quoted
                 //   against it. ISAs differ by <= 1 LSB.
   exact_ieee,   // "exact-ieee": the same arithmetic with IEEE sqrt and division only, no FMA:
