@@ -46,6 +46,72 @@ struct RowSpan {
   std::int32_t y, x0, x1;
 };
 constexpr int kMaxThreads = 64;
+// Meshes up to this many triangles are set up by every thread for itself (see Geometry); larger ones once,
+// split across the threads.
+constexpr std::size_t kPrivateSetupTriangles = 1u << 14;
+
+// The frame's geometry: transformed vertices, set-up triangles, and which triangles each band of rows holds
+// (in triangle order, so every band sees its triangles in mesh order and depth ties go to the earlier one).
+// Small meshes get one Geometry per thread, each built by its own thread: a vertex transformed or a triangle
+// set up on one core and read on another costs a cache-line transfer per line (a round trip between the two
+// vCPUs measured 410 ns here), and with shared geometry those transfers made the setup slower on 2 threads
+// than on one and cost the bands a tenth of their time (docs/EXPERIMENTS.md 21). Setting up 1500 triangles
+// twice costs less. Large meshes share one Geometry, built in parallel chunks.
+struct Geometry {
+  detail::TriangleSetup setup;
+  std::vector<PreparedTriangle> prepared;
+  std::vector<unsigned char> live;        // per triangle: set up and drawn
+  std::vector<std::uint32_t> band_begin;  // band b's triangles are band_list[band_begin[b], band_begin[b+1])
+  std::vector<std::uint32_t> band_list;
+  std::vector<std::uint32_t> fill;        // binning scratch
+  std::uint32_t drawn = 0;
+  std::uint64_t frame = 0;  // the render() this geometry was built for (0: none yet)
+
+  void begin(const Scene& scene, int width, int height) {
+    setup.begin_frame(*scene.mesh, scene.camera, width, height, scene.cull_back_faces);
+    prepared.resize(scene.mesh->triangles.size());
+    live.resize(scene.mesh->triangles.size());
+  }
+  void set_up(std::size_t first, std::size_t end) {
+    for (std::size_t t = first; t < end; ++t) {
+      live[t] = setup.setup(static_cast<std::uint32_t>(t), &prepared[t]) ? 1 : 0;
+    }
+  }
+  void bin(int bands, int band_rows) {
+    band_begin.assign(static_cast<std::size_t>(bands) + 1, 0);
+    drawn = 0;
+    for (std::size_t t = 0; t < prepared.size(); ++t) {
+      if (!live[t]) continue;
+      ++drawn;
+      for (int b = prepared[t].y0 / band_rows; b <= (prepared[t].y1 - 1) / band_rows; ++b) ++band_begin[b + 1];
+    }
+    for (int b = 0; b < bands; ++b) band_begin[b + 1] += band_begin[b];
+    if (band_list.size() < band_begin[bands]) band_list.resize(band_begin[bands]);  // never shrunk: see reserve()
+    fill.assign(band_begin.begin(), band_begin.end() - 1);
+    for (std::size_t t = 0; t < prepared.size(); ++t) {
+      if (!live[t]) continue;
+      for (int b = prepared[t].y0 / band_rows; b <= (prepared[t].y1 - 1) / band_rows; ++b) {
+        band_list[fill[b]++] = static_cast<std::uint32_t>(t);
+      }
+    }
+  }
+  // Sizes (and touches) every buffer that build() fills, so that a thread building its geometry for the
+  // first time in a later frame faults no page then. band_list holds at least two bands per triangle; more
+  // (large triangles at large sizes) grows it once.
+  void reserve(const Scene& scene, int width, int height, int bands) {
+    begin(scene, width, height);
+    band_begin.resize(static_cast<std::size_t>(bands) + 1);
+    fill.resize(static_cast<std::size_t>(bands));
+    band_list.resize(std::max(band_list.size(), 2 * prepared.size()));
+  }
+  // All of it on the calling thread.
+  void build(const Scene& scene, int width, int height, int bands, int band_rows) {
+    begin(scene, width, height);
+    setup.transform(0, setup.vertex_count());
+    set_up(0, prepared.size());
+    bin(bands, band_rows);
+  }
+};
 
 // What one thread accumulates over the bands it takes (padded: threads write these concurrently).
 struct alignas(64) ThreadState {
@@ -57,6 +123,8 @@ struct alignas(64) ThreadState {
   std::vector<SpanRecord> captured, visible;  // capture only
   FrameStats stats;
   Status status = Status::ok;
+  Geometry geometry;  // this thread's own (small meshes), or thread 0's shared by all
+  bool failed = false;  // building its own geometry threw (out of memory): its bands were not drawn
 };
 
 }  // namespace
@@ -66,11 +134,7 @@ struct FrameContext::Impl {
 
   detail::WorkerPool pool;
   std::vector<ThreadState> state;
-  detail::TriangleSetup setup;
-  std::vector<PreparedTriangle> prepared;
-  std::vector<unsigned char> live;        // per triangle: set up and drawn
-  std::vector<std::uint32_t> band_begin;  // band b's triangles are band_list[band_begin[b], band_begin[b+1])
-  std::vector<std::uint32_t> band_list;
+  std::uint64_t frames = 0;  // render() calls so far (Geometry::frame)
   std::vector<std::uint32_t> rgba;
   std::vector<float> intensity;
   bool has_intensity = false;
@@ -92,48 +156,35 @@ struct FrameContext::Impl {
     has_intensity = want_intensity;
   }
 
-  // Vertex and triangle stages, then binning (in triangle order, so every band sees its triangles in
-  // mesh order and depth ties always go to the earlier one).
-  void prepare(const Scene& scene) {
+  static void check_mesh(const Scene& scene) {
     const Mesh& mesh = *scene.mesh;
     if (mesh.normals.size() != mesh.positions.size()) fail(mesh.name, "the mesh has no normal per vertex");
-    setup.begin_frame(mesh, scene.camera, width, height, scene.cull_back_faces);
-    const std::size_t tris = mesh.triangles.size();
-    prepared.resize(tris);
-    live.resize(tris);
+  }
+  bool private_geometry(const Scene& scene) const {
+    return pool.threads() > 1 && scene.mesh->triangles.size() <= kPrivateSetupTriangles;
+  }
+
+  // Thread 0's geometry, shared by all threads: vertex and triangle stages split across the threads, then
+  // binning.
+  const Geometry& prepare_shared(const Scene& scene) {
+    check_mesh(scene);
+    Geometry& g = state[0].geometry;
+    g.begin(scene, width, height);
     const int chunks = pool.threads();
     auto transform = [&](int c, int) {
-      const std::size_t n = setup.vertex_count();
-      setup.transform(n * c / chunks, n * (c + 1) / chunks);
+      const std::size_t n = g.setup.vertex_count();
+      g.setup.transform(n * c / chunks, n * (c + 1) / chunks);
     };
     pool.run(chunks, transform);
     auto triangles = [&](int c, int) {
-      for (std::size_t t = tris * c / chunks; t < tris * (c + 1) / chunks; ++t) {
-        live[t] = setup.setup(static_cast<std::uint32_t>(t), &prepared[t]) ? 1 : 0;
-      }
+      const std::size_t n = g.prepared.size();
+      g.set_up(n * c / chunks, n * (c + 1) / chunks);
     };
     pool.run(chunks, triangles);
-
-    band_begin.assign(static_cast<std::size_t>(bands) + 1, 0);
-    stats = FrameStats{};
-    for (std::size_t t = 0; t < tris; ++t) {
-      if (!live[t]) continue;
-      ++stats.triangles_drawn;
-      for (int b = prepared[t].y0 / kBandRows; b <= (prepared[t].y1 - 1) / kBandRows; ++b) ++band_begin[b + 1];
-    }
-    stats.triangles_culled = static_cast<std::uint32_t>(tris) - stats.triangles_drawn;
-    for (int b = 0; b < bands; ++b) band_begin[b + 1] += band_begin[b];
-    band_list.resize(band_begin[bands]);
-    std::vector<std::uint32_t>& fill = scratch;
-    fill.assign(band_begin.begin(), band_begin.end() - 1);
-    for (std::size_t t = 0; t < tris; ++t) {
-      if (!live[t]) continue;
-      for (int b = prepared[t].y0 / kBandRows; b <= (prepared[t].y1 - 1) / kBandRows; ++b) {
-        band_list[fill[b]++] = static_cast<std::uint32_t>(t);
-      }
-    }
+    g.bin(bands, kBandRows);
+    g.frame = frames;
+    return g;
   }
-  std::vector<std::uint32_t> scratch;
 
   std::size_t at(int x, int y) const { return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x; }
 
@@ -155,11 +206,11 @@ struct FrameContext::Impl {
   }
 
   // Depth and ids of every triangle of band b over rows [r0, r1); records the row spans in ts.rows.
-  void depth_pass(int b, int r0, int r1, ThreadState& ts) {
+  void depth_pass(const Geometry& g, int b, int r0, int r1, ThreadState& ts) {
     ts.rows.clear();
     ts.row_begin.clear();
-    for (std::uint32_t k = band_begin[b]; k < band_begin[b + 1]; ++k) {
-      const PreparedTriangle& t = prepared[band_list[k]];
+    for (std::uint32_t k = g.band_begin[b]; k < g.band_begin[b + 1]; ++k) {
+      const PreparedTriangle& t = g.prepared[g.band_list[k]];
       ts.row_begin.push_back(static_cast<std::uint32_t>(ts.rows.size()));
       for (int y = std::max(t.y0, r0), ye = std::min(t.y1, r1); y < ye; ++y) {
         int x0, x1;
@@ -208,13 +259,13 @@ struct FrameContext::Impl {
     return px;
   }
 
-  void band_visible(int b, const Shader& shader, ThreadState& ts) {
+  void band_visible(const Geometry& g, int b, const Shader& shader, ThreadState& ts) {
     const int r0 = b * kBandRows, r1 = std::min(height, r0 + kBandRows);
     clear_band(r0, r1, true, ts);
-    depth_pass(b, r0, r1, ts);
-    for (std::uint32_t k = band_begin[b]; k < band_begin[b + 1]; ++k) {
-      const PreparedTriangle& t = prepared[band_list[k]];
-      const std::uint32_t kk = k - band_begin[b];
+    depth_pass(g, b, r0, r1, ts);
+    for (std::uint32_t k = g.band_begin[b]; k < g.band_begin[b + 1]; ++k) {
+      const PreparedTriangle& t = g.prepared[g.band_list[k]];
+      const std::uint32_t kk = k - g.band_begin[b];
       for (std::uint32_t i = ts.row_begin[kk]; i < ts.row_begin[kk + 1]; ++i) {
         const RowSpan rs = ts.rows[i];
         const std::uint32_t* row = id_row(ts, rs.y, r0, width);
@@ -226,11 +277,11 @@ struct FrameContext::Impl {
     }
   }
 
-  void band_forward(int b, const Shader& shader, ThreadState& ts) {
+  void band_forward(const Geometry& g, int b, const Shader& shader, ThreadState& ts) {
     const int r0 = b * kBandRows, r1 = std::min(height, r0 + kBandRows);
     clear_band(r0, r1, true, ts);
-    for (std::uint32_t k = band_begin[b]; k < band_begin[b + 1]; ++k) {
-      const PreparedTriangle& t = prepared[band_list[k]];
+    for (std::uint32_t k = g.band_begin[b]; k < g.band_begin[b + 1]; ++k) {
+      const PreparedTriangle& t = g.prepared[g.band_list[k]];
       for (int y = std::max(t.y0, r0), ye = std::min(t.y1, r1); y < ye; ++y) {
         int x0, x1;
         if (!detail::row_span(t, y, width, &x0, &x1)) continue;
@@ -251,10 +302,11 @@ struct FrameContext::Impl {
   }
 
   // The spans and visible runs of band b as SpanRecords (row order, then triangle order, then x).
-  void band_capture(int b, ThreadState& ts, std::vector<SpanRecord>* spans, std::vector<SpanRecord>* visible) {
+  void band_capture(const Geometry& g, int b, ThreadState& ts, std::vector<SpanRecord>* spans,
+                    std::vector<SpanRecord>* visible) {
     const int r0 = b * kBandRows, r1 = std::min(height, r0 + kBandRows);
     clear_band(r0, r1, false, ts);
-    depth_pass(b, r0, r1, ts);
+    depth_pass(g, b, r0, r1, ts);
     auto record = [&](const PreparedTriangle& t, int y, int x, int n) {
       // The normal and position fields of the kernel's triangle, in double, at the first pixel centre, and
       // their x steps.
@@ -280,9 +332,9 @@ struct FrameContext::Impl {
       }
       return r;
     };
-    for (std::uint32_t k = band_begin[b]; k < band_begin[b + 1]; ++k) {
-      const PreparedTriangle& t = prepared[band_list[k]];
-      const std::uint32_t kk = k - band_begin[b];
+    for (std::uint32_t k = g.band_begin[b]; k < g.band_begin[b + 1]; ++k) {
+      const PreparedTriangle& t = g.prepared[g.band_list[k]];
+      const std::uint32_t kk = k - g.band_begin[b];
       for (std::uint32_t i = ts.row_begin[kk]; i < ts.row_begin[kk + 1]; ++i) {
         const RowSpan rs = ts.rows[i];
         spans->push_back(record(t, rs.y, rs.x0, rs.x1 - rs.x0));
@@ -297,13 +349,22 @@ struct FrameContext::Impl {
     std::stable_sort(visible->begin(), visible->end(), by_row);
   }
 
-  void gather_stats() {
+  // The threads' pixel counts, and the triangle counts of a geometry built for this frame (every one gives
+  // the same).
+  void gather_stats(std::size_t triangles) {
+    stats = FrameStats{};
+    bool counted = false;
     for (ThreadState& ts : state) {
       stats.covered_pixels += ts.stats.covered_pixels;
       stats.rasterized_pixels += ts.stats.rasterized_pixels;
       stats.shaded_pixels += ts.stats.shaded_pixels;
       ts.stats = FrameStats{};
+      if (!counted && ts.geometry.frame == frames) {
+        stats.triangles_drawn = ts.geometry.drawn;
+        counted = true;
+      }
     }
+    stats.triangles_culled = static_cast<std::uint32_t>(triangles) - stats.triangles_drawn;
   }
 };
 
@@ -324,19 +385,39 @@ const FrameStats& FrameContext::render(const Scene& scene, int width, int height
   Impl& m = *impl_;
   m.resize(width, height, options.intensity);
   m.ops = &detail::depth_ops(shader_isa(shader));
-  m.prepare(scene);
-  for (ThreadState& ts : m.state) ts.status = Status::ok;
+  Impl::check_mesh(scene);
+  ++m.frames;
+  const bool own = m.private_geometry(scene);
+  const Geometry* shared = own ? nullptr : &m.prepare_shared(scene);
+  for (ThreadState& ts : m.state) {
+    ts.status = Status::ok;
+    ts.failed = false;
+    if (own) ts.geometry.reserve(scene, width, height, m.bands);
+  }
+  // With private geometry a thread builds its own at its first band (so a worker that wakes late builds it
+  // while the caller already shades).
   auto band = [&](int b, int thread) {
     ThreadState& ts = m.state[static_cast<std::size_t>(thread)];
+    if (own && ts.geometry.frame != m.frames && !ts.failed) {
+      try {
+        ts.geometry.build(scene, width, height, m.bands, kBandRows);
+        ts.geometry.frame = m.frames;
+      } catch (...) {  // std::bad_alloc: a pool task must not throw; render() reports it below
+        ts.failed = true;
+      }
+    }
+    if (ts.failed) return;
+    const Geometry& g = own ? ts.geometry : *shared;
     if (options.pass == ShadingPass::forward) {
-      m.band_forward(b, shader, ts);
+      m.band_forward(g, b, shader, ts);
     } else {
-      m.band_visible(b, shader, ts);
+      m.band_visible(g, b, shader, ts);
     }
   };
   m.pool.run(m.bands, band);
-  m.gather_stats();
+  m.gather_stats(scene.mesh->triangles.size());
   for (const ThreadState& ts : m.state) {
+    if (ts.failed) fail("render", "out of memory building a thread's triangles");
     if (ts.status != Status::ok) fail("shade_triangle", status_message(ts.status));
   }
   return m.stats;
@@ -364,10 +445,10 @@ Frame capture(const Scene& scene, int width, int height, int threads) {
   FrameContext::Impl m(std::max(1, std::min(threads, kMaxThreads)), {});
   m.resize(width, height, false);
   m.ops = &depth_ops(default_isa());
-  m.prepare(scene);
+  const Geometry& g = m.prepare_shared(scene);
   std::vector<std::vector<SpanRecord>> spans(static_cast<std::size_t>(m.bands)), visible(spans.size());
   auto band = [&](int b, int thread) {
-    m.band_capture(b, m.state[static_cast<std::size_t>(thread)], &spans[static_cast<std::size_t>(b)],
+    m.band_capture(g, b, m.state[static_cast<std::size_t>(thread)], &spans[static_cast<std::size_t>(b)],
                    &visible[static_cast<std::size_t>(b)]);
   };
   m.pool.run(m.bands, band);
@@ -380,9 +461,9 @@ Frame capture(const Scene& scene, int width, int height, int threads) {
   f.triangle_normals.resize(mesh.triangles.size());
   f.plane_triangles.resize(mesh.triangles.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    if (!m.live[t]) continue;
-    for (int k = 0; k < 3; ++k) f.triangle_normals[t].n[k] = m.prepared[t].unit_normals[k];
-    f.plane_triangles[t] = m.prepared[t].shading;
+    if (!g.live[t]) continue;
+    for (int k = 0; k < 3; ++k) f.triangle_normals[t].n[k] = g.prepared[t].unit_normals[k];
+    f.plane_triangles[t] = g.prepared[t].shading;
   }
   for (std::size_t b = 0; b < spans.size(); ++b) {
     f.spans.insert(f.spans.end(), spans[b].begin(), spans[b].end());

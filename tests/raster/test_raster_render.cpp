@@ -296,6 +296,36 @@ TEST(Threads, FrameContextBandsAgreeWithOneThread) {
   EXPECT_EQ(a.spans.size(), b.spans.size());
 }
 
+// Small meshes give every thread its own geometry, built at its first band; large ones (over 16384 triangles)
+// share thread 0's. Both must give one thread's image and counts, also when one context alternates between
+// scenes (each frame rebuilds what it uses) and sizes.
+TEST(Threads, FrameContextGeometryPrivateOrSharedAgreesWithOneThread) {
+  const Mesh small = raster::make_torus(1024), large = raster::make_sphere(40000);
+  ASSERT_GT(large.triangles.size(), 16384u);
+  const Shader shader = shader_for(Method::exact, true);
+  FrameContext one, two(2), five(5);
+  for (int round = 0; round < 2; ++round) {
+    for (const Mesh* mesh : {&small, &large}) {
+      for (const auto& [w, h] : {std::pair{128, 96}, std::pair{97, 203}}) {
+        const Scene scene = raster::make_scene(*mesh, raster::View{round}, w, h);
+        const raster::FrameStats ref = one.render(scene, w, h, shader, with_intensity());
+        for (FrameContext* many : {&two, &five}) {
+          const raster::FrameStats got = many->render(scene, w, h, shader, with_intensity());
+          const std::string what = std::to_string(mesh->triangles.size()) + " triangles, " + std::to_string(w) +
+                                   "x" + std::to_string(h) + ", " + std::to_string(many->threads()) + " threads";
+          EXPECT_EQ(got.covered_pixels, ref.covered_pixels) << what;
+          EXPECT_EQ(got.rasterized_pixels, ref.rasterized_pixels) << what;
+          EXPECT_EQ(got.shaded_pixels, ref.shaded_pixels) << what;
+          EXPECT_EQ(got.triangles_drawn, ref.triangles_drawn) << what;
+          EXPECT_EQ(got.triangles_culled, ref.triangles_culled) << what;
+          EXPECT_EQ(std::memcmp(one.rgba(), many->rgba(), std::size_t(w) * h * 4), 0) << what;
+          EXPECT_EQ(std::memcmp(one.intensity(), many->intensity(), std::size_t(w) * h * sizeof(float)), 0) << what;
+        }
+      }
+    }
+  }
+}
+
 TEST(RasterRender, SteadyStateFramesDoNotFaultPages) {
   const Mesh mesh = raster::make_torus(1024);
   const Scene scene = raster::make_scene(mesh, raster::View{0}, 512, 512);
