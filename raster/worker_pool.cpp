@@ -6,7 +6,8 @@
 
 namespace spanshade::raster::detail {
 
-WorkerPool::WorkerPool(int threads, const std::vector<int>& cpus) {
+WorkerPool::WorkerPool(int threads, const std::vector<int>& cpus)
+    : shares_(std::make_unique<Share[]>(static_cast<std::size_t>(threads < 1 ? 1 : threads))) {
   for (int k = 1; k < threads; ++k) {
     const int cpu = cpus.empty() ? -1 : cpus[static_cast<std::size_t>(k) % cpus.size()];
     workers_.emplace_back([this, k, cpu] {
@@ -32,9 +33,13 @@ WorkerPool::~WorkerPool() {
 }
 
 void WorkerPool::drain(int thread) {
-  for (int task = next_.fetch_add(1, std::memory_order_relaxed); task < tasks_;
-       task = next_.fetch_add(1, std::memory_order_relaxed)) {
-    thunk_(fn_, task, thread);
+  const int n = threads();
+  for (int k = 0; k < n; ++k) {
+    Share& share = shares_[static_cast<std::size_t>((thread + k) % n)];
+    for (int task = share.next.fetch_add(1, std::memory_order_relaxed); task < share.end;
+         task = share.next.fetch_add(1, std::memory_order_relaxed)) {
+      thunk_(fn_, task, thread);
+    }
   }
 }
 
@@ -47,8 +52,12 @@ void WorkerPool::run_erased(int tasks, Thunk thunk, void* fn) {
   // through an acquiring compare-exchange on that word) and is not touched again before no worker is joined.
   thunk_ = thunk;
   fn_ = fn;
-  tasks_ = tasks;
-  next_.store(0, std::memory_order_relaxed);
+  const int n = threads();
+  for (int t = 0; t < n; ++t) {
+    Share& share = shares_[static_cast<std::size_t>(t)];
+    share.next.store(static_cast<int>(std::int64_t{tasks} * t / n), std::memory_order_relaxed);
+    share.end = static_cast<int>(std::int64_t{tasks} * (t + 1) / n);
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);  // a worker about to sleep cannot miss the new call
     const std::uint64_t generation = (call_.load(std::memory_order_relaxed) >> 32) + 1;

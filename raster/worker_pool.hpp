@@ -1,6 +1,9 @@
-// A fixed set of threads that run the tasks of one call at a time (internal to raster/). Tasks are claimed
-// in order from a shared counter, so the split adapts to uneven work; a task's result must not depend on
-// which thread ran it. Threads stay alive between calls: a frame costs no thread creation. After a call a
+// A fixed set of threads that run the tasks of one call at a time (internal to raster/). Each thread owns a
+// contiguous share of the tasks and claims them in order, then helps with the other shares (claimed from
+// the same counters), so the split adapts to uneven work while a thread takes about the same tasks call
+// after call: a frame's band of rows then stays in the cache of the core that drew it last time (moving a
+// line between this machine's two vCPUs costs ~200 ns). A task's result must not depend on which thread ran
+// it. Threads stay alive between calls: a frame costs no thread creation. After a call a
 // worker spins for a short while before it sleeps, so the few calls of one frame (and frames drawn back to
 // back) do not pay a sleep and wake-up each (tens of microseconds, a tenth of a small frame). A worker that
 // has not woken by the time the caller has run out of tasks is left out of that call (the caller never
@@ -10,6 +13,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -49,11 +53,15 @@ class WorkerPool {
   static constexpr std::uint64_t kJoinedOne = std::uint64_t{1} << 16, kGenerationOne = std::uint64_t{1} << 32;
   static constexpr std::uint64_t kSlotMask = 0xffff, kJoinedMask = 0xffff0000;
   std::atomic<std::uint64_t> call_{0};
+  // Thread t's share of the call's tasks: [next, end), next advanced by whoever claims from it.
+  struct alignas(64) Share {
+    std::atomic<int> next{0};
+    int end = 0;
+  };
+  std::unique_ptr<Share[]> shares_;
   bool stop_ = false;  // under mutex_
   Thunk thunk_ = nullptr;
   void* fn_ = nullptr;
-  int tasks_ = 0;
-  std::atomic<int> next_{0};
 };
 
 }  // namespace spanshade::raster::detail
