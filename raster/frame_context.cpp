@@ -63,7 +63,7 @@ struct Geometry {
   std::vector<unsigned char> live;        // per triangle: set up and drawn
   std::vector<std::uint32_t> band_begin;  // band b's triangles are band_list[band_begin[b], band_begin[b+1])
   std::vector<std::uint32_t> band_list;
-  std::vector<std::uint32_t> fill;        // binning scratch
+  std::vector<std::uint32_t> fill;  // binning scratch
   std::uint32_t drawn = 0;
   std::uint64_t frame = 0;  // the render() this geometry was built for (0: none yet)
 
@@ -123,7 +123,7 @@ struct alignas(64) ThreadState {
   std::vector<SpanRecord> captured, visible;  // capture only
   FrameStats stats;
   Status status = Status::ok;
-  Geometry geometry;  // this thread's own (small meshes), or thread 0's shared by all
+  Geometry geometry;    // this thread's own (small meshes), or thread 0's shared by all
   bool failed = false;  // building its own geometry threw (out of memory): its bands were not drawn
 };
 

@@ -311,8 +311,8 @@ TEST(Threads, FrameContextGeometryPrivateOrSharedAgreesWithOneThread) {
         const raster::FrameStats ref = one.render(scene, w, h, shader, with_intensity());
         for (FrameContext* many : {&two, &five}) {
           const raster::FrameStats got = many->render(scene, w, h, shader, with_intensity());
-          const std::string what = std::to_string(mesh->triangles.size()) + " triangles, " + std::to_string(w) +
-                                   "x" + std::to_string(h) + ", " + std::to_string(many->threads()) + " threads";
+          const std::string what = std::to_string(mesh->triangles.size()) + " triangles, " + std::to_string(w) + "x" +
+                                   std::to_string(h) + ", " + std::to_string(many->threads()) + " threads";
           EXPECT_EQ(got.covered_pixels, ref.covered_pixels) << what;
           EXPECT_EQ(got.rasterized_pixels, ref.rasterized_pixels) << what;
           EXPECT_EQ(got.shaded_pixels, ref.shaded_pixels) << what;
