@@ -95,18 +95,17 @@ struct Geometry {
       }
     }
   }
-  // Sizes (and touches) every buffer that build() fills, so that a thread building its geometry for the
-  // first time in a later frame faults no page then. band_list holds at least two bands per triangle; more
-  // (large triangles at large sizes) grows it once.
+  // Takes the frame (begin) and sizes and touches every buffer that build() fills, so that a thread building
+  // its geometry for the first time in a later frame faults no page then. band_list holds at least two bands
+  // per triangle; more (large triangles at large sizes) grows it once.
   void reserve(const Scene& scene, int width, int height, int bands) {
     begin(scene, width, height);
     band_begin.resize(static_cast<std::size_t>(bands) + 1);
     fill.resize(static_cast<std::size_t>(bands));
     band_list.resize(std::max(band_list.size(), 2 * prepared.size()));
   }
-  // All of it on the calling thread.
-  void build(const Scene& scene, int width, int height, int bands, int band_rows) {
-    begin(scene, width, height);
+  // The rest of the frame's geometry, after reserve(), on the calling thread.
+  void build(int bands, int band_rows) {
     setup.transform(0, setup.vertex_count());
     set_up(0, prepared.size());
     bin(bands, band_rows);
@@ -400,7 +399,7 @@ const FrameStats& FrameContext::render(const Scene& scene, int width, int height
     ThreadState& ts = m.state[static_cast<std::size_t>(thread)];
     if (own && ts.geometry.frame != m.frames && !ts.failed) {
       try {
-        ts.geometry.build(scene, width, height, m.bands, kBandRows);
+        ts.geometry.build(m.bands, kBandRows);
         ts.geometry.frame = m.frames;
       } catch (...) {  // std::bad_alloc: a pool task must not throw; render() reports it below
         ts.failed = true;
