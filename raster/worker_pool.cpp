@@ -75,7 +75,7 @@ void WorkerPool::work(int thread) {
   std::uint64_t seen = 0;  // the last generation this worker looked at
   for (;;) {
     std::uint64_t word = call_.load(std::memory_order_acquire);
-    const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+    const auto spin_until = std::chrono::steady_clock::now() + kSpin;
     while ((word >> 32) == seen && std::chrono::steady_clock::now() < spin_until) {
       std::this_thread::yield();
       word = call_.load(std::memory_order_acquire);

@@ -4,13 +4,15 @@
 // after call: a frame's band of rows then stays in the cache of the core that drew it last time (moving a
 // line between this machine's two vCPUs costs ~200 ns). A task's result must not depend on which thread ran
 // it. Threads stay alive between calls: a frame costs no thread creation. After a call a
-// worker spins for a short while before it sleeps, so the few calls of one frame (and frames drawn back to
-// back) do not pay a sleep and wake-up each (tens of microseconds, a tenth of a small frame). A worker that
+// worker spins (yielding) for kSpin before it sleeps, so that frames drawn back to back, or with a few
+// milliseconds of other work between them, do not pay a wake-up each (a sleeping worker took ~55 us to join
+// here, a tenth of a 2-thread 1024x1024 frame; docs/EXPERIMENTS.md 22). A worker that
 // has not woken by the time the caller has run out of tasks is left out of that call (the caller never
 // waits for a thread the scheduler has not run yet, which on a busy machine can take milliseconds).
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -30,6 +32,11 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+  // How long an idle worker spins before it sleeps. OpenMP runtimes spin from a fraction of a millisecond
+  // (libgomp) to 200 ms (Intel's KMP_BLOCKTIME) by default; 3 ms covers the gaps between the bench's
+  // interleaved frames (up to a few ms) and costs a host drawing 60 frames a second a sixth of one core.
+  static constexpr std::chrono::microseconds kSpin{3000};
 
   // Runs fn(task, thread) for every task in [0, tasks) and returns when all are done. thread is 0 for the
   // caller and 1..threads-1 for the workers. fn must not throw.
