@@ -57,7 +57,9 @@ struct FrameStats {
 class FrameContext {
  public:
   // `threads` in all (1..64), the caller's included. cpus: if not empty, worker k pins itself to
-  // cpus[k % cpus.size()] (a benchmark pinned to one CPU passes the others here).
+  // cpus[k % cpus.size()] (a benchmark pinned to one CPU passes the others here). After each render() the
+  // workers spin (yielding) for up to 3 ms before they sleep, so that frames drawn back to back do not wait
+  // for a worker to wake (~55 us on the machine measured, a tenth of a small frame).
   explicit FrameContext(int threads = 1, const std::vector<int>& cpus = {});
   ~FrameContext();
   FrameContext(const FrameContext&) = delete;
