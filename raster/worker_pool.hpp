@@ -34,8 +34,9 @@ class WorkerPool {
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
   // How long an idle worker spins before it sleeps. OpenMP runtimes spin from a fraction of a millisecond
-  // (libgomp) to 200 ms (Intel's KMP_BLOCKTIME) by default; 3 ms covers the gaps between the bench's
-  // interleaved frames (up to a few ms) and costs a host drawing 60 frames a second a sixth of one core.
+  // (libgomp) to 200 ms (Intel's KMP_BLOCKTIME) by default; 3 ms keeps a worker awake for frames drawn
+  // with a few milliseconds of other work between them, and costs a host drawing 60 frames a second a sixth
+  // of one core.
   static constexpr std::chrono::microseconds kSpin{3000};
 
   // Runs fn(task, thread) for every task in [0, tasks) and returns when all are done. thread is 0 for the
