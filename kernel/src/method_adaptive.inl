@@ -135,6 +135,10 @@ inline float arc_gap_bound(const SpanSetup& s, float tan_half) noexcept {
 // Spans shorter than this never bisect: on SIMD, exact pixels beat segment setup (docs/MATH.md §8, break-even).
 inline constexpr std::int32_t kBisectMinPixels = 128;
 
+// Below this, exact shading beats the segments' scalar node chain (measured on AVX-512: 64 px at psi 30 deg
+// 0.45x exact, 256 px 0.80x, 512 px about even, 2048 px 1.29x).
+inline constexpr std::int32_t kSegmentMinPixels = 512;
+
 // 1 for lanes whose setup state is not kSpanOk, else 0.
 template <class Arch>
 SPANSHADE_INLINE typename Lanes<Arch>::F state_of(const SpanBatch& s, int v) noexcept {
@@ -197,6 +201,32 @@ inline void classify_lanes(const Prepared& p, AdaptiveBatch& s, int v) noexcept 
                broadcast<F>(kEstimateRoundUp) +
            broadcast<F>(kBoundMargin);
   };
+  // Early rejection, before the nodes and the specular terms: both bounds below are sums of non-negative terms,
+  // and rounded addition is monotone, so where the diffuse terms alone exceed the budget in both, the full sums
+  // do too and the span is tier 2 (the same tier as without this test). Spans of kSegmentMinPixels or more
+  // need the full fit_error (shade_segments), so they never take it. On strongly curved spans this skips most
+  // of the classification (docs/EXPERIMENTS.md 23).
+  const F budget = broadcast<F>(p.budget);
+  const F e0_eff = vmin(e0, one);
+  {
+    F tier0_diffuse = zero, fit_diffuse = zero;
+    for (int l = 0; l < light_count<V>(p); ++l) {
+      const F a = vload_lanes<Arch>(&s.a[l][v]) * shrink, b = vload_lanes<Arch>(&s.b[l][v]) * shrink;
+      tier0_diffuse = tier0_diffuse + vmax(zero, vmax(a, a + mf * b)) * inv_rmin * e0_eff;
+      fit_diffuse = fit_diffuse + broadcast<F>(p.lights[l].kd) * amplitude(p.lights[l].l) * delta;
+    }
+    const auto rejected = (tier0_diffuse > budget) & (fit_diffuse > budget) &
+                          (mf < broadcast<F>(static_cast<float>(kSegmentMinPixels - 1)));
+    if (!any_lane(vselect(rejected, zero, one) > zero)) {
+      for (int l = 0; l < light_count<V>(p); ++l) {
+        vstore(&s.a2[l][v], zero);
+        if constexpr (kSpecular<V>) vstore(&s.e2[l][v], zero);
+      }
+      vstore(&s.fit_error[v], fit_diffuse);  // a lower bound: no span that reads it (shade_segments) gets here
+      store_codes<Arch>(&s.tier[v], broadcast<F>(2.0f));
+      return;
+    }
+  }
   // Tier 1 nodes: 1/|P| at i = 0, m/2, m.
   const F hm = half * mf;
   const F r0 = vrsqrt_nr(q0), rh = vrsqrt_nr(q0 + hm * (q1 + hm * q2)), rm = vrsqrt_nr(qm);
@@ -217,7 +247,6 @@ inline void classify_lanes(const Prepared& p, AdaptiveBatch& s, int v) noexcept 
   // clamped to [0, 1]: |y^n - x^n| <= min(1, top (1 + e0))^n min(1, n e0) (n >= 1; 0 for n = 0). Written as one
   // power, never as top^n ((1 + e0)^n - 1): at n = 4096 top^n underflows to 0 while the growth is huge, and
   // 0 * huge would let a span take tier 0 next to a highlight.
-  const F e0_eff = vmin(e0, one);
   F tier0_error = zero;
   for (int l = 0; l < light_count<V>(p); ++l) {
     const F a = vload_lanes<Arch>(&s.a[l][v]) * shrink, b = vload_lanes<Arch>(&s.b[l][v]) * shrink;
@@ -230,7 +259,6 @@ inline void classify_lanes(const Prepared& p, AdaptiveBatch& s, int v) noexcept 
       tier0_error = tier0_error + broadcast<F>(p.lights[l].ks) * reach_n * growth;
     }
   }
-  const F budget = broadcast<F>(p.budget);
   F fit_error = zero;
   for (int l = 0; l < light_count<V>(p); ++l) {
     fit_error = fit_error + broadcast<F>(p.lights[l].kd) * amplitude(p.lights[l].l) * delta;
@@ -283,9 +311,6 @@ inline void classify_lanes(const Prepared& p, AdaptiveBatch& s, int v) noexcept 
 // the same k, and an |N| no smaller) times (L / m)^3, since it grows with the cube of the length.
 inline constexpr float kSegmentMargin = 1e-5f;   // rounding of the segment nodes, in intensity
 inline constexpr std::int32_t kMinSegment = 16;  // pixels: a multiple of every ISA's width
-// Below this, exact shading beats the segments' scalar node chain (measured on AVX-512: 64 px at psi 30 deg
-// 0.45x exact, 256 px 0.80x, 512 px about even, 2048 px 1.29x).
-inline constexpr std::int32_t kSegmentMinPixels = 512;
 
 template <class Arch, Variant V, class S>
 SPANSHADE_INLINE bool shade_segments(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {

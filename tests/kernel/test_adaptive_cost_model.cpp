@@ -6,6 +6,7 @@
 
 #include <spanshade/spanshade.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -60,6 +61,56 @@ TEST_P(AdaptiveCostModel, ShortSpansShadeExactLongOnesFit) {
     }
     if (fits) {
       EXPECT_GT(fitted, 0) << isa_name(isa()) << ": no 300-px span was fitted";
+    }
+  }
+}
+
+// Strongly curved spans (unit ends 60 deg apart, a light in the plane of their arc) miss both tiers' budgets
+// on the diffuse terms alone, so classify_lanes rejects them early (method_adaptive.inl); shorter than
+// kSegmentMinPixels they then shade exact per pixel, with exact's bits through both entries, in batches that
+// mix them with smooth spans the tiers fit, and the smooth spans still fit.
+TEST_P(AdaptiveCostModel, CurvedSpansRejectedEarlyShadeExact) {
+  const bool fits = isa() == Isa::scalar || isa() == Isa::neon;
+  for (const double exponent : {-1.0, 32.0, 7.5}) {
+    ShadingSetup base;
+    base.isa = isa();
+    base.material.ambient = 0.1f;
+    base.material.diffuse = exponent < 0.0 ? 0.9f : 0.6f;
+    base.material.specular = exponent < 0.0 ? 0.0f : 0.3f;
+    base.material.exponent = exponent < 0.0 ? 1.0f : float(exponent);
+    base.lights[0].direction[0] = 0.6f, base.lights[0].direction[1] = 0.0f, base.lights[0].direction[2] = 0.8f;
+    ShadingSetup adaptive_setup = base;
+    adaptive_setup.method = Method::adaptive;
+    const Shader exact = must_prepare(base), adaptive = must_prepare(adaptive_setup);
+    // Arcs in the x-z plane around +z: psi 60 deg (curved) and 2 deg (smooth), alternating, 48-500 px.
+    const auto ends = [](double psi_deg, float* na, float* nb) {
+      const double h = 0.5 * psi_deg * 3.14159265358979 / 180.0;
+      na[0] = float(-std::sin(h)), na[1] = 0.0f, na[2] = float(std::cos(h));
+      nb[0] = float(std::sin(h)), nb[1] = 0.0f, nb[2] = float(std::cos(h));
+    };
+    const int counts[] = {48, 300, 64, 511, 129, 200, 500, 97};
+    std::vector<std::vector<float>> want(std::size(counts)), single(std::size(counts)), batch(std::size(counts));
+    std::vector<SpanJob> jobs;
+    for (std::size_t k = 0; k < std::size(counts); ++k) {
+      float na[3], nb[3];
+      ends(k % 2 == 0 ? 60.0 : 2.0, na, nb);
+      const Span sp = span_between(counts[k], na, nb);
+      for (auto* out : {&want[k], &single[k], &batch[k]}) out->assign(std::size_t(counts[k]), -1.0f);
+      ASSERT_EQ(shade_span(exact, sp, want[k].data(), nullptr), Status::ok);
+      ASSERT_EQ(shade_span(adaptive, sp, single[k].data(), nullptr), Status::ok);
+      jobs.push_back(SpanJob{sp, batch[k].data(), nullptr});
+    }
+    ASSERT_EQ(shade_spans(adaptive, jobs.data(), std::int32_t(jobs.size())), Status::ok);
+    for (std::size_t k = 0; k < std::size(counts); ++k) {
+      const std::string label = label_of(isa(), Method::adaptive,
+                                         "n=" + std::to_string(exponent) + ", psi " + (k % 2 == 0 ? "60, " : "2, ") +
+                                             std::to_string(counts[k]) + " px");
+      EXPECT_EQ(single[k], batch[k]) << label;
+      if (k % 2 == 0 || !fits) {
+        EXPECT_EQ(single[k], want[k]) << label << ": shaded exact per pixel";
+      } else {
+        EXPECT_NE(single[k], want[k]) << label << ": a smooth span should be fitted";
+      }
     }
   }
 }
