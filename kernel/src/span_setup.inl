@@ -157,7 +157,13 @@ SPANSHADE_INLINE auto setup_lanes(const Prepared& p, SpanBatch& s, int v, const 
     vstore(&s.q1[v], Needs::quad_q ? quad * q1 : q1);
     vstore(&s.q2[v], Needs::quad_q ? quad * q2 : q2);
     if constexpr (Needs::nm) vstore(&s.qm[v], qm);
-    odd = odd | int_mask(near_zero_of(q0, q1, q2, qm, mf));
+    if constexpr (Lanes<Arch>::kWidth == 1) {
+      // One lane: a one-pixel span (step zeroed: q1 = q2 = 0, qm = q0 >= 2^-80 where the range test passes) is
+      // never near zero, so it skips the test (a 1-px call's largest share on scalar code).
+      if (__builtin_expect(stepping, 1)) odd = odd | int_mask(near_zero_of(q0, q1, q2, qm, mf));
+    } else {
+      odd = odd | int_mask(near_zero_of(q0, q1, q2, qm, mf));
+    }
   }
   return odd;
 }

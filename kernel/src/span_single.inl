@@ -73,7 +73,8 @@ SPANSHADE_INLINE bool setup_single(const Prepared& p, const SpanJob& job, Single
   if constexpr (Needs::q) {
     const float q0 = sum012(_mm_mul_ps(n0, n0)), qm = sum012(_mm_mul_ps(nm, nm));
     const float q1 = 2.0f * sum012(_mm_mul_ps(n0, dn)), q2 = sum012(_mm_mul_ps(dn, dn));
-    if (near_zero_of(q0, q1, q2, qm, mf)) return false;
+    // A one-pixel span (step zeroed: q1 = q2 = 0, qm = q0 >= 2^-80 after the range test) is never near zero.
+    if (out.m > 0 && near_zero_of(q0, q1, q2, qm, mf)) return false;
     const float quad = Needs::quad_q ? 4.0f : 1.0f;
     out.q[0] = quad * q0;
     out.q[1] = quad * q1;

@@ -35,6 +35,7 @@ Span make(int count, std::initializer_list<float> n0, std::initializer_list<floa
 // largest component reaches FLT_MAX; the fractional one (multiples of 2^-5, < 1) covers the top to k = 127.
 std::vector<Shape> shapes() {
   return {
+      {make(1, {3, -2, 11}, {-1, 1, 0}), -149, 123, "1 px, integer"},  // its step unused (the setup zeroes it)
       {make(9, {3, -2, 11}, {-1, 1, 0}), -149, 123, "9 px, integer"},
       {make(40, {60, 25, 100}, {-3, 1, -1}), -149, 120, "40 px, integer"},
       {make(12, {0.375f, 0.5f, 0.75f}, {-0.0625f, 0.03125f, 0.0f}), -144, 127, "12 px, fractional"},
