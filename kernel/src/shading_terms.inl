@@ -89,7 +89,7 @@ struct OutputLanes {
   F full, round_full, full_alpha;  // 255, the top of a channel, and 2^23 + 255, 2^23 + 0xFF00 + 255 (fused)
   F top;                           // the float output's clamp (Prepared::top)
   std::uint32_t keep;              // Prepared::rgba_keep
-  explicit OutputLanes(const Prepared& p) noexcept
+  SPANSHADE_INLINE explicit OutputLanes(const Prepared& p) noexcept
       : zero(broadcast<F>(0.0f)),
         one(broadcast<F>(1.0f)),
         red(broadcast<F>(p.colour[0] * 255.0f)),
@@ -115,7 +115,7 @@ struct Shading : OutputLanes<Arch> {
   F ks[kMaxLights];
   PowerPlan plan;
   float exponent;
-  explicit Shading(const Prepared& prepared) noexcept
+  SPANSHADE_INLINE explicit Shading(const Prepared& prepared) noexcept
       : OutputLanes<Arch>(prepared),
         p(prepared),
         lights(light_count<V>(prepared)),
