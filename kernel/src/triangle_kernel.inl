@@ -257,7 +257,7 @@ template <class Arch, Method M, Variant V>
 void triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan* spans, std::int32_t n) noexcept {
   const Shading<Arch, V> sh(p);
   TriangleState t;
-  detail::triangle_state(p, tri, &t);
+  detail::triangle_state(p, tri, &t, M == Method::adaptive);
   SpanFallback<Arch, M, V> fallback{p};
   if (!kRunsOnPlanes<M> || t.path == TrianglePath::per_span || p.generic_output) {
     for (std::int32_t k = 0; k < n; ++k) {

@@ -92,7 +92,7 @@ void plane_of(double at_base, double gx, double gy, float out[3]) noexcept {
 void classify(const Prepared& p, const dvec3 n[3], const dvec3& gx, const dvec3& gy, const dvec3& nb, double hull_min,
               double rmax, TriangleState* out) noexcept {
   out->tier = 2;
-  if (p.method != Method::adaptive || !(p.budget > 0.0f)) return;
+  if (!(p.budget > 0.0f)) return;
   const double slack = 4.0 * kInsideSlack + 1e-6;  // inside slack and float planes, relative to rmax
   const double rmin = hull_min - slack * rmax;
   const double rtop = rmax * (1.0 + slack);
@@ -155,7 +155,7 @@ std::int32_t anchor_pixel(const float v[3]) noexcept {
   return static_cast<std::int32_t>(std::clamp(c, -double(1 << 24), double(1 << 24)));
 }
 
-void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) noexcept {
+void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out, bool adaptive_tiers) noexcept {
   // Only what the chosen path reads is filled (this runs once per triangle, often for few pixels).
   out->path = TrianglePath::per_span;
   out->tier = 2;
@@ -242,9 +242,9 @@ void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) no
   }
   if (!(terms <= 4.0 * rmax)) return;
   out->path = TrianglePath::planes;
+  if (!adaptive_tiers) return;
   classify(p, n, gx, gy, nb, hull_min, rmax, out);
-  if (p.method == Method::adaptive && p.budget > 0.0f && out->tier != 0)
-    set_arc_planes(p, nb, gx, gy, out);  // tier 1's bound
+  if (p.budget > 0.0f && out->tier != 0) set_arc_planes(p, nb, gx, gy, out);  // tier 1's bound
 }
 
 void triangle_planes(const Triangle& t, TrianglePlanes* out) noexcept {

@@ -42,8 +42,10 @@ struct TriangleState {
   float scaled_a[kMaxLights][3], scaled_e[kMaxLights][3];
 };
 
-// The state of triangle t.
-void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out) noexcept;
+// The state of triangle t. adaptive_tiers: the kernel is adaptive's own, which reads `tier` and the arc planes;
+// every other kernel (exact's, which adaptive shades with on the x86 SIMD ISAs) leaves them unread, and without
+// the flag such a triangle paid for adaptive's double-precision bounds (3-4 % of its shading).
+void triangle_state(const Prepared& p, const Triangle& t, TriangleState* out, bool adaptive_tiers) noexcept;
 
 // Positional scenes: the triangle's normal and homogeneous position as planes in screen space, in double,
 // relative to vertex 0: A(X, Y) = a + (X - x0) gx + (Y - y0) gy. Zero screen area: the vertex mean, no
