@@ -173,14 +173,23 @@ inline auto pos_setup_lanes(const Prepared& p, PosBatch& s, int v) noexcept {
   return finite_in & (out_n | out_p | (!finite_end));
 }
 
-// Q and R of lane k (and their steps) from its homogeneous position: pos (1/w) - xyz in double, rounded once to
-// float (the product of two floats is exact in double), so a light close to the surface keeps the digits the
-// float difference would cancel; the same on every ISA. A directional light's Q is its unit direction.
-inline void pos_vectors(const Prepared& p, PosBatch& s, int k) noexcept {
-  const auto towards = [&](const float* pos, float(*a)[kBatch], float(*da)[kBatch]) {
+// Q and R (and their steps) of lanes [0, lanes) from their homogeneous positions: pos (1/w) - xyz in double,
+// rounded once to float (the product of two floats is exact in double), so a light close to the surface keeps
+// the digits the float difference would cancel; the same on every ISA. A directional light's Q is its unit
+// direction. Written lane-contiguous so that the SIMD units' auto-vectorizer takes each row in double vectors
+// (IEEE operations lane by lane: the same bits as one lane at a time); the scalar unit loops.
+inline void pos_vectors(const Prepared& p, PosBatch& s, int lanes) noexcept {
+  const float* __restrict w0 = s.p0[3];
+  const float* __restrict dw = s.dp[3];
+  const auto towards = [&](const float* pos, float(*a)[kBatch], float(*da)[kBatch]) SPANSHADE_LAMBDA_INLINE {
     for (int c = 0; c < 3; ++c) {
-      a[c][k] = static_cast<float>(double(pos[c]) * double(s.p0[3][k]) - double(s.p0[c][k]));
-      da[c][k] = static_cast<float>(double(pos[c]) * double(s.dp[3][k]) - double(s.dp[c][k]));
+      const double pc = pos[c];
+      const float* __restrict x0 = s.p0[c];
+      const float* __restrict dx = s.dp[c];
+      float* __restrict a_c = a[c];
+      float* __restrict da_c = da[c];
+      for (int k = 0; k < lanes; ++k) a_c[k] = static_cast<float>(pc * double(w0[k]) - double(x0[k]));
+      for (int k = 0; k < lanes; ++k) da_c[k] = static_cast<float>(pc * double(dw[k]) - double(dx[k]));
     }
   };
   if (p.local_viewer) towards(p.eye, s.r0, s.dr);
@@ -190,23 +199,11 @@ inline void pos_vectors(const Prepared& p, PosBatch& s, int k) noexcept {
       towards(L.pos, s.q0[l], s.dq[l]);
     } else {
       for (int c = 0; c < 3; ++c) {
-        s.q0[l][c][k] = L.pos[c];
-        s.dq[l][c][k] = 0.0f;
+        for (int k = 0; k < lanes; ++k) s.q0[l][c][k] = L.pos[c];
+        for (int k = 0; k < lanes; ++k) s.dq[l][c][k] = 0.0f;
       }
     }
   }
-}
-
-// Lane `to` of Q and R (and their steps) set to lane `from`'s.
-inline void copy_pos_vectors(const Prepared& p, PosBatch& s, int from, int to) noexcept {
-  const auto copy = [&](float(*a)[kBatch], float(*da)[kBatch]) {
-    for (int c = 0; c < 3; ++c) {
-      a[c][to] = a[c][from];
-      da[c][to] = da[c][from];
-    }
-  };
-  if (p.local_viewer) copy(s.r0, s.dr);
-  for (int l = 0; l < p.light_count; ++l) copy(s.q0[l], s.dq[l]);
 }
 
 // Loads spans [0, n) of jobs (n <= kBatch) into the batch and computes their coefficients (setup_batch's
@@ -216,16 +213,16 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;
-  for (int v = 0; v < lanes; v += W) {
+  for (int k = n; k < lanes; ++k) {
     for (int c = 0; c < 3; ++c) {
-      vstore(&s.n0[c][v], broadcast<F>(c == 2 ? 1.0f : 0.0f));
-      vstore(&s.dn[c][v], broadcast<F>(0.0f));
+      s.n0[c][k] = c == 2 ? 1.0f : 0.0f;
+      s.dn[c][k] = 0.0f;
     }
     for (int c = 0; c < 4; ++c) {
-      vstore(&s.p0[c][v], broadcast<F>(c == 3 ? 1.0f : 0.0f));
-      vstore(&s.dp[c][v], broadcast<F>(0.0f));
+      s.p0[c][k] = c == 3 ? 1.0f : 0.0f;
+      s.dp[c][k] = 0.0f;
     }
-    vstore(&s.mf[v], broadcast<F>(0.0f));
+    s.mf[k] = 0.0f;
   }
   for (int k = 0; k < n; ++k) {
     const Span& sp = jobs[k].span;
@@ -239,10 +236,7 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
     }
     s.mf[k] = static_cast<float>(sp.count - 1);
   }
-  // The unused lanes all hold the same harmless span: computed once, copied (a single span in 8 or 16 lanes
-  // would otherwise pay for 8 or 16).
-  for (int k = 0; k < (n < lanes ? n + 1 : n); ++k) pos_vectors(p, s, k);
-  for (int k = n + 1; k < lanes; ++k) copy_pos_vectors(p, s, n, k);
+  pos_vectors(p, s, lanes);
   bool rescale = false;
   for (int v = 0; v < lanes; v += W) {
     const auto needs = pos_setup_lanes<Arch, Local>(p, s, v);
@@ -253,6 +247,7 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
   // Rare: normals, or vectors to the lights and viewer, out of the safe range. A power of two on the normals
   // changes no direction; one on the homogeneous position scales Q and R alike (pos s w - s xyz = s Q) and
   // leaves the true distance |Q| / w as it is. Chosen in double (float products may have overflowed).
+  bool rescaled = false;
   for (int k = 0; k < n; ++k) {
     if (!s.rescale[k]) continue;
     const Span& sp = jobs[k].span;
@@ -288,10 +283,11 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
           s.p0[c][k] = scale_bits(sp.p0[c], -e);
           s.dp[c][k] = sp.count > 1 ? scale_bits(sp.dp[c], -e) : 0.0f;
         }
-        pos_vectors(p, s, k);
+        rescaled = true;
       }
     }
   }
+  if (rescaled) pos_vectors(p, s, lanes);  // the other lanes' inputs are unchanged: so are their vectors
   for (int v = 0; v < lanes; v += W) pos_setup_lanes<Arch, Local>(p, s, v);
 }
 
