@@ -206,10 +206,10 @@ inline void pos_vectors(const Prepared& p, PosBatch& s, int lanes) noexcept {
   }
 }
 
-// Loads spans [0, n) of jobs (n <= kBatch) into the batch and computes their coefficients (setup_batch's
-// structure: unused lanes get a harmless unit normal at w = 1 and m = 0).
+// The coefficients of the batch's spans [0, n) (n <= kBatch), whose n0, dn, p0, dp and mf are in place
+// (setup_batch's structure: unused lanes get a harmless unit normal at w = 1 and m = 0).
 template <class Arch, bool Local>
-inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBatch& s) noexcept {
+inline void pos_setup_loaded(const Prepared& p, PosBatch& s, int n) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
   const int lanes = (n + W - 1) / W * W;
@@ -223,18 +223,6 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
       s.dp[c][k] = 0.0f;
     }
     s.mf[k] = 0.0f;
-  }
-  for (int k = 0; k < n; ++k) {
-    const Span& sp = jobs[k].span;
-    for (int c = 0; c < 3; ++c) {
-      s.n0[c][k] = sp.n0[c];
-      s.dn[c][k] = sp.dn[c];
-    }
-    for (int c = 0; c < 4; ++c) {
-      s.p0[c][k] = sp.p0[c];
-      s.dp[c][k] = sp.dp[c];
-    }
-    s.mf[k] = static_cast<float>(sp.count - 1);
   }
   pos_vectors(p, s, lanes);
   bool rescale = false;
@@ -250,7 +238,17 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
   bool rescaled = false;
   for (int k = 0; k < n; ++k) {
     if (!s.rescale[k]) continue;
-    const Span& sp = jobs[k].span;
+    // Lane k as loaded (the code below overwrites the batch's copy).
+    Span sp;
+    sp.count = static_cast<std::int32_t>(s.mf[k]) + 1;  // exact: count <= kMaxSpanPixels
+    for (int c = 0; c < 3; ++c) {
+      sp.n0[c] = s.n0[c][k];
+      sp.dn[c] = s.dn[c][k];
+    }
+    for (int c = 0; c < 4; ++c) {
+      sp.p0[c] = s.p0[c][k];
+      sp.dp[c] = s.dp[c][k];
+    }
     const int reach = ceil_log2(sp.count);
     int top = kNoExponent;
     for (int c = 0; c < 3; ++c) {
@@ -289,6 +287,45 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
   }
   if (rescaled) pos_vectors(p, s, lanes);  // the other lanes' inputs are unchanged: so are their vectors
   for (int v = 0; v < lanes; v += W) pos_setup_lanes<Arch, Local>(p, s, v);
+}
+
+// Loads spans [0, n) of jobs (n <= kBatch) into the batch and computes their coefficients.
+template <class Arch, bool Local>
+inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBatch& s) noexcept {
+  for (int k = 0; k < n; ++k) {
+    const Span& sp = jobs[k].span;
+    for (int c = 0; c < 3; ++c) {
+      s.n0[c][k] = sp.n0[c];
+      s.dn[c][k] = sp.dn[c];
+    }
+    for (int c = 0; c < 4; ++c) {
+      s.p0[c][k] = sp.p0[c];
+      s.dp[c][k] = sp.dp[c];
+    }
+    s.mf[k] = static_cast<float>(sp.count - 1);
+  }
+  pos_setup_loaded<Arch, Local>(p, s, n);
+}
+
+// Loads spans [0, n) of a triangle into the batch straight from its planes (triangle_state.hpp): each value
+// at the span's first pixel centre, a + dx gx + dy gy in double, rounded once to float, the same on every ISA;
+// in lane-contiguous loops that the SIMD units' auto-vectorizer takes.
+inline void pos_load_triangle(const detail::TrianglePlanes& t, const TriangleSpan* const* spans, int n,
+                              PosBatch& s) noexcept {
+  double dx[kBatch], dy[kBatch];
+  for (int k = 0; k < n; ++k) {
+    dx[k] = double(spans[k]->x) + 0.5 - t.x0;
+    dy[k] = double(spans[k]->y) + 0.5 - t.y0;
+    s.mf[k] = static_cast<float>(spans[k]->count - 1);
+  }
+  const auto plane = [&](const double* at, const double* gx, const double* gy, int c, float* v0, float* dv)
+                         SPANSHADE_LAMBDA_INLINE {
+                           for (int k = 0; k < n; ++k)
+                             v0[k] = static_cast<float>(at[c] + dx[k] * gx[c] + dy[k] * gy[c]);
+                           for (int k = 0; k < n; ++k) dv[k] = static_cast<float>(gx[c]);
+                         };
+  for (int c = 0; c < 3; ++c) plane(t.n, t.ngx, t.ngy, c, s.n0[c], s.dn[c]);
+  for (int c = 0; c < 4; ++c) plane(t.w, t.wgx, t.wgy, c, s.p0[c], s.dp[c]);
 }
 
 // How a positional pixel loop takes 1/|A|.
@@ -558,68 +595,90 @@ SPANSHADE_INLINE typename Lanes<Arch>::F state_of_pos(const PosBatch& s, int v) 
 
 #include "method_positional_adaptive.inl"
 
+// adaptive fits only scenes without light factors; with them it is exact (docs/MATH.md §11.3).
+template <Method M, bool Factors>
+inline constexpr bool kPosFits = M == Method::adaptive && !Factors;
+
+// The pixels of the batch's spans [0, n), set up: args_of(k) gives lane k's count and outputs (the positional
+// loops read the batch's coefficients, never SpanArgs::n0 or dn).
+template <class Arch, Method M, Variant V, bool Local, bool Factors, class ArgsOf>
+SPANSHADE_INLINE void pos_shade_batch(const Prepared& p, PosBatch& batch, int n, const ArgsOf& args_of) noexcept {
+  constexpr bool kFits = kPosFits<M, Factors>;
+  if constexpr (kFits) {
+    constexpr int W = Lanes<Arch>::kWidth;
+    for (int v = 0; v < (n + W - 1) / W * W; v += W) pos_classify_lanes<Arch, V, Local>(p, batch, v);
+  }
+  for (int k = 0; k < n; ++k) {
+    const SpanArgs args = args_of(k);
+    if (args.count <= 0) continue;
+    if (batch.state[k] == kSpanAmbient) {
+      shade_ambient<Arch>(p, args);
+    } else if (kFits && batch.tier[k] == 1) {
+      using F = typename Lanes<Arch>::F;
+      const PosFitCoef<Arch> c{batch, k};
+      for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(p, c, idx); });
+    } else if constexpr (M == Method::floor) {
+      pos_dot_loop<Arch, V, Local, Factors, PosMode::floor>(p, args, batch, k);
+    } else if (batch.state[k] != kSpanOk) {
+      pos_careful_loop<Arch, V, Local, Factors>(p, args, batch, k);
+    } else if constexpr (M == Method::exact_naive) {
+      pos_vector_loop<Arch, V, Local, Factors, false>(p, args, batch, k);
+    } else if constexpr (M == Method::exact_ieee) {
+      pos_dot_loop<Arch, V, Local, Factors, PosMode::ieee>(p, args, batch, k);
+    } else {
+      pos_dot_loop<Arch, V, Local, Factors, PosMode::rsqrt_nr>(p, args, batch, k);
+    }
+  }
+}
+
 // A span kernel for positional scenes: spans [0, n), kBatch at a time (span_kernel's structure).
 template <class Arch, Method M, Variant V, bool Local, bool Factors>
 void positional_span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t n) noexcept {
-  // adaptive fits only scenes without light factors; with them it is exact (docs/MATH.md §11.3).
-  constexpr bool kFits = M == Method::adaptive && !Factors;
   PosBatch batch;
   for (std::int32_t first = 0; first < n; first += kBatch) {
     const int in_batch = n - first < kBatch ? static_cast<int>(n - first) : kBatch;
-    if (in_batch == 1 && !kFits) {
+    if (in_batch == 1 && !kPosFits<M, Factors>) {
       // One span: the setup in one scalar lane (the same IEEE operations as a vector lane). adaptive keeps the
       // vector lanes: its estimates (rsqrt, rcp) differ between them, and shade_spans() == shade_span().
       pos_setup_batch<ScalarArch, Local>(p, jobs + first, 1, batch);
     } else {
       pos_setup_batch<Arch, Local>(p, jobs + first, in_batch, batch);
     }
-    if constexpr (kFits) {
-      constexpr int W = Lanes<Arch>::kWidth;
-      for (int v = 0; v < (in_batch + W - 1) / W * W; v += W) pos_classify_lanes<Arch, V, Local>(p, batch, v);
-    }
-    for (int k = 0; k < in_batch; ++k) {
-      const SpanJob& j = jobs[first + k];
-      const SpanArgs args{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba};
-      if (args.count <= 0) continue;
-      if (batch.state[k] == kSpanAmbient) {
-        shade_ambient<Arch>(p, args);
-      } else if (kFits && batch.tier[k] == 1) {
-        using F = typename Lanes<Arch>::F;
-        const PosFitCoef<Arch> c{batch, k};
-        for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(p, c, idx); });
-      } else if constexpr (M == Method::floor) {
-        pos_dot_loop<Arch, V, Local, Factors, PosMode::floor>(p, args, batch, k);
-      } else if (batch.state[k] != kSpanOk) {
-        pos_careful_loop<Arch, V, Local, Factors>(p, args, batch, k);
-      } else if constexpr (M == Method::exact_naive) {
-        pos_vector_loop<Arch, V, Local, Factors, false>(p, args, batch, k);
-      } else if constexpr (M == Method::exact_ieee) {
-        pos_dot_loop<Arch, V, Local, Factors, PosMode::ieee>(p, args, batch, k);
-      } else if constexpr (M == Method::adaptive) {
-        pos_dot_loop<Arch, V, Local, Factors, PosMode::rsqrt_nr>(p, args, batch, k);
-      } else {
-        pos_dot_loop<Arch, V, Local, Factors, PosMode::rsqrt_nr>(p, args, batch, k);
-      }
-    }
+    const SpanJob* batch_jobs = jobs + first;
+    pos_shade_batch<Arch, M, V, Local, Factors>(p, batch, in_batch, [&](int k) SPANSHADE_LAMBDA_INLINE {
+      const SpanJob& j = batch_jobs[k];
+      return SpanArgs{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba};
+    });
   }
 }
 
-// shade_triangle() for positional scenes: each span's n0, dn, p0, dp from the triangle's planes (in double,
-// shared by every ISA), then the span kernel above.
+// shade_triangle() for positional scenes: each span's n0, dn, p0, dp from the triangle's planes straight into
+// the batch (no Span in between), then the span kernel's setup and pixels.
 template <class Arch, Method M, Variant V, bool Local, bool Factors>
 void positional_triangle_kernel(const Prepared& p, const Triangle& tri, const TriangleSpan* spans,
                                 std::int32_t n) noexcept {
   detail::TrianglePlanes planes;
   detail::triangle_planes(tri, &planes);
-  SpanJob jobs[kBatch];
+  PosBatch batch;
+  const TriangleSpan* lane_span[kBatch];
   int pending = 0;
+  const auto shade_pending = [&]() SPANSHADE_LAMBDA_INLINE {
+    pos_load_triangle(planes, lane_span, pending, batch);
+    if (pending == 1 && !kPosFits<M, Factors>) {
+      pos_setup_loaded<ScalarArch, Local>(p, batch, 1);  // as positional_span_kernel sets up one span
+    } else {
+      pos_setup_loaded<Arch, Local>(p, batch, pending);
+    }
+    pos_shade_batch<Arch, M, V, Local, Factors>(p, batch, pending, [&](int k) SPANSHADE_LAMBDA_INLINE {
+      const TriangleSpan& t = *lane_span[k];
+      return SpanArgs{t.count, nullptr, nullptr, t.intensity, t.rgba};
+    });
+    pending = 0;
+  };
   for (std::int32_t k = 0; k < n; ++k) {
     if (spans[k].count <= 0) continue;
-    jobs[pending++] = detail::span_of(planes, spans[k]);
-    if (pending == kBatch) {
-      positional_span_kernel<Arch, M, V, Local, Factors>(p, jobs, pending);
-      pending = 0;
-    }
+    lane_span[pending++] = &spans[k];
+    if (pending == kBatch) shade_pending();
   }
-  if (pending > 0) positional_span_kernel<Arch, M, V, Local, Factors>(p, jobs, pending);
+  if (pending > 0) shade_pending();
 }

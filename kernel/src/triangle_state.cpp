@@ -280,21 +280,4 @@ void triangle_planes(const Triangle& t, TrianglePlanes* out) noexcept {
   }
 }
 
-SpanJob span_of(const TrianglePlanes& t, const TriangleSpan& ts) noexcept {
-  const double dx = double(ts.x) + 0.5 - t.x0, dy = double(ts.y) + 0.5 - t.y0;
-  SpanJob j;
-  j.span.count = ts.count;
-  for (int c = 0; c < 3; ++c) {
-    j.span.n0[c] = static_cast<float>(t.n[c] + dx * t.ngx[c] + dy * t.ngy[c]);
-    j.span.dn[c] = static_cast<float>(t.ngx[c]);
-  }
-  for (int c = 0; c < 4; ++c) {
-    j.span.p0[c] = static_cast<float>(t.w[c] + dx * t.wgx[c] + dy * t.wgy[c]);
-    j.span.dp[c] = static_cast<float>(t.wgx[c]);
-  }
-  j.intensity = ts.intensity;
-  j.rgba = ts.rgba;
-  return j;
-}
-
 }  // namespace spanshade::detail

@@ -55,8 +55,7 @@ struct TrianglePlanes {
   double n[3], ngx[3], ngy[3];
   double w[4], wgx[4], wgy[4];
 };
+// A span's n0, dn, p0, dp are the planes at its first pixel centre, rounded once to float (pos_load_triangle).
 void triangle_planes(const Triangle& t, TrianglePlanes* out) noexcept;
-// The Span shade_span() takes for span ts of the triangle: n0, dn, p0, dp at its first pixel centre.
-SpanJob span_of(const TrianglePlanes& t, const TriangleSpan& ts) noexcept;
 
 }  // namespace spanshade::detail
