@@ -309,9 +309,10 @@ inline void pos_setup_batch(const Prepared& p, const SpanJob* jobs, int n, PosBa
 
 // Loads spans [0, n) of a triangle into the batch straight from its planes (triangle_state.hpp): each value
 // at the span's first pixel centre, a + dx gx + dy gy in double, rounded once to float, the same on every ISA;
-// in lane-contiguous loops that the SIMD units' auto-vectorizer takes.
-inline void pos_load_triangle(const detail::TrianglePlanes& t, const TriangleSpan* const* spans, int n,
-                              PosBatch& s) noexcept {
+// in lane-contiguous loops that the SIMD units' auto-vectorizer takes. Out of line: one copy per ISA unit, not
+// one per triangle kernel.
+__attribute__((noinline)) inline void pos_load_triangle(const detail::TrianglePlanes& t,
+                                                        const TriangleSpan* const* spans, int n, PosBatch& s) noexcept {
   double dx[kBatch], dy[kBatch];
   for (int k = 0; k < n; ++k) {
     dx[k] = double(spans[k]->x) + 0.5 - t.x0;
@@ -599,17 +600,20 @@ SPANSHADE_INLINE typename Lanes<Arch>::F state_of_pos(const PosBatch& s, int v) 
 template <Method M, bool Factors>
 inline constexpr bool kPosFits = M == Method::adaptive && !Factors;
 
-// The pixels of the batch's spans [0, n), set up: args_of(k) gives lane k's count and outputs (the positional
-// loops read the batch's coefficients, never SpanArgs::n0 or dn).
-template <class Arch, Method M, Variant V, bool Local, bool Factors, class ArgsOf>
-SPANSHADE_INLINE void pos_shade_batch(const Prepared& p, PosBatch& batch, int n, const ArgsOf& args_of) noexcept {
+// The pixels of the batch's spans [0, n), set up: lane_args[k] gives lane k's count and outputs (the positional
+// loops read the batch's coefficients, never SpanArgs::n0 or dn). One copy serves the span and the triangle
+// kernels: inlined into both, it doubled the positional kernels' code and made each ISA unit compile 28 %
+// longer.
+template <class Arch, Method M, Variant V, bool Local, bool Factors>
+__attribute__((noinline)) void pos_shade_batch(const Prepared& p, PosBatch& batch, int n,
+                                               const SpanArgs* lane_args) noexcept {
   constexpr bool kFits = kPosFits<M, Factors>;
   if constexpr (kFits) {
     constexpr int W = Lanes<Arch>::kWidth;
     for (int v = 0; v < (n + W - 1) / W * W; v += W) pos_classify_lanes<Arch, V, Local>(p, batch, v);
   }
   for (int k = 0; k < n; ++k) {
-    const SpanArgs args = args_of(k);
+    const SpanArgs& args = lane_args[k];
     if (args.count <= 0) continue;
     if (batch.state[k] == kSpanAmbient) {
       shade_ambient<Arch>(p, args);
@@ -644,11 +648,12 @@ void positional_span_kernel(const Prepared& p, const SpanJob* jobs, std::int32_t
     } else {
       pos_setup_batch<Arch, Local>(p, jobs + first, in_batch, batch);
     }
-    const SpanJob* batch_jobs = jobs + first;
-    pos_shade_batch<Arch, M, V, Local, Factors>(p, batch, in_batch, [&](int k) SPANSHADE_LAMBDA_INLINE {
-      const SpanJob& j = batch_jobs[k];
-      return SpanArgs{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba};
-    });
+    SpanArgs args[kBatch];
+    for (int k = 0; k < in_batch; ++k) {
+      const SpanJob& j = jobs[first + k];
+      args[k] = SpanArgs{j.span.count, j.span.n0, j.span.dn, j.intensity, j.rgba};
+    }
+    pos_shade_batch<Arch, M, V, Local, Factors>(p, batch, in_batch, args);
   }
 }
 
@@ -669,10 +674,12 @@ void positional_triangle_kernel(const Prepared& p, const Triangle& tri, const Tr
     } else {
       pos_setup_loaded<Arch, Local>(p, batch, pending);
     }
-    pos_shade_batch<Arch, M, V, Local, Factors>(p, batch, pending, [&](int k) SPANSHADE_LAMBDA_INLINE {
+    SpanArgs args[kBatch];
+    for (int k = 0; k < pending; ++k) {
       const TriangleSpan& t = *lane_span[k];
-      return SpanArgs{t.count, nullptr, nullptr, t.intensity, t.rgba};
-    });
+      args[k] = SpanArgs{t.count, nullptr, nullptr, t.intensity, t.rgba};
+    }
+    pos_shade_batch<Arch, M, V, Local, Factors>(p, batch, pending, args);
     pending = 0;
   };
   for (std::int32_t k = 0; k < n; ++k) {
