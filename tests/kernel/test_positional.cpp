@@ -369,6 +369,81 @@ TEST_P(PositionalTest, HostileGeometry) {
   }
 }
 
+// |L^ + V^| at pixel i of a span seen by an eye at the origin (local viewer), in double.
+double half_sum_length(const Span& span, const float* light, int i) {
+  const double w = double(span.p0[3]) + i * double(span.dp[3]);
+  glm::dvec3 x;
+  for (int k = 0; k < 3; ++k) x[k] = (double(span.p0[k]) + i * double(span.dp[k])) / w;
+  return glm::length(glm::normalize(to_d(light) - x) + glm::normalize(-x));
+}
+
+// The light nearly opposite the viewer (L^.V^ -> -1, the eye looking at the light through the surface, N near
+// L^ + V^): 2 + 2 L^.V^ cancels there, so |L^ + V^| is taken from the vectors' components (exact-naive's H)
+// wherever it is below 1. Once exact's N.H came from 2 + 2 L.V itself: 1.01 LSB at |L^ + V^| = 0.0135.
+// Checked down to |L^ + V^| = 1e-3; the bound grows as 1 / |L^ + V^|, the conditioning of H itself.
+TEST_P(PositionalTest, LightOpposedToViewerAccurate) {
+  Tally tally;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::mt19937 rng(2718);
+  long checked = 0;
+  for (int trial = 0; trial < scaled(400); ++trial) {
+    PositionalCase c = random_positional_span(rng, 48);
+    const glm::dvec3 mid = 0.5 * (c.xa + c.xb), away = glm::normalize(mid);
+    // The light beyond the surface, its direction delta (log-uniform in [0.003, 0.5] rad) off -V^.
+    const double delta = 0.003 * std::pow(0.5 / 0.003, u(rng));
+    const glm::dvec3 side = glm::normalize(glm::cross(away, random_unit(rng)));
+    const glm::dvec3 light = mid + (0.3 + 2.0 * u(rng)) * glm::normalize(away + std::tan(delta) * side);
+    // N near H = L^ + V^ (perpendicular to the view ray), the span across the surface.
+    const glm::dvec3 h = glm::normalize(glm::normalize(light - mid) - away);
+    const glm::dvec3 na = glm::normalize(h + 0.05 * random_unit(rng));
+    const glm::dvec3 nb = glm::normalize(na + 0.05 * random_unit(rng));
+    const double len = 0.002 + 0.05 * u(rng);
+    c.xa = mid - 0.5 * len * glm::normalize(glm::cross(na, random_unit(rng)));
+    c.xb = 2.0 * mid - c.xa;
+    const double wa = -c.xa.z, wb = -c.xb.z, m = c.span.count > 1 ? double(c.span.count - 1) : 1.0;
+    for (int k = 0; k < 3; ++k) {
+      c.span.p0[k] = float(c.xa[k] / wa);
+      c.span.dp[k] = c.span.count > 1 ? float((c.xb[k] / wb - c.xa[k] / wa) / m) : 0.0f;
+      c.span.n0[k] = float(na[k] / wa);
+      c.span.dn[k] = c.span.count > 1 ? float((nb[k] / wb - na[k] / wa) / m) : 0.0f;
+    }
+    c.span.p0[3] = float(1.0 / wa);
+    c.span.dp[3] = c.span.count > 1 ? float((1.0 / wb - 1.0 / wa) / m) : 0.0f;
+    for (const double exponent : {32.0, 512.0}) {
+      for (const Method method : kPositionalMethods) {
+        if (method == Method::floor) continue;
+        std::mt19937 light_rng(trial);
+        ShadingSetup setup = scene_setup(light_rng, Scene::point_local, c, exponent, method, isa());
+        put3(setup.lights[0].position, light);
+        const Shader shader = must_prepare(setup);
+        const reference::Lighting lit = reference::lighting_from(setup);
+        const std::string label = label_of(isa(), method, "L opposed to V, n " + std::to_string(int(exponent)));
+        const Shaded out = shade_checked(shader, c.span, trial % 16, label + " (trial " + std::to_string(trial) + ")");
+        ASSERT_TRUE(outputs_sane(out, setup)) << label;
+        double worst = 0.0, bound_there = 1.0;
+        for (int i = 0; i < c.span.count; ++i) {
+          const double half = half_sum_length(c.span, setup.lights[0].position, i);
+          if (half < 1e-3 || ill_conditioned(lit, c.span, i)) continue;
+          const double bound = 4e-6 + 4e-7 * exponent / std::min(1.0, half);
+          const double want = reference::phong_pixel(lit, c.span, i);
+          const double err = std::abs(double(out.intensity[std::size_t(i)]) - want);
+          if (err / bound > worst / bound_there) {
+            worst = err;
+            bound_there = bound;
+          }
+          ASSERT_LE(err, bound) << label << ", pixel " << i << " of " << c.span.count << ", |L^ + V^| " << half
+                                << ": got " << out.intensity[std::size_t(i)] << ", float64 " << want << " (trial "
+                                << trial << ")";
+          ++checked;
+        }
+        tally.add(std::string(method_name(method)) + ", n " + std::to_string(int(exponent)), worst, bound_there);
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  tally.print(isa());
+}
+
 // Positional exact and adaptive at every power-of-two scale of the scene (surface, light and eye together:
 // the directions do not change), with and without FTZ/DAZ, diffuse to the largest exponent, on smooth spans
 // and on spans whose normal turns 45 deg (adaptive's classification rejects those early:

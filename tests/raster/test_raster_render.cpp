@@ -332,13 +332,20 @@ TEST(RasterRender, SteadyStateFramesDoNotFaultPages) {
   const Shader shader = shader_for(Method::exact, true);
   FrameContext ctx(2);
   for (int i = 0; i < 2; ++i) ctx.render(scene, 512, 512, shader);
-  rusage before{}, after{};
-  getrusage(RUSAGE_SELF, &before);
-  for (int i = 0; i < 5; ++i) ctx.render(scene, 512, 512, shader);
-  getrusage(RUSAGE_SELF, &after);
   // A first 512x512 frame touches ~3 MB (~750 pages); later frames reuse them. A few faults are allowed
-  // for whatever else the process does meanwhile (sanitizer shadow memory, lazy binding).
-  EXPECT_LT(after.ru_minflt - before.ru_minflt, 64);
+  // for whatever else the process does meanwhile (sanitizer shadow memory, lazy binding), and the fewest of
+  // three runs counts: it failed once in a full local ctest run and in none of 230 runs alone (the kernel can
+  // take resident pages back on its own), while a context that allocated per frame would fault in every run.
+  long fewest = -1;
+  for (int run = 0; run < 3; ++run) {
+    rusage before{}, after{};
+    getrusage(RUSAGE_SELF, &before);
+    for (int i = 0; i < 5; ++i) ctx.render(scene, 512, 512, shader);
+    getrusage(RUSAGE_SELF, &after);
+    const long faults = after.ru_minflt - before.ru_minflt;
+    fewest = fewest < 0 || faults < fewest ? faults : fewest;
+  }
+  EXPECT_LT(fewest, 64);
 }
 
 TEST(RasterRender, BadInputsAreErrors) {
