@@ -398,18 +398,16 @@ SPANSHADE_INLINE void pos_dot_loop(const Prepared& p, const SpanArgs& args, cons
   }
   const F w0 = broadcast<F>(b.p0[3][k]), dw = broadcast<F>(b.dp[3][k]);
   const F zero = broadcast<F>(0.0f), two = broadcast<F>(2.0f);
-  // N^.H^ = P.(Q^ + R^) / (|P| |Q^ + R^|) from P, Q and R at pixel i (the rare lanes where L is nearly -V).
-  const auto nh_from_components = [&](int l, F i, F rp, F rq, F rv) SPANSHADE_LAMBDA_INLINE {
-    F ph = zero, hh = zero;
+  // |Q^ + R^|^2 from Q and R at pixel i (the rare lanes where L is nearly -V).
+  const auto half_sum_from_components = [&](int l, F i, F rq, F rv) SPANSHADE_LAMBDA_INLINE {
+    F hh = zero;
     for (int c = 0; c < 3; ++c) {
-      const F pc = madd(broadcast<F>(b.dn[c][k]), i, broadcast<F>(b.n0[c][k]));
       const F qc = madd(broadcast<F>(b.dq[l][c][k]), i, broadcast<F>(b.q0[l][c][k]));
       const F rc = Local ? madd(broadcast<F>(b.dr[c][k]), i, broadcast<F>(b.r0[c][k])) : broadcast<F>(b.r0[c][k]);
       const F hc = madd(qc, rq, rc * rv);
-      ph = madd(pc, hc, ph);
       hh = madd(hc, hc, hh);
     }
-    return ph * rp * inv_len(hh);
+    return hh;
   };
   for_each_vector<Arch>(p, args, [&](F i) SPANSHADE_LAMBDA_INLINE {
     const F rp = inv_len(at(pp, i));
@@ -431,15 +429,18 @@ SPANSHADE_INLINE void pos_dot_loop(const Prepared& p, const SpanArgs& args, cons
         const F lv = (Local ? at(qr[l], i) * rv : line(qr[l], i)) * rq;
         // |L + V|^2 = 2 + 2 L.V; where it vanishes (L = -V) the half vector is undefined and N.H is 0 (floor: 1).
         const F hh = madd(two, lv, two);
-        F nh = (nl + nv) * inv_len(hh);
+        F rh = inv_len(hh);
         if constexpr (Mode != PosMode::floor) {
           // As L turns against V, 2 + 2 L.V cancels: its error stays ~1e-7 while it shrinks as |L + V|^2, so
           // N.H's grows as 1 / |L + V|^2 (1 LSB at |L + V| = 0.013, n = 32). Where it is below 1 (L.V < -1/2)
-          // those lanes take H from the vectors' components instead (exact-naive's form: 1 / |L + V|).
+          // those lanes take |L + V|^2 from the vectors' components instead (exact-naive's: 1 / |L + V|; the
+          // numerator N.L + N.V is no worse than N.(L + V) from components).
           const auto opposed = hh < broadcast<F>(1.0f);
-          if (__builtin_expect(any_lane(opposed), 0)) nh = vselect(opposed, nh_from_components(l, i, rp, rq, rv), nh);
+          if (__builtin_expect(any_lane(opposed), 0)) {
+            rh = vselect(opposed, inv_len(half_sum_from_components(l, i, rq, rv)), rh);
+          }
         }
-        term = term + specular_term<V>(p, nh, L.ks);
+        term = term + specular_term<V>(p, (nl + nv) * rh, L.ks);
       }
       if constexpr (Factors) {
         if (L.attenuated | L.spot) {

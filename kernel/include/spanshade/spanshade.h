@@ -334,7 +334,7 @@ SPANSHADE_API Span span_between(std::int32_t count, const float na[3], const flo
 //   0.98 tolerance of Phong, so the two lie less than 1 LSB apart before rounding) and within 2 tolerance_lsb
 //   + 1 LSB at any tolerance (each ISA within the tolerance of Phong; their tier choices may differ);
 //   positional scenes (point/spot lights, local viewer): exact-naive, exact, exact-ieee within float32 rounding
-//   of the inputs (measured <= 8.8e-6 absolute, n = 32, on `spanshade accuracy`'s adversarial spans) except that
+//   of the inputs (measured <= 1.6e-5 absolute, n = 32, on `spanshade accuracy`'s adversarial spans) except that
 //   near L = -V the half vector is ill-conditioned, its rounding growing as 1/|L + V| (docs/MATH.md §11.2), and
 //   pixels within float rounding of a spot cone's edge or of 1/w = 0 may fall on either side; adaptive <=
 //   tolerance_lsb;
