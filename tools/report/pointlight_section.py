@@ -65,7 +65,9 @@ def _cells(records):
         max_err = max(r["max_err_lsb"] for r in adaptive)
         met = (g_e is not None and g_e >= GOAL_VS_EXACT and g_n is not None and g_n >= GOAL_VS_NAIVE and
                g_f is not None and g_f <= GOAL_FLOOR_RATIO and max_err <= PRIMARY_TOLERANCE)
-        verdicts.append((scene, material, isa, g_e, g_n, met))
+        # The room: floor (no normalization at all) against exact on the same frames, through this entry.
+        g_room = bd.ratio_stats(list(floors.values()), "speedup_vs_exact")[0] if floors else None
+        verdicts.append((scene, material, isa, g_e, g_n, met, g_room))
         floor_cell = "n/a" if g_f is None else f"{g_f:.2f} [{min(floor_ratios):.2f}-{max(floor_ratios):.2f}]"
         method = bd.entry_label(f"adaptive@{PRIMARY_TOLERANCE:g}", entry)
         lines.append(f"| {scene[0]} | {scene[1]} | {material} | {isa} | {method} | {n} | {fx(g_e)} [{mn_e:.2f}-{mx_e:.2f}] | "
@@ -80,13 +82,27 @@ def _intro():
             f"{GOAL_FLOOR_RATIO:g}x of floor (through the same entry point), max error <= the tolerance.")
 
 
+def _room_line(verdicts):
+    """Where the time goes: the floor's own speed-up over exact, the most any normalizing method can reach."""
+    rooms = [v[6] for v in verdicts if v[6] is not None]
+    if not rooms:
+        return []
+    below = sum(1 for r in rooms if r < GOAL_VS_EXACT)
+    return [f"**Where the time goes:** `floor`, the same kernels with no normalization at all, runs at "
+            f"{fx(min(rooms))}-{fx(max(rooms))} `exact` over these cells (geometric mean per cell, same entry): the "
+            f"room any method that still normalizes has. It is below the goal's {GOAL_VS_EXACT:g}x in {below} of "
+            f"{len(rooms)} cells: there even skipping every normalization cannot give {GOAL_VS_EXACT:g}x, because the "
+            "work every method shares (the per-span setup, the dot products, the output) costs more than twice what "
+            "exact's normalizations do."]
+
+
 def _verdict_lines(verdicts):
     met_all = verdicts and all(v[5] for v in verdicts)
     claim = [v for v in verdicts if v[3] is not None and v[3] >= PAPER_CLAIM]
     return [f"**Goal:** {'met in every cell' if met_all else 'not met in every cell'} "
             f"({sum(v[5] for v in verdicts)} of {len(verdicts)} cells).",
             f"**The paper's 20-30 % claim in this setting** (adaptive >= {PAPER_CLAIM:g}x the strongest exact kernel): "
-            f"holds in {len(claim)} of {len(verdicts)} cells.", ""]
+            f"holds in {len(claim)} of {len(verdicts)} cells."] + _room_line(verdicts) + [""]
 
 
 NOT_MEASURED = ("Not measured in this report: the `spanshade bench` run had no point-light or local-viewer "
