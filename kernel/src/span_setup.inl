@@ -98,16 +98,26 @@ struct SetupNeeds {
 // vertex test multiplies squares, so it runs on q scaled by an exact power of two (pow2_scale_for): unscaled,
 // 4 q2 q0 underflowed or overflowed for spans this setup does not rescale (|n| ~ 2^-41 or 2^36), and the
 // choice of path, hence the bits, depended on the span's magnitude (test_magnitude_sweep.cpp).
+// Most spans skip the vertex test: where n0.nm = q0 + (m/2) q1 >= 0 and the shorter end is at least half the
+// longer (4 min(q0, qm) >= max), |(1 - t) n0 + t nm|^2 >= (1 - t)^2 q0 + t^2 qm >= min(q0, qm) / 2 >= 2 floor on
+// the whole span, twice the floor: far more than the float rounding of the q (a few 1e-7 of the larger end), so
+// the vertex test could only pass there; skipping it changes no decision but a false alarm (4 q2 q0 underflowing
+// where |dn| < 2^-63 |n0|: docs/MATH.md §5.1). Both tests are plain IEEE operations per lane, so every lane width
+// and ISA still decides alike.
 inline constexpr float kNearZeroFraction = 0.0625f;  // 1/16: a power of two, so the floor is exact
 template <class F>
 SPANSHADE_INLINE auto near_zero_of(F q0, F q1, F q2, F qm, F mf) noexcept {
   const F zero = broadcast<F>(0.0f);
   const F floor_q = broadcast<F>(kNearZeroFraction) * vmax(q0, qm);
   const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
+  const auto ends_small = !(vmin(q0, qm) > floor_q);
+  const auto clear = (q0 + broadcast<F>(0.5f) * mf * q1 >= zero) & (broadcast<F>(4.0f) * vmin(q0, qm) >= vmax(q0, qm));
+  const auto unclear = vertex_inside & !clear;
+  if (__builtin_expect(!any_lane(unclear), 1)) return ends_small | unclear;  // = ends_small (one type per lane width)
   const F shrink = pow2_scale_for(vmax(q0, qm)), shrink2 = shrink * shrink;
   const F q0n = q0 * shrink2, q1n = q1 * shrink2, four_q2n = broadcast<F>(4.0f) * q2 * shrink2;
-  const auto dips = vertex_inside & !(four_q2n * q0n - q1n * q1n > four_q2n * (floor_q * shrink2));
-  return (!(vmin(q0, qm) > floor_q)) | dips;
+  const auto dips = unclear & !(four_q2n * q0n - q1n * q1n > four_q2n * (floor_q * shrink2));
+  return ends_small | dips;
 }
 
 // The bits of 2^-40 and 2^40: spans whose largest end component lies outside take the careful path's rescale.
