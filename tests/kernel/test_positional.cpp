@@ -369,6 +369,39 @@ TEST_P(PositionalTest, HostileGeometry) {
   }
 }
 
+// A span whose light is nearly opposite the viewer (L^.V^ -> -1: the eye looks at the light through the
+// surface), N near L^ + V^: the light's direction is delta (log-uniform in [0.003, 0.5] rad) off -V^.
+struct OpposedCase {
+  PositionalCase c;
+  glm::dvec3 light;
+};
+OpposedCase opposed_case(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  OpposedCase o{random_positional_span(rng, 48), {}};
+  PositionalCase& c = o.c;
+  const glm::dvec3 mid = 0.5 * (c.xa + c.xb), away = glm::normalize(mid);
+  const double delta = 0.003 * std::pow(0.5 / 0.003, u(rng));
+  const glm::dvec3 side = glm::normalize(glm::cross(away, random_unit(rng)));
+  o.light = mid + (0.3 + 2.0 * u(rng)) * glm::normalize(away + std::tan(delta) * side);
+  // N near H = L^ + V^ (perpendicular to the view ray), the span across the surface.
+  const glm::dvec3 h = glm::normalize(glm::normalize(o.light - mid) - away);
+  const glm::dvec3 na = glm::normalize(h + 0.05 * random_unit(rng));
+  const glm::dvec3 nb = glm::normalize(na + 0.05 * random_unit(rng));
+  const double len = 0.002 + 0.05 * u(rng);
+  c.xa = mid - 0.5 * len * glm::normalize(glm::cross(na, random_unit(rng)));
+  c.xb = 2.0 * mid - c.xa;
+  const double wa = -c.xa.z, wb = -c.xb.z, m = c.span.count > 1 ? double(c.span.count - 1) : 1.0;
+  for (int k = 0; k < 3; ++k) {
+    c.span.p0[k] = float(c.xa[k] / wa);
+    c.span.dp[k] = c.span.count > 1 ? float((c.xb[k] / wb - c.xa[k] / wa) / m) : 0.0f;
+    c.span.n0[k] = float(na[k] / wa);
+    c.span.dn[k] = c.span.count > 1 ? float((nb[k] / wb - na[k] / wa) / m) : 0.0f;
+  }
+  c.span.p0[3] = float(1.0 / wa);
+  c.span.dp[3] = c.span.count > 1 ? float((1.0 / wb - 1.0 / wa) / m) : 0.0f;
+  return o;
+}
+
 // |L^ + V^| at pixel i of a span seen by an eye at the origin (local viewer), in double.
 double half_sum_length(const Span& span, const float* light, int i) {
   const double w = double(span.p0[3]) + i * double(span.dp[3]);
@@ -377,71 +410,110 @@ double half_sum_length(const Span& span, const float* light, int i) {
   return glm::length(glm::normalize(to_d(light) - x) + glm::normalize(-x));
 }
 
-// The light nearly opposite the viewer (L^.V^ -> -1, the eye looking at the light through the surface, N near
-// L^ + V^): 2 + 2 L^.V^ cancels there, so |L^ + V^| is taken from the vectors' components (exact-naive's H)
-// wherever it is below 1. Once exact's N.H came from 2 + 2 L.V itself: 1.01 LSB at |L^ + V^| = 0.0135.
-// Checked down to |L^ + V^| = 1e-3; the bound grows as 1 / |L^ + V^|, the conditioning of H itself.
+// Checks every pixel of out with |L^ + V^| >= 1e-3 against float64: within the tolerance for adaptive, else
+// within the float32 bound 4e-6 + 4e-7 n, divided by |L^ + V^| below 1 (the conditioning of H itself). Returns
+// the number of pixels checked; worst and bound_there get the pixel with the largest err/bound.
+long check_opposed(const Shaded& out, const Span& span, const ShadingSetup& setup, const std::string& label,
+                   double* worst, double* bound_there) {
+  const reference::Lighting lit = reference::lighting_from(setup);
+  const double n = setup.material.specular > 0.0f ? double(setup.material.exponent) : 0.0;
+  long checked = 0;
+  for (int i = 0; i < span.count; ++i) {
+    const double half = half_sum_length(span, setup.lights[0].position, i);
+    if (half < 1e-3 || ill_conditioned(lit, span, i)) continue;
+    const double bound =
+        setup.method == Method::adaptive ? setup.tolerance_lsb / 255.0 : 4e-6 + 4e-7 * n / std::min(1.0, half);
+    const double want = reference::phong_pixel(lit, span, i);
+    const double err = std::abs(double(out.intensity[std::size_t(i)]) - want);
+    if (err / bound > *worst / *bound_there) {
+      *worst = err;
+      *bound_there = bound;
+    }
+    EXPECT_LE(err, bound) << label << ", pixel " << i << " of " << span.count << ", |L^ + V^| " << half << ": got "
+                          << out.intensity[std::size_t(i)] << ", float64 " << want;
+    ++checked;
+  }
+  return checked;
+}
+
+// The light nearly opposite the viewer: 2 + 2 L^.V^ cancels there, so |L^ + V^| is taken from the vectors'
+// components (exact-naive's H) wherever it is below 1. Once exact's N.H came from 2 + 2 L.V itself: 1.01 LSB at
+// |L^ + V^| = 0.0135 (n = 32), and adaptive, shading with exact's kernels, over its tolerance.
 TEST_P(PositionalTest, LightOpposedToViewerAccurate) {
   Tally tally;
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   std::mt19937 rng(2718);
   long checked = 0;
   for (int trial = 0; trial < scaled(400); ++trial) {
-    PositionalCase c = random_positional_span(rng, 48);
-    const glm::dvec3 mid = 0.5 * (c.xa + c.xb), away = glm::normalize(mid);
-    // The light beyond the surface, its direction delta (log-uniform in [0.003, 0.5] rad) off -V^.
-    const double delta = 0.003 * std::pow(0.5 / 0.003, u(rng));
-    const glm::dvec3 side = glm::normalize(glm::cross(away, random_unit(rng)));
-    const glm::dvec3 light = mid + (0.3 + 2.0 * u(rng)) * glm::normalize(away + std::tan(delta) * side);
-    // N near H = L^ + V^ (perpendicular to the view ray), the span across the surface.
-    const glm::dvec3 h = glm::normalize(glm::normalize(light - mid) - away);
-    const glm::dvec3 na = glm::normalize(h + 0.05 * random_unit(rng));
-    const glm::dvec3 nb = glm::normalize(na + 0.05 * random_unit(rng));
-    const double len = 0.002 + 0.05 * u(rng);
-    c.xa = mid - 0.5 * len * glm::normalize(glm::cross(na, random_unit(rng)));
-    c.xb = 2.0 * mid - c.xa;
-    const double wa = -c.xa.z, wb = -c.xb.z, m = c.span.count > 1 ? double(c.span.count - 1) : 1.0;
-    for (int k = 0; k < 3; ++k) {
-      c.span.p0[k] = float(c.xa[k] / wa);
-      c.span.dp[k] = c.span.count > 1 ? float((c.xb[k] / wb - c.xa[k] / wa) / m) : 0.0f;
-      c.span.n0[k] = float(na[k] / wa);
-      c.span.dn[k] = c.span.count > 1 ? float((nb[k] / wb - na[k] / wa) / m) : 0.0f;
-    }
-    c.span.p0[3] = float(1.0 / wa);
-    c.span.dp[3] = c.span.count > 1 ? float((1.0 / wb - 1.0 / wa) / m) : 0.0f;
+    const OpposedCase o = opposed_case(rng);
     for (const double exponent : {32.0, 512.0}) {
       for (const Method method : kPositionalMethods) {
         if (method == Method::floor) continue;
         std::mt19937 light_rng(trial);
-        ShadingSetup setup = scene_setup(light_rng, Scene::point_local, c, exponent, method, isa());
-        put3(setup.lights[0].position, light);
+        ShadingSetup setup = scene_setup(light_rng, Scene::point_local, o.c, exponent, method, isa());
+        put3(setup.lights[0].position, o.light);
         const Shader shader = must_prepare(setup);
-        const reference::Lighting lit = reference::lighting_from(setup);
         const std::string label = label_of(isa(), method, "L opposed to V, n " + std::to_string(int(exponent)));
-        const Shaded out = shade_checked(shader, c.span, trial % 16, label + " (trial " + std::to_string(trial) + ")");
+        const Shaded out =
+            shade_checked(shader, o.c.span, trial % 16, label + " (trial " + std::to_string(trial) + ")");
         ASSERT_TRUE(outputs_sane(out, setup)) << label;
         double worst = 0.0, bound_there = 1.0;
-        for (int i = 0; i < c.span.count; ++i) {
-          const double half = half_sum_length(c.span, setup.lights[0].position, i);
-          if (half < 1e-3 || ill_conditioned(lit, c.span, i)) continue;
-          const double bound = 4e-6 + 4e-7 * exponent / std::min(1.0, half);
-          const double want = reference::phong_pixel(lit, c.span, i);
-          const double err = std::abs(double(out.intensity[std::size_t(i)]) - want);
-          if (err / bound > worst / bound_there) {
-            worst = err;
-            bound_there = bound;
-          }
-          ASSERT_LE(err, bound) << label << ", pixel " << i << " of " << c.span.count << ", |L^ + V^| " << half
-                                << ": got " << out.intensity[std::size_t(i)] << ", float64 " << want << " (trial "
-                                << trial << ")";
-          ++checked;
-        }
+        checked +=
+            check_opposed(out, o.c.span, setup, label + " (trial " + std::to_string(trial) + ")", &worst, &bound_there);
+        ASSERT_FALSE(HasFailure()) << label;
         tally.add(std::string(method_name(method)) + ", n " + std::to_string(int(exponent)), worst, bound_there);
       }
     }
   }
   EXPECT_GT(checked, 1000);
   tally.print(isa());
+}
+
+// The same at every power-of-two scale of the scene (surface, light and eye together), with and without FTZ/DAZ,
+// diffuse-free specular to the largest exponent.
+TEST_P(PositionalTest, LightOpposedToViewerEveryScaleAndFtz) {
+  std::mt19937 rng(31415);
+  long checked = 0;
+  for (int trial = 0; trial < scaled(4); ++trial) {
+    const OpposedCase o = opposed_case(rng);
+    for (const double exponent : {1.0, 32.0, double(kMaxExponent)}) {
+      std::mt19937 light_rng(trial);
+      ShadingSetup unscaled = scene_setup(light_rng, Scene::point_local, o.c, exponent, Method::exact, isa());
+      put3(unscaled.lights[0].position, o.light);
+      for (int e = -60; e <= 60; ++e) {
+        ShadingSetup base = unscaled;
+        Span span = o.c.span;
+        for (int k = 0; k < 3; ++k) {
+          span.p0[k] = std::ldexp(span.p0[k], e);
+          span.dp[k] = std::ldexp(span.dp[k], e);
+          base.viewer.position[k] = std::ldexp(base.viewer.position[k], e);
+          base.lights[0].position[k] = std::ldexp(base.lights[0].position[k], e);
+        }
+        for (const Method m : {Method::exact, Method::exact_ieee, Method::adaptive}) {
+          ShadingSetup setup = base;
+          setup.method = m;
+          const Shader shader = must_prepare(setup);
+          for (const bool ftz : {false, true}) {
+            const std::string label =
+                label_of(isa(), m,
+                         "L opposed to V, scale 2^" + std::to_string(e) + ", n " + std::to_string(exponent) +
+                             (ftz ? ", FTZ/DAZ" : "") + " (trial " + std::to_string(trial) + ")");
+            const std::uint64_t saved = test::fp_control();
+            if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
+            const Shaded out = shade_checked(shader, span, trial % 16, label);
+            test::set_fp_control(saved);
+            ASSERT_TRUE(outputs_sane(out, setup)) << label;
+            double worst = 0.0, bound_there = 1.0;
+            // The reference from the unscaled setup and span: the directions do not change with the scale.
+            ShadingSetup reference_setup = unscaled;
+            reference_setup.method = m;
+            checked += check_opposed(out, o.c.span, reference_setup, label, &worst, &bound_there);
+            ASSERT_FALSE(HasFailure()) << label;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
 }
 
 // Positional exact and adaptive at every power-of-two scale of the scene (surface, light and eye together:
