@@ -111,7 +111,9 @@ SPANSHADE_INLINE auto near_zero_of(F q0, F q1, F q2, F qm, F mf) noexcept {
   const F floor_q = broadcast<F>(kNearZeroFraction) * vmax(q0, qm);
   const auto vertex_inside = (q1 < zero) & ((zero - q1) < broadcast<F>(2.0f) * q2 * mf);
   const auto ends_small = !(vmin(q0, qm) > floor_q);
-  const auto clear = (q0 + broadcast<F>(0.5f) * mf * q1 >= zero) & (broadcast<F>(4.0f) * vmin(q0, qm) >= vmax(q0, qm));
+  const auto ends_agree = q0 + broadcast<F>(0.5f) * mf * q1 >= zero;          // n0.nm >= 0
+  const auto ends_alike = broadcast<F>(4.0f) * vmin(q0, qm) >= vmax(q0, qm);  // lengths within 2x
+  const auto clear = ends_agree & ends_alike;
   const auto unclear = vertex_inside & !clear;
   if (__builtin_expect(!any_lane(unclear), 1)) return ends_small | unclear;  // = ends_small (one type per lane width)
   const F shrink = pow2_scale_for(vmax(q0, qm)), shrink2 = shrink * shrink;
