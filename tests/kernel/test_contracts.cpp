@@ -50,14 +50,13 @@ reference::Lighting lighting_of(const ShadingSetup& setup) {
 Shaded shade_with(ShadingSetup setup, Method m, Isa isa, const Span& span, bool ftz = false) {
   setup.method = m;
   setup.isa = isa;
-  const std::uint64_t saved = test::fp_control();
-  if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
-  Shader shader;
-  const Status prepared = prepare(setup, &shader);
-  EXPECT_EQ(prepared, Status::ok) << status_message(prepared);
   Guarded g(span.count, 0);
-  const Status st = shade_span(shader, span, g.intensity(), g.rgba());
-  test::set_fp_control(saved);
+  const Status st = test::with_denormals_flushed(ftz, [&] {
+    Shader shader;
+    const Status prepared = prepare(setup, &shader);
+    EXPECT_EQ(prepared, Status::ok) << status_message(prepared);
+    return shade_span(shader, span, g.intensity(), g.rgba());
+  });
   EXPECT_EQ(st, Status::ok);
   Shaded out;
   out.intensity.assign(g.intensity(), g.intensity() + span.count);

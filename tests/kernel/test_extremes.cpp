@@ -360,6 +360,10 @@ TEST_P(Extremes, FlushToZeroFlagsChangeNothing) {
   std::mt19937 rng(4009);
   const std::uint64_t saved = fp_control();
   const std::uint64_t ftz_daz = saved | kFlushDenormals;
+  // The helper the other FTZ/DAZ tests shade through: sets the flags inside, restores them after.
+  ASSERT_EQ(with_denormals_flushed(true, [] { return fp_control(); }), ftz_daz);
+  ASSERT_EQ(with_denormals_flushed(false, [] { return fp_control(); }), saved);
+  ASSERT_EQ(fp_control(), saved);
   for (Method m : kAllMethods) {
     for (double n : {-1.0, 32.0, 2.5}) {
       for (int k = 0; k < 6; ++k) {
@@ -389,7 +393,6 @@ TEST_P(Extremes, FlushToZeroFlagsChangeNothing) {
 // rescales them on their bits. Output must match the run without DAZ bit for bit, and equal the normal-range
 // span with the same direction (scaled by 2^100: exact) within float rounding.
 TEST_P(Extremes, DenormalSpansIgnoreDaz) {
-  const std::uint64_t saved = fp_control();
   for (Method m : kAllMethods) {
     ShadingSetup setup;
     setup.method = m;
@@ -402,9 +405,7 @@ TEST_P(Extremes, DenormalSpansIgnoreDaz) {
     const Span span = span_between(20, na, nb);
     const std::string what = label_of(isa(), m, "denormal span");
     const Shaded plain = shade_checked(shader, span, 0, what);
-    set_fp_control(saved | kFlushDenormals);
-    const Shaded flushed = shade_checked(shader, span, 0, what);
-    set_fp_control(saved);
+    const Shaded flushed = with_denormals_flushed(true, [&] { return shade_checked(shader, span, 0, what); });
     ASSERT_EQ(std::memcmp(plain.intensity.data(), flushed.intensity.data(), sizeof(float) * 20), 0) << what;
     ASSERT_EQ(std::memcmp(plain.rgba.data(), flushed.rgba.data(), sizeof(std::uint32_t) * 20), 0) << what;
     // Not ambient only: a lit, non-trivial result like the same direction at normal scale.

@@ -300,13 +300,11 @@ TEST(FuzzRegressions, GouraudEndFarBelowItsSpanIsTheSameUnderFtzDaz) {
   span.dn[0] = -0x1.99999ap-5f;
   span.dn[1] = -0x1.999998p-5f;
   span.dn[2] = 0.0f;
-  const std::uint64_t saved = spanshade::test::fp_control();
   for (Isa isa : supported()) {
     spanshade::Shader shader;
     const std::vector<float> plain = shade(setup, Method::gouraud, isa, span, &shader);
-    spanshade::test::set_fp_control(saved | spanshade::test::kFlushDenormals);
-    const std::vector<float> flushed = shade(setup, Method::gouraud, isa, span, &shader);
-    spanshade::test::set_fp_control(saved);
+    const std::vector<float> flushed = spanshade::test::with_denormals_flushed(
+        true, [&] { return shade(setup, Method::gouraud, isa, span, &shader); });
     EXPECT_EQ(plain, flushed) << spanshade::isa_name(isa);
     EXPECT_EQ(plain[0], setup.material.ambient)
         << spanshade::isa_name(isa) << ": the end far below its span is a zero normal";

@@ -73,11 +73,9 @@ class MagnitudeSweep : public IsaTest {
  protected:
   // Shades the span (guarded) with or without FTZ/DAZ, restoring the caller's floating-point control.
   static Shaded shade(const Shader& shader, const Span& span, bool ftz, const std::string& label) {
-    const std::uint64_t saved = test::fp_control();
-    if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
     Guarded g(span.count, 3);
-    const Status st = shade_span(shader, span, g.intensity(), g.rgba());
-    test::set_fp_control(saved);
+    const Status st =
+        test::with_denormals_flushed(ftz, [&] { return shade_span(shader, span, g.intensity(), g.rgba()); });
     EXPECT_EQ(st, Status::ok) << label;
     std::string where;
     EXPECT_TRUE(g.intact(&where)) << label << ": wrote outside the output at " << where;
@@ -162,11 +160,8 @@ TEST_P(MagnitudeSweep, TrianglesGiveTheSameBitsAtEveryScale) {
           for (float& c : n) c = std::ldexp(c, k);
         }
         for (bool ftz : {false, true}) {
-          const std::uint64_t saved = test::fp_control();
-          if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
           TriangleRun run(runs);
-          const Status st = run.shade(shader, t);
-          test::set_fp_control(saved);
+          const Status st = test::with_denormals_flushed(ftz, [&] { return run.shade(shader, t); });
           ASSERT_EQ(st, Status::ok);
           const std::vector<Shaded> got = run.collect(what);
           for (std::size_t r = 0; r < runs.size(); ++r) {

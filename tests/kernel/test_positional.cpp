@@ -497,10 +497,8 @@ TEST_P(PositionalTest, LightOpposedToViewerEveryScaleAndFtz) {
                 label_of(isa(), m,
                          "L opposed to V, scale 2^" + std::to_string(e) + ", n " + std::to_string(exponent) +
                              (ftz ? ", FTZ/DAZ" : "") + " (trial " + std::to_string(trial) + ")");
-            const std::uint64_t saved = test::fp_control();
-            if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
-            const Shaded out = shade_checked(shader, span, trial % 16, label);
-            test::set_fp_control(saved);
+            const Shaded out =
+                test::with_denormals_flushed(ftz, [&] { return shade_checked(shader, span, trial % 16, label); });
             ASSERT_TRUE(outputs_sane(out, setup)) << label;
             double worst = 0.0, bound_there = 1.0;
             // The reference from the unscaled setup and span: the directions do not change with the scale.
@@ -557,10 +555,8 @@ TEST_P(PositionalTest, EveryScaleFtzAndExponentWithinContract) {
             const std::string label = label_of(isa(), m,
                                                "scale 2^" + std::to_string(e) + ", n " + std::to_string(exponent) +
                                                    (ftz ? ", FTZ/DAZ" : "") + " (trial " + std::to_string(trial) + ")");
-            const std::uint64_t saved = test::fp_control();
-            if (ftz) test::set_fp_control(saved | test::kFlushDenormals);
-            const Shaded out = shade_checked(shader, span, trial % 16, label);
-            test::set_fp_control(saved);
+            const Shaded out =
+                test::with_denormals_flushed(ftz, [&] { return shade_checked(shader, span, trial % 16, label); });
             ASSERT_TRUE(outputs_sane(out, setup)) << label;
             for (int i = 0; i < span.count; ++i) {
               if (ill_conditioned(lit, span, i)) continue;

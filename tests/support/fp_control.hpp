@@ -28,4 +28,16 @@ inline void set_fp_control(std::uint64_t control) { __asm__ volatile("msr fpcr, 
 #error "tests/support/fp_control.hpp: no floating-point control register known for this architecture"
 #endif
 
+// Returns body() run with the denormals flushed (x86: FTZ and DAZ; AArch64: FZ) when `flush` is true, else as
+// the caller's control register stands; the register is restored on the way out of body by any return.
+template <class Body>
+auto with_denormals_flushed(bool flush, Body&& body) -> decltype(body()) {
+  struct Restore {
+    std::uint64_t saved;
+    ~Restore() { set_fp_control(saved); }
+  } const restore{fp_control()};
+  if (flush) set_fp_control(restore.saved | kFlushDenormals);
+  return body();
+}
+
 }  // namespace spanshade::test
