@@ -95,8 +95,8 @@ template <class Arch, Variant V, bool Tight = true, class S>
 SPANSHADE_INLINE void fitted_loop(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const auto c = fit_coef_of<Arch, V>(sh, s);
-  for_each_vector<Arch, true, Tight>(sh, args,
-                                     [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(sh, c, idx); });
+  for_each_vector<Arch, true, Tight, kSpecular<V>>(
+      sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(sh, c, idx); });
 }
 
 // Tier 1's fit bound per unit amplitude R and per (m k)^3 (docs/MATH.md §5.9): the quadratic through

@@ -90,7 +90,7 @@ __attribute__((noinline)) void shade_exact_careful(const Prepared& p, const Span
   const Recentred r = recentre(s);
   const F c = broadcast<F>(r.c);
   const F ambient = broadcast<F>(p.ambient);
-  for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
+  for_each_vector<Arch, kSpecular<V>>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     const F j = idx - c;  // exact: small integers
     const F px = broadcast<F>(r.nc[0]) + j * broadcast<F>(r.dn[0]);
     const F py = broadcast<F>(r.nc[1]) + j * broadcast<F>(r.dn[1]);

@@ -95,7 +95,7 @@ template <class Arch, Variant V, RFrom Mode, bool Tight = true, class S>
 SPANSHADE_INLINE void dot_form_loop(const Shading<Arch, V>& sh, const SpanArgs& args, const S& s) noexcept {
   using F = typename Lanes<Arch>::F;
   const auto c = coef_of<Arch, V, Mode != RFrom::unit>(sh, s);
-  for_each_vector<Arch, Mode != RFrom::ieee, Tight>(
+  for_each_vector<Arch, Mode != RFrom::ieee, Tight, kSpecular<V>>(
       sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return dot_form_pixel<Arch, V, Mode>(sh, c, idx); });
 }
 
@@ -132,7 +132,7 @@ SPANSHADE_INLINE void shade_exact_naive(const Shading<Arch, V>& sh, const SpanAr
       hd[l][c] = broadcast<F>(p.lights[l].h[c]);
     }
   }
-  for_each_vector<Arch, true, Tight>(sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
+  for_each_vector<Arch, true, Tight, kSpecular<V>>(sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     const F px = n0[0] + idx * dn[0], py = n0[1] + idx * dn[1], pz = n0[2] + idx * dn[2];
     const F len = vsqrt(px * px + py * py + pz * pz);
     const auto live = len > sh.zero;
@@ -172,7 +172,7 @@ SPANSHADE_INLINE void shade_lyon(const Shading<Arch, V>& sh, const SpanArgs& arg
   const F sq0 = broadcast<F>(c2 * s.q0()), sq1 = broadcast<F>(c2 * s.q1()), sq2 = broadcast<F>(c2 * s.q2());
   const F k2 = broadcast<F>(3.0f * c / 8.0f), k1 = broadcast<F>(-10.0f * c / 8.0f), k0 = broadcast<F>(15.0f * c / 8.0f);
   const auto co = coef_of<Arch, V, false>(sh, s);
-  for_each_vector<Arch, true, Tight>(sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
+  for_each_vector<Arch, true, Tight, kSpecular<V>>(sh, args, [&](F idx) SPANSHADE_LAMBDA_INLINE {
     const F sl = vfma(vfma(sq2, idx, sq1), idx, sq0);
     const F r = vfma(vfma(k2, sl, k1), sl, k0);  // c (15 - 10 s + 3 s^2) / 8, applied to the unscaled P
     return shade_unit<Arch, V, true>(sh, [&](int l, F& d, F& sp) SPANSHADE_LAMBDA_INLINE {

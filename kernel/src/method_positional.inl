@@ -409,7 +409,7 @@ SPANSHADE_INLINE void pos_dot_loop(const Prepared& p, const SpanArgs& args, cons
     }
     return hh;
   };
-  for_each_vector<Arch>(p, args, [&](F i) SPANSHADE_LAMBDA_INLINE {
+  for_each_vector<Arch, kSpecular<V>>(p, args, [&](F i) SPANSHADE_LAMBDA_INLINE {
     const F rp = inv_len(at(pp, i));
     F rv = broadcast<F>(1.0f), nv;
     if constexpr (Local) {
@@ -555,7 +555,7 @@ SPANSHADE_INLINE void pos_vector_loop(const Prepared& p, const SpanArgs& args, c
   }
   const F min_length = broadcast<F>(std::sqrt(kCarefulMinLength2));
   const int lights = p.light_count;
-  for_each_vector<Arch>(p, args, [&](F i) SPANSHADE_LAMBDA_INLINE {
+  for_each_vector<Arch, kSpecular<V>>(p, args, [&](F i) SPANSHADE_LAMBDA_INLINE {
     F P[3], N[3], R[3], Vu[3];
     const F j = Careful ? i - broadcast<F>(rc.c) : i;
     for (int c = 0; c < 3; ++c) P[c] = broadcast<F>(rc.nc[c]) + j * broadcast<F>(rc.dn[c]);
@@ -642,7 +642,8 @@ __attribute__((noinline)) void pos_shade_batch(const Prepared& p, PosBatch& batc
     } else if (kFits && batch.tier[k] == 1) {
       using F = typename Lanes<Arch>::F;
       const PosFitCoef<Arch> c{batch, k};
-      for_each_vector<Arch>(p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(p, c, idx); });
+      for_each_vector<Arch, kSpecular<V>>(
+          p, args, [&](F idx) SPANSHADE_LAMBDA_INLINE { return fitted_pixel<Arch, V>(p, c, idx); });
     } else if constexpr (M == Method::floor) {
       pos_dot_loop<Arch, V, Local, Factors, PosMode::floor>(p, args, batch, k);
     } else if (batch.state[k] != kSpanOk) {

@@ -58,9 +58,19 @@ __attribute__((noinline)) void merge_rgba(std::uint32_t* out, U words, int valid
   for (int j = 0; j < valid; ++j) out[j] = (out[j] & keep) | (fresh[j] & ~keep);
 }
 
+// The index the lanes past the span's end take in its last vector, where the loop clamps it (ClampTail: the
+// specular variants): its last pixel's. Their results are never stored, but extrapolated far past the end their
+// N.H could fall in (0, 0.066), whose 32nd power is a denormal, and each denormal result costs a microcode assist
+// (Zen 5: a 2-px shade_span() call on avx512 took 19.3 ns, 12.3 with FTZ/DAZ; docs/EXPERIMENTS.md §26). Clamped,
+// they repeat a stored pixel's work. Diffuse terms have no power: there the clamp measured 3-7 % slower frames.
+template <class Arch>
+SPANSHADE_INLINE typename Lanes<Arch>::F last_index(const SpanArgs& args) noexcept {
+  return broadcast<typename Lanes<Arch>::F>(static_cast<float>(args.count - 1));
+}
+
 // The pixel loop: pixel(idx) for each vector of the span (idx: the lanes' pixel indices as floats, exact up
 // to 2^24), full vectors stored whole, the last partial one masked. No branch per pixel but the loop's own.
-template <class Arch, Out O, bool Fused, class PixelFn>
+template <class Arch, Out O, bool Fused, bool ClampTail, class PixelFn>
 SPANSHADE_INLINE void span_loop(const OutputLanes<Arch>& o, const SpanArgs& args, PixelFn&& pixel) noexcept {
   using F = typename Lanes<Arch>::F;
   constexpr int W = Lanes<Arch>::kWidth;
@@ -72,7 +82,10 @@ SPANSHADE_INLINE void span_loop(const OutputLanes<Arch>& o, const SpanArgs& args
     idx = idx + step;
   }
   if constexpr (W > 1) {
-    if (full < args.count) put_first<Arch, O, Fused>(o, args, full, args.count - full, pixel(idx));
+    if (full < args.count) {
+      const F tail = ClampTail ? vmin(idx, last_index<Arch>(args)) : idx;
+      put_first<Arch, O, Fused>(o, args, full, args.count - full, pixel(tail));
+    }
   }
 }
 
@@ -106,31 +119,32 @@ SPANSHADE_INLINE void emit(const OutputLanes<Arch>& o, const SpanArgs& args, std
 // The span's pixel loop for the outputs it has. Tight: a loop compiled for each kind of output, chosen by one
 // test per span (the common paths); else one loop that tests the outputs per vector (the rare paths, and the
 // methods no report times closely: a third of the code).
-template <class Arch, bool Fused, bool Tight = true, class PixelFn>
+template <class Arch, bool Fused, bool Tight = true, bool ClampTail = false, class PixelFn>
 SPANSHADE_INLINE void for_each_vector(const OutputLanes<Arch>& o, const SpanArgs& args, PixelFn&& pixel) noexcept {
   if constexpr (!Tight) {
     using F = typename Lanes<Arch>::F;
     constexpr int W = Lanes<Arch>::kWidth;
     F idx = iota<Arch>();
-    const F step = broadcast<F>(static_cast<float>(W));
+    const F step = broadcast<F>(static_cast<float>(W)), last = last_index<Arch>(args);
     for (std::int32_t at = 0; at < args.count; at += W) {
-      emit<Arch, Fused>(o, args, at, args.count - at < W ? args.count - at : W, pixel(idx));
+      emit<Arch, Fused>(o, args, at, args.count - at < W ? args.count - at : W,
+                        pixel(ClampTail && W > 1 ? vmin(idx, last) : idx));
       idx = idx + step;
     }
   } else if (args.rgba == nullptr) {
-    if (args.intensity != nullptr) span_loop<Arch, Out::intensity, Fused>(o, args, pixel);
+    if (args.intensity != nullptr) span_loop<Arch, Out::intensity, Fused, ClampTail>(o, args, pixel);
   } else if (args.intensity == nullptr) {
-    span_loop<Arch, Out::rgba, Fused>(o, args, pixel);
+    span_loop<Arch, Out::rgba, Fused, ClampTail>(o, args, pixel);
   } else {
-    span_loop<Arch, Out::both, Fused>(o, args, pixel);
+    span_loop<Arch, Out::both, Fused, ClampTail>(o, args, pixel);
   }
 }
 
 // The same from Prepared, for the paths that take it (the careful path, the positional kernels): the loop
 // that tests the outputs per vector, two roundings per channel (the same on every ISA, as exact-ieee needs).
-template <class Arch, class PixelFn>
+template <class Arch, bool ClampTail = false, class PixelFn>
 SPANSHADE_INLINE void for_each_vector(const Prepared& p, const SpanArgs& args, PixelFn&& pixel) noexcept {
-  for_each_vector<Arch, false, false>(OutputLanes<Arch>(p), args, pixel);
+  for_each_vector<Arch, false, false, ClampTail>(OutputLanes<Arch>(p), args, pixel);
 }
 template <class Arch>
 SPANSHADE_INLINE void emit(const Prepared& p, const SpanArgs& args, std::int32_t at, std::int32_t valid,
