@@ -257,7 +257,12 @@ void kernel(const Scene& scene, const SpanJob* jobs, std::int32_t n) {
         put<O>(c, job, at, W, pixel<K>(c, s, i));
         i = i + F(static_cast<float>(W));
       }
-      if (at < count) put<O>(c, job, at, count - at, pixel<K>(c, s, i));
+      // The lanes past the end take the last pixel's index in the specular variants, as the library's do: else
+      // their N.H, extrapolated, could fall where its 32nd power is a denormal (docs/EXPERIMENTS.md 26).
+      if (at < count) {
+        const F tail = Specular ? min(i, F(static_cast<float>(count - 1))) : i;
+        put<O>(c, job, at, count - at, pixel<K>(c, s, tail));
+      }
     }
   }
 }
