@@ -4,7 +4,8 @@
 //   a = kd L.n0, b = kd L.dn, e = H.n0, f = H.dn (each halved, see below), q0 = n0.n0, q1 = 2 n0.dn, q2 = dn.dn;
 //   then for each span a plain loop over its vectors: i = iota + p, N.L = a + b i, N.H = e + f i,
 //   |P|^2 = q0 + (q1 + q2 i) i by FMA, one rsqrt and one Newton step y (3 - q y^2) whose 1/2 is folded into
-//   the halved coefficients, the shading, and a masked store for the last vector. No branch per pixel; per span
+//   the halved coefficients, the shading, and a masked store for the last vector (its lanes past the span's end
+//   at the last pixel's index in the specular variants, as in the library). No branch per pixel; per span
 //   only the loop count. `floor` is the same loop without the rsqrt (and without the halving).
 // It keeps none of the library's contracts (NaN/Inf, tiny and huge normals, near-zero |P|, the rare paths):
 // it is the cost those contracts must fit inside. Its shading model, clamps and RGBA8 rounding are the
