@@ -62,7 +62,7 @@ __attribute__((noinline)) void merge_rgba(std::uint32_t* out, U words, int valid
 // specular variants): its last pixel's. Their results are never stored, but extrapolated far past the end their
 // N.H could fall in (0, 0.066), whose 32nd power is a denormal, and each denormal result costs a microcode assist
 // (Zen 5: a 2-px shade_span() call on avx512 took 19.3 ns, 12.3 with FTZ/DAZ; docs/EXPERIMENTS.md §26). Clamped,
-// they repeat a stored pixel's work. Diffuse terms have no power: there the clamp measured 3-7 % slower frames.
+// they repeat a stored pixel's work. Diffuse terms have no power: clamped too, their frames ran 0.93-0.99x.
 template <class Arch>
 SPANSHADE_INLINE typename Lanes<Arch>::F last_index(const SpanArgs& args) noexcept {
   return broadcast<typename Lanes<Arch>::F>(static_cast<float>(args.count - 1));
